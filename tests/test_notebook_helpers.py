@@ -1,0 +1,22 @@
+"""The notebook helpers: the order guard and the Markdown tables."""
+
+import numpy as np
+import pytest
+
+from replication.notebook import NotebookOrderError, markdown_table, require
+
+
+def test_require_names_what_is_missing():
+    require({"a": 1, "b": 2}, "a", "b")
+    with pytest.raises(NotebookOrderError, match=r"^c, d not defined: run the notebook"):
+        require({"a": 1}, "a", "c", "d")
+
+
+def test_markdown_table_rounds_and_keeps_integers():
+    table = markdown_table(["c", "cm"], [(np.float64(0.125), np.int64(43)), (-0.001, 7.0)])
+    assert table.splitlines() == ["| c | cm |", "|---|---|", "| 0.12 | 43 |", "| 0.00 | 7.00 |"]
+
+
+def test_markdown_table_rejects_a_short_row():
+    with pytest.raises(ValueError, match=r"row 1 has 1 cells, the header 2: \['x'\]"):
+        markdown_table(["a", "b"], [(1, 2), ("x",)])
