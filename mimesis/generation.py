@@ -1,0 +1,44 @@
+"""Motion generation from a proto symbol by averaging (Huang 2013 Sec. II-D)."""
+
+import numpy as np
+
+from .hmm import sample_paths
+
+
+def time_normalise(outputs, lengths, n_frames):
+    """Resample each padded sequence to ``n_frames`` by linear interpolation (Huang Eq. 12).
+
+    ``outputs`` is ``(K, T_max, D)`` with sequence k valid on its first
+    ``lengths[k]`` frames; frame t of the result is sequence k at time
+    t (T_k - 1) / (n_frames - 1), so first and last frames map onto each other.
+    Returns ``(K, n_frames, D)``.
+    """
+    lengths = np.asarray(lengths)
+    if n_frames == 1:
+        return outputs[:, :1]
+    source = np.linspace(0.0, 1.0, n_frames)[None, :] * (lengths[:, None] - 1)
+    lower = np.floor(source).astype(int)
+    upper = np.minimum(lower + 1, lengths[:, None] - 1)
+    weight = (source - lower)[..., None]
+    rows = np.arange(len(outputs))[:, None]
+    return (1.0 - weight) * outputs[rows, lower] + weight * outputs[rows, upper]
+
+
+def generate(model, n_samples=30, random_state=None):
+    """Generate one motion as the average of ``n_samples`` sampled ones.
+
+    Each sample walks from the first state until it leaves the last one and
+    draws each frame from its state's Gaussian; all samples are time-normalised
+    to a common length T_u (Eq. 12) and averaged frame by frame. T_u is the
+    rounded mean of the sampled lengths, so mixed durations carry over into the
+    generated motion. Returns a ``(T_u, D)`` array in the units of the training data.
+
+    The reference C++ code draws 30 output sequences over 10 state sequences;
+    here every sample has its own state sequence.
+    """
+    if not (isinstance(n_samples, int | np.integer) and n_samples >= 1):
+        raise ValueError(f"n_samples must be a positive integer, got {n_samples!r}")
+    rng = np.random.default_rng(random_state)
+    outputs, lengths = sample_paths(model, n_samples, rng)
+    n_frames = int(round(lengths.mean()))
+    return time_normalise(outputs, lengths, n_frames).mean(axis=0)
