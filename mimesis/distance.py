@@ -41,7 +41,7 @@ def bhattacharyya(mean_p, cov_p, mean_q, cov_q):
     logdet = np.linalg.slogdet(cov)[1]
     logdet_p = np.linalg.slogdet(cov_p)[1]
     logdet_q = np.linalg.slogdet(cov_q)[1]
-    value = mahalanobis / 8.0 + 0.5 * (logdet - 0.5 * logdet_p - 0.5 * logdet_q)
+    value = mahalanobis / 8.0 + 0.5 * (logdet - 0.5 * (logdet_p + logdet_q))
     return max(float(value), 0.0)  # >= 0 in exact arithmetic; negatives are rounding
 
 
@@ -49,7 +49,7 @@ def _diagonal_bhattacharyya(mean_p, var_p, mean_q, var_q):
     """Eq. 1 for diagonal Gaussians, over the last axis (broadcasting)."""
     var = (var_p + var_q) / 2.0
     value = (((mean_p - mean_q) ** 2 / var).sum(axis=-1) / 8.0
-             + 0.5 * (np.log(var) - 0.5 * np.log(var_p) - 0.5 * np.log(var_q)).sum(axis=-1))
+             + 0.5 * (np.log(var) - 0.5 * (np.log(var_p) + np.log(var_q))).sum(axis=-1))
     return np.maximum(value, 0.0)  # >= 0 in exact arithmetic; negatives are rounding
 
 

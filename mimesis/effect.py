@@ -17,7 +17,7 @@ def second_coefficient(coefficients):
         bad = np.flatnonzero(np.abs(sums - 1.0) > SUM_TOLERANCE)
         if bad.size:
             raise ValueError(f"coefficient pair {bad[0]} {coefficients[bad[0]].tolist()} sums "
-                             f"to {sums[bad[0]]!r}, not 1")
+                             f"to {float(sums[bad[0]])!r}, not 1")
         coefficients = coefficients[:, 1]
     elif coefficients.ndim != 1:
         raise ValueError(f"coefficients must be (n, 2) pairs or (n,) values of c_2, got shape "

@@ -24,7 +24,8 @@ def check_coefficients(coefficients, n_models):
         raise ValueError(f"mixing coefficients must be finite, got {coefficients.tolist()}")
     total = coefficients.sum()
     if abs(total - 1.0) > SUM_TOLERANCE:
-        raise ValueError(f"mixing coefficients {coefficients.tolist()} sum to {total!r}, not 1")
+        raise ValueError(f"mixing coefficients {coefficients.tolist()} sum to "
+                         f"{float(total)!r}, not 1")
     if np.any(coefficients < 0):
         warnings.warn(f"negative mixing coefficients {coefficients.tolist()}: extrapolating "
                       "beyond the demonstrated proto symbols", UserWarning, stacklevel=3)
@@ -51,7 +52,7 @@ def interpolate(models, coefficients, **params):
     bad = np.flatnonzero(stay < 1.0)
     if bad.size:
         raise ValueError(f"Eq. 8 violated in state {bad[0]}: the mixed stay time is "
-                         f"{stay[bad[0]]!r} frames, below 1, for coefficients "
+                         f"{float(stay[bad[0]]):.6g} frames, below 1, for coefficients "
                          f"{coefficients.tolist()}")
     return LeftToRightHMM.from_parameters(
         means=np.tensordot(coefficients, means, axes=1),

@@ -1,0 +1,59 @@
+import numpy as np
+import pytest
+from sklearn.exceptions import NotFittedError
+
+from mimesis import LeftToRightHMM, generate, interpolate
+from mimesis.generation import time_normalise
+
+
+def ramp_model(stay=0.8, n_states=6):
+    means = np.column_stack([10.0 * np.arange(n_states), -5.0 * np.arange(n_states)])
+    return LeftToRightHMM.from_parameters(means, np.full((n_states, 2), 1e-4),
+                                          np.full(n_states, stay))
+
+
+def test_passes_through_the_state_means_in_order():
+    model = ramp_model()
+    motion = generate(model, random_state=0)
+    assert motion.shape[1] == 2
+    np.testing.assert_allclose(motion[0], model.means_[0], atol=0.05)
+    np.testing.assert_allclose(motion[-1], model.means_[-1], atol=0.05)
+    nearest = [np.argmin(np.linalg.norm(motion - mean, axis=1)) for mean in model.means_]
+    gaps = [np.linalg.norm(motion[t] - mean) for t, mean in zip(nearest, model.means_,
+                                                                 strict=True)]
+    assert np.all(np.diff(nearest) > 0)
+    assert max(gaps) < 1.0  # state means are 11 apart
+
+
+def test_one_frame_states_give_the_means():
+    model = ramp_model(stay=0.0)
+    motion = generate(model, n_samples=30, random_state=1)
+    np.testing.assert_allclose(motion, model.means_, atol=0.01)
+
+
+def test_length_is_the_mean_sampled_length_and_mixed_durations_carry_over():
+    slow, fast = ramp_model(stay=0.9), ramp_model(stay=0.5)
+    mixed = interpolate([slow, fast], [0.5, 0.5])  # 0.5 * 10 + 0.5 * 2 = 6 frames a state
+    lengths = [len(generate(m, n_samples=400, random_state=2)) for m in (slow, fast, mixed)]
+    assert lengths == pytest.approx([60, 12, 36], rel=0.05)
+
+
+def test_seeded():
+    np.testing.assert_array_equal(generate(ramp_model(), random_state=3),
+                                  generate(ramp_model(), random_state=3))
+
+
+def test_time_normalise_keeps_a_ramp_and_its_end_points():
+    outputs = np.zeros((2, 5, 1))
+    outputs[0, :5, 0] = np.linspace(0, 1, 5)
+    outputs[1, :3, 0] = np.linspace(0, 1, 3)
+    resampled = time_normalise(outputs, [5, 3], 9)
+    np.testing.assert_allclose(resampled[..., 0], np.tile(np.linspace(0, 1, 9), (2, 1)),
+                               atol=1e-12)
+
+
+def test_bad_input():
+    with pytest.raises(NotFittedError, match="not fitted"):
+        generate(LeftToRightHMM())
+    with pytest.raises(ValueError, match="n_samples must be a positive integer, got 0"):
+        generate(ramp_model(), n_samples=0)

@@ -1,0 +1,36 @@
+import numpy as np
+import pytest
+from sklearn.exceptions import NotFittedError
+
+from mimesis import LeftToRightHMM, recognize
+
+
+def models():
+    rng = np.random.default_rng(0)
+    return {name: LeftToRightHMM.from_parameters(rng.normal(size=(5, 3)),
+                                                 rng.uniform(0.05, 0.3, (5, 3)), np.full(5, 0.85))
+            for name in ("reach", "lift", "push")}
+
+
+@pytest.mark.parametrize("name", ["reach", "lift", "push"])
+def test_picks_the_generating_model(name):
+    known = models()
+    sequence = known[name].sample(1, random_state=1)[0]
+    result = recognize(sequence, known)
+    assert result.label == name
+    scores = sorted(result.log_likelihoods.values(), reverse=True)
+    assert result.log_likelihoods[name] == scores[0]
+    assert result.margin == pytest.approx(scores[0] - scores[1])
+    assert result.margin > 0
+    assert result.log_likelihoods["lift"] == known["lift"].score(sequence)
+
+
+def test_bad_input():
+    known = models()
+    seq = known["reach"].sample(1, random_state=2)[0]
+    with pytest.raises(ValueError, match="at least 2 models to compute R, got 1"):
+        recognize(seq, {"reach": known["reach"]})
+    with pytest.raises(NotFittedError, match="not fitted"):
+        recognize(seq, {"reach": known["reach"], "new": LeftToRightHMM(n_states=5)})
+    with pytest.raises(AttributeError):
+        recognize(seq, known).label = "other"  # the result is frozen
