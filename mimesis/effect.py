@@ -96,8 +96,10 @@ class EffectModel:
         effect = np.atleast_1d(np.asarray(effect, dtype=float))
         if effect.ndim != 1 or not np.all(np.isfinite(effect)):
             raise ValueError(f"effect must be finite scalars, got {effect.tolist()}")
-        if self.coef_ == 0:
-            raise ValueError("the fitted slope is 0: the effect does not depend on c_2")
+        change = abs(self.coef_) * (self.coefficient_range_[1] - self.coefficient_range_[0])
+        if change <= 1e-12 * max(abs(v) for v in self.effect_range_):
+            raise ValueError(f"the fitted slope is 0 ({self.coef_:.3g}): the effect does not "
+                             "depend on c_2")
         low, high = self.effect_range_
         outside = effect[(effect < low) | (effect > high)]
         if outside.size:
