@@ -1,0 +1,47 @@
+"""Speed of the Mimesis Model library at the paper's sizes (10 states, 8 joint angles).
+
+Targets: fitting 15 sequences of about 100 frames under 2 s; ``generate`` with 30
+samples under 10 ms.
+"""
+
+import timeit
+
+import numpy as np
+
+from mimesis import LeftToRightHMM, distance_matrix, generate
+
+N_STATES, N_DOF = 10, 8
+
+
+def _best_seconds(func, repeat, number=1):
+    return min(timeit.repeat(func, repeat=repeat, number=number)) / number
+
+
+def _random_model(rng):
+    return LeftToRightHMM.from_parameters(rng.normal(0, 0.5, (N_STATES, N_DOF)),
+                                          rng.uniform(1e-3, 1e-2, (N_STATES, N_DOF)),
+                                          np.full(N_STATES, 0.9))
+
+
+def main():
+    rng = np.random.default_rng(0)
+    truth = _random_model(rng)
+    sequences = truth.sample(15, random_state=1)
+    frames = [len(s) for s in sequences]
+    model = LeftToRightHMM(n_states=N_STATES)
+    fit = _best_seconds(lambda: model.fit(sequences), repeat=3)
+    print(f"fit: 15 sequences of {np.mean(frames):.0f} frames on average ({min(frames)}-"
+          f"{max(frames)}) x {N_DOF} DOF, {N_STATES} states: {fit:.3f} s, "
+          f"{model.n_iter_} EM iterations (target < 2 s)")
+    gen = _best_seconds(lambda: generate(model, n_samples=30, random_state=2), repeat=5,
+                        number=20)
+    print(f"generate: 30 samples, {N_STATES} states x {N_DOF} DOF: {gen * 1e3:.2f} ms "
+          "(target < 10 ms)")
+    for n_models in (4, 40):
+        models = [_random_model(rng) for _ in range(n_models)]
+        dist = _best_seconds(lambda models=models: distance_matrix(models), repeat=5, number=20)
+        print(f"distance_matrix: {n_models} models: {dist * 1e3:.3f} ms")
+
+
+if __name__ == "__main__":
+    main()
