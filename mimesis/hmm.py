@@ -181,7 +181,16 @@ class LeftToRightHMM:
         X = np.concatenate(sequences)
         lengths = [len(seq) for seq in sequences]
         hmm.fit(X, lengths)
-        self_transition = hmm.transmat_.diagonal().copy()
+        # EM leaves a row at zero when no frame of that state was followed by another one
+        transmat = hmm.transmat_.copy()
+        transmat[-1, -1] = 1.0
+        never_left = np.flatnonzero(transmat.sum(axis=1) == 0)
+        if never_left.size:
+            raise ValueError(f"state {never_left[0]} was only ever occupied by the last frame of "
+                             f"a sequence: sequences of {min(lengths)} frames are too short to "
+                             f"estimate {n} states")
+        hmm.transmat_ = transmat
+        self_transition = transmat.diagonal().copy()
         last_frames = hmm.predict_proba(X, lengths)[:, -1].sum() / len(sequences)
         self_transition[-1] = 1.0 - 1.0 / max(last_frames, 1.0)
         self._set_fitted(hmm, self_transition)

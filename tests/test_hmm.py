@@ -139,3 +139,10 @@ def test_from_parameters_rejects_bad_values():
         LeftToRightHMM.from_parameters(MEANS, bad, STAY)
     with pytest.raises(ValueError, match=r"self_transition must have shape \(4,\)"):
         LeftToRightHMM.from_parameters(MEANS, VARIANCES, STAY[:3])
+
+
+def test_sequences_as_long_as_the_model_give_one_frame_states():
+    train = [np.arange(3.0)[:, None], np.arange(3.0)[:, None] + 0.01]
+    model = LeftToRightHMM(n_states=3).fit(train)
+    np.testing.assert_allclose(model.durations_, 1.0)
+    np.testing.assert_allclose(model.means_[:, 0], [0.005, 1.005, 2.005])
