@@ -79,16 +79,17 @@ class LeftToRightHMM:
     ----------
     n_states : int
         Number of emitting states N.
+    random_state : int, numpy Generator or None
+        Default seed of :meth:`sample`. Fitting is deterministic and does not use it.
     n_iter : int
         Maximum number of Baum-Welch (EM) iterations.
     tol : float
         EM stops when the training log-likelihood gains less than this (nats).
     variance_floor : float
         Lower bound on every state variance, in the squared units of the data
-        (rad^2 for joint angles), applied at the start and after every M-step so
-        that no state collapses onto a few frames.
-    random_state : int, numpy Generator or None
-        Default seed of :meth:`sample`. Fitting is deterministic and does not use it.
+        (rad^2 for joint angles; the default 1e-4 rad^2 is a standard deviation of
+        0.01 rad, 0.57 deg), applied at the start and after every M-step so that no
+        state collapses onto a few frames.
 
     Attributes
     ----------
@@ -124,8 +125,8 @@ class LeftToRightHMM:
     banded shape of the transition matrix stay fixed during EM.
     """
 
-    def __init__(self, n_states=10, n_iter=100, tol=1e-2, variance_floor=1e-4,
-                 random_state=None):
+    def __init__(self, n_states=10, random_state=None, *, n_iter=100, tol=1e-2,
+                 variance_floor=1e-4):
         self.n_states = n_states
         self.n_iter = n_iter
         self.tol = tol

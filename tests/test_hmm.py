@@ -146,3 +146,8 @@ def test_sequences_as_long_as_the_model_give_one_frame_states():
     model = LeftToRightHMM(n_states=3).fit(train)
     np.testing.assert_allclose(model.durations_, 1.0)
     np.testing.assert_allclose(model.means_[:, 0], [0.005, 1.005, 2.005])
+
+
+def test_constructor_seed_is_the_default_of_sample():
+    seeded = LeftToRightHMM.from_parameters(MEANS, VARIANCES, STAY, random_state=11)
+    np.testing.assert_array_equal(seeded.sample(1)[0], known_model().sample(1, 11)[0])
