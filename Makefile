@@ -1,6 +1,7 @@
 # Two entry points, each doing all the set-up on a fresh machine with Python 3.11:
 #   make book   build the book (HTML in book/_build/html)
-#   make test   run the whole test suite (ruff, pytest, nbval, the browser check)
+#   make test   run the whole test suite (ruff, the book, pytest with the browser check,
+#               nbval strict over the stored notebooks)
 PYTHON ?= python3.11
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -15,13 +16,17 @@ $(READY): requirements.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $@
 
+# Every notebook executed; Sphinx warnings are errors. The browser check needs the book.
 book: $(READY)
-	$(BIN)/jupyter-book build --all book
-	@echo "The book: $(CURDIR)/book/_build/html/index.html"
+	$(BIN)/jupyter-book build --all -W -n --keep-going book
+	@echo "The book: $(CURDIR)/book/_build/html/notebooks/01_introduction.html"
 
 test: $(READY)
 	$(BIN)/ruff check .
+	$(MAKE) --no-print-directory book
 	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest --nbval --nbval-current-env \
+		--nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
 
 bench: $(READY)
 	$(BIN)/python -m bench

@@ -48,13 +48,19 @@ def set_style() -> None:
 
 
 def markdown_table(
-    header: Sequence[str], rows: Sequence[Sequence[object]], decimals: int = 2
+    header: Sequence[str], rows: Sequence[Sequence[object]], decimals: int | Sequence[int] = 2
 ) -> str:
     """A Markdown table: one row per entry of ``rows``, floats rounded to ``decimals``.
+
+    ``decimals`` is one number for every column or one per column.
 
     Shown in a notebook with ``IPython.display.Markdown`` (the book renders it as a table
     because ``nb_render_markdown_format`` is ``myst``).
     """
+    if isinstance(decimals, Integral):
+        decimals = [decimals] * len(header)
+    if len(decimals) != len(header):
+        raise ValueError(f"decimals {list(decimals)} has not one entry per column of {header}")
     for number, row in enumerate(rows):
         if len(row) != len(header):
             raise ValueError(
@@ -63,7 +69,7 @@ def markdown_table(
     lines = [
         "| " + " | ".join(header) + " |",
         "|" + "---|" * len(header),
-        *("| " + " | ".join(_cell(value, decimals) for value in row) + " |" for row in rows),
+        *("| " + " | ".join(map(_cell, row, decimals)) + " |" for row in rows),
     ]
     return "\n".join(lines)
 

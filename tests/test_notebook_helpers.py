@@ -20,3 +20,10 @@ def test_markdown_table_rounds_and_keeps_integers():
 def test_markdown_table_rejects_a_short_row():
     with pytest.raises(ValueError, match=r"row 1 has 1 cells, the header 2: \['x'\]"):
         markdown_table(["a", "b"], [(1, 2), ("x",)])
+
+
+def test_markdown_table_rounds_each_column_its_own_way():
+    table = markdown_table(["c", "cm"], [(0.456, 43.0)], decimals=[1, 0])
+    assert table.splitlines()[2] == "| 0.5 | 43 |"
+    with pytest.raises(ValueError, match=r"decimals \[1\] has not one entry per column"):
+        markdown_table(["c", "cm"], [(0.456, 43.0)], decimals=[1])

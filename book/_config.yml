@@ -1,0 +1,28 @@
+# Jupyter Book 1.x configuration. Build with `make book` (HTML in book/_build/html/).
+title: "Learning motion primitives with the Mimesis Model: a replication"
+author: "The mimesis-replication contributors"
+copyright: "2026"
+only_build_toc_files: true
+
+execute:
+  execute_notebooks: force   # every notebook runs on every build
+  timeout: 1800              # seconds a cell may take
+  allow_errors: false
+
+parse:
+  myst_enable_extensions: [amsmath, dollarmath]
+
+bibtex_bibfiles: [references.bib]
+
+html:
+  use_repository_button: false
+  use_issues_button: false
+  use_download_button: false
+
+sphinx:
+  extra_extensions:
+    - sphinx-mathjax-offline  # MathJax bundled into _static: no CDN, math offline
+  config:
+    nb_execution_raise_on_error: true   # a failing cell fails the build
+    nb_render_markdown_format: myst     # display(Markdown(...)) tables render as tables
+    html_show_copyright: false

@@ -1,0 +1,11 @@
+# One notebook per chapter; book/notebooks is a link to the repository's notebooks/.
+format: jb-book
+root: notebooks/01_introduction
+chapters:
+  - file: notebooks/02_demonstration
+  - file: notebooks/03_abstraction
+  - file: notebooks/04_interpolation
+  - file: notebooks/05_generation
+  - file: notebooks/06_box_sizes
+  - file: notebooks/07_box_heights
+  - file: notebooks/08_results

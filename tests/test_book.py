@@ -1,0 +1,116 @@
+"""The browser check: headless Chromium opens every built chapter of the book.
+
+A page fails if it is missing, if an image it shows (or a figure its notebook stores) is
+missing, if any math is left untypeset or in error, or if it loads anything from the
+network. Screenshots go to ``book/_build/screenshots/``. Needs the built book
+(``make book``; ``make test`` builds it first) and Chromium (``apt-get install chromium``).
+"""
+
+import re
+import shutil
+import struct
+import subprocess
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from urllib.parse import unquote, urlparse
+
+import nbformat
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+HTML = ROOT / "book" / "_build" / "html"
+SCREENSHOTS = ROOT / "book" / "_build" / "screenshots"
+WINDOW = (1280, 1600)
+FLAGS = [
+    "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+    "--disable-component-update", "--disable-sync", "--no-first-run", "--hide-scrollbars",
+    "--host-resolver-rules=MAP * ~NOTFOUND",  # nothing may come from the network
+    f"--window-size={WINDOW[0]},{WINDOW[1]}", "--virtual-time-budget=5000",
+]
+MATH = re.compile(r'<(?:span|div) class="math notranslate nohighlight"[^>]*>\s*(<mjx-container)?')
+IMAGE = re.compile(r'<img\b[^>]*\bsrc="([^"]+)"')
+REMOTE = re.compile(r'<(?:script|link|img)\b[^>]*\b(?:src|href)="(?:https?:)?//')
+
+
+def find_chromium() -> str:
+    """The Chromium executable; a clear failure, never a skip, when it is not installed."""
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        if found := shutil.which(name):
+            return found
+    pytest.fail("Chromium is missing: the browser check needs it. Install it with "
+                "`apt-get install chromium` (Debian/Ubuntu), then re-run `make test`.")
+
+
+def chapters() -> list[str]:
+    toc = yaml.safe_load((ROOT / "book" / "_toc.yml").read_text())
+    return [toc["root"], *(entry["file"] for entry in toc["chapters"])]
+
+
+def render(chromium: str, chapter: str) -> tuple[str, Path]:
+    """The page's DOM after its scripts ran, and a screenshot of it."""
+    url = (HTML / f"{chapter}.html").as_uri()
+    dom = subprocess.run([chromium, *FLAGS, "--dump-dom", url], capture_output=True,
+                         text=True, timeout=120, check=True).stdout
+    shot = SCREENSHOTS / f"{Path(chapter).name}.png"
+    shot.unlink(missing_ok=True)
+    subprocess.run([chromium, *FLAGS, f"--screenshot={shot}", url], capture_output=True,
+                   timeout=120, check=True)
+    return dom, shot
+
+
+@pytest.fixture(scope="module")
+def pages():
+    """Every chapter rendered (two Chromium processes at a time), keyed by toc entry."""
+    chromium = find_chromium()
+    missing = [c for c in chapters() if not (HTML / f"{c}.html").is_file()]
+    assert not missing, f"pages not built: {missing}; run `make book` first"
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        rendered = pool.map(lambda c: render(chromium, c), chapters())
+        return dict(zip(chapters(), rendered, strict=True))
+
+
+def test_missing_chromium_fails_saying_what_to_install(monkeypatch):
+    monkeypatch.setenv("PATH", "")
+    with pytest.raises(pytest.fail.Exception, match="apt-get install chromium"):
+        find_chromium()
+
+
+def test_index_redirects_to_the_first_chapter():
+    assert f'url={chapters()[0]}.html' in (HTML / "index.html").read_text()
+
+
+@pytest.mark.parametrize("chapter", chapters())
+def test_chapter_renders(pages, chapter):
+    dom, shot = pages[chapter]
+    assert "<h1" in dom, f"{chapter}: no title in the rendered page"
+    assert not REMOTE.search(dom), f"{chapter} loads from the network: {REMOTE.search(dom)[0]}"
+
+    math = MATH.findall(dom)
+    assert all(math), f"{chapter}: {math.count('')} of {len(math)} math elements untypeset"
+    for error in ("<mjx-merror", 'mathcolor="red"'):
+        assert error not in dom, f"{chapter}: MathJax error {error!r}"
+
+    page = HTML / f"{chapter}.html"
+    images = [Path(unquote(urlparse(src).path)) for src in IMAGE.findall(dom)]
+    images = [img if img.is_absolute() else page.parent / img for img in images]
+    absent = [str(img) for img in images if not img.is_file() or img.stat().st_size == 0]
+    assert not absent, f"{chapter}: missing images {absent}"
+    stored = sum("image/png" in output.get("data", {})
+                 for cell in nbformat.read(ROOT / f"{chapter}.ipynb", as_version=4).cells
+                 if cell.cell_type == "code" for output in cell.outputs)
+    figures = [img for img in images if "_images" in img.parts]
+    assert len(figures) >= stored, f"{chapter}: {stored} stored figures, {len(figures)} shown"
+
+    assert shot.is_file(), f"{chapter}: Chromium wrote no screenshot"
+    header = shot.read_bytes()[:24]
+    assert header[:8] == b"\x89PNG\r\n\x1a\n", f"{shot} is not a PNG"
+    assert struct.unpack(">II", header[16:24]) == WINDOW
+
+
+def test_chapter_one_has_typeset_math_and_its_figure(pages):
+    """The checks above can fail: chapter 1 has math and a figure to check."""
+    dom, _ = pages[chapters()[0]]
+    assert len(MATH.findall(dom)) >= 5
+    assert len([src for src in IMAGE.findall(dom) if "_images" in src]) >= 1
