@@ -51,6 +51,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.optimize import minimize
 
+from mimesis.demonstrations import DATA_DIR, MANIFEST, MANIFEST_COLUMNS, PRIMITIVES
 from mimesis.filtering import lowpass
 from robot.human import CHEST_FRONT, PSI_POSE, load_human, shoulder_points
 from robot.kinematics import ARM_JOINTS, PALM_FRAMES
@@ -62,8 +63,9 @@ BASE_SEED = 2013
 SAMPLE_RATE_HZ = 30.0
 CUTOFFS_HZ = (1.0, 5.0, 10.0)
 N_REPETITIONS = 5
-PRIMITIVES = ("small_box", "big_box", "low_box", "high_box")
 
+#: Decimals of times (s) and angles (rad) in the files.
+DECIMALS = 6
 #: From the front of the chest to the stand's surface, metres (Sec. III-A).
 STAND_DISTANCE = 0.20
 #: Radius of the cylindrical stand, metres (not given in the paper: assumed).
@@ -90,8 +92,6 @@ MAX_LEAN_DEG = 45
 #: Kinect-like joint noise: white Gaussian (rad) plus a random walk (rad per frame).
 WHITE_NOISE = np.deg2rad(2.0)
 DRIFT_STEP = np.deg2rad(0.1)
-
-DATA_DIR = Path(__file__).resolve().parent.parent / "data" / "demonstrations"
 
 
 @dataclass(frozen=True)
@@ -413,10 +413,16 @@ def record(demo, body):
     every file lies within the joint ranges the robot replays.
     """
     rng = np.random.default_rng([demo.seed, 1])
-    raw = np.clip(demo.angles + kinect_noise(demo.angles.shape, rng), body.lower, body.upper)
+    # Limits rounded inwards to the files' precision, so the written values keep them.
+    lo = np.ceil(body.lower * 10**DECIMALS) / 10**DECIMALS
+    hi = np.floor(body.upper * 10**DECIMALS) / 10**DECIMALS
+    raw = np.clip(demo.angles + kinect_noise(demo.angles.shape, rng), lo, hi)
     out = {None: raw}
     for cutoff in CUTOFFS_HZ:
-        out[cutoff] = np.clip(lowpass(raw, cutoff, SAMPLE_RATE_HZ), body.lower, body.upper)
+        out[cutoff] = np.clip(lowpass(raw, cutoff, SAMPLE_RATE_HZ), lo, hi)
+    for cutoff, angles in out.items():
+        out[cutoff] = np.round(angles, DECIMALS)
+        body.enforce_limits(out[cutoff], demo.times)
     return out
 
 
@@ -428,7 +434,7 @@ def file_name(primitive, repetition, cutoff_hz):
 
 def _csv_text(times, angles):
     lines = [",".join(("time",) + ARM_JOINTS)]
-    lines += [f"{t:.6f}," + ",".join(f"{a:.6f}" for a in row)
+    lines += [f"{t:.{DECIMALS}f}," + ",".join(f"{a:.{DECIMALS}f}" for a in row)
               for t, row in zip(times, angles, strict=True)]
     return "\n".join(lines) + "\n"
 
@@ -460,18 +466,22 @@ def _scene_entry(primitive, demos):
 
 
 def generate(out_dir=DATA_DIR):
-    """Write every recording, ``manifest.csv`` and ``scenes.json`` to ``out_dir``."""
+    """Write every recording, ``manifest.csv`` and ``scenes.json`` to ``out_dir``.
+
+    Returns the clean demonstrations, ``{primitive: [Demonstration, ...]}``.
+    """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     body = load_human()
-    manifest = [("file", "primitive", "repetition", "cutoff_hz", "training", "seed",
-                 "generator_version")]
+    manifest = [MANIFEST_COLUMNS]
     scenes = {"generator_version": GENERATOR_VERSION, "base_seed": BASE_SEED,
               "sample_rate_hz": SAMPLE_RATE_HZ, "frame": "human floor frame: x backward, "
               "y right, z up, metres; origin below the root on the floor",
               "primitives": {}}
+    made = {}
     for primitive in PRIMITIVES:
-        demos = [demonstrate(primitive, r, body) for r in range(1, N_REPETITIONS + 1)]
+        demos = made[primitive] = [demonstrate(primitive, r, body)
+                                   for r in range(1, N_REPETITIONS + 1)]
         for demo in demos:
             for cutoff, angles in record(demo, body).items():
                 name = file_name(primitive, demo.repetition, cutoff)
@@ -481,10 +491,10 @@ def generate(out_dir=DATA_DIR):
                                  "0" if cutoff is None else "1", str(demo.seed),
                                  GENERATOR_VERSION))
         scenes["primitives"][primitive] = _scene_entry(primitive, demos)
-    with open(out_dir / "manifest.csv", "w", newline="") as f:
+    with open(out_dir / MANIFEST, "w", newline="") as f:
         csv.writer(f, lineterminator="\n").writerows(manifest)
     (out_dir / "scenes.json").write_text(json.dumps(scenes, indent=1) + "\n")
-    return out_dir
+    return made
 
 
 def main(argv=None):
@@ -493,7 +503,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(DATA_DIR), help="output directory")
     args = parser.parse_args(argv)
-    print(f"wrote {generate(args.out)}")
+    generate(args.out)
+    print(f"wrote {args.out}")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,167 @@
+"""The synthetic demonstrations: reproducible, physically where they claim to be."""
+
+import json
+
+import numpy as np
+import pytest
+
+from mimesis.demonstrations import DATA_DIR, JOINT_NAMES, load_manifest, read_recording
+from robot import demonstrator as dem
+from robot.human import PSI_POSE, load_human
+from robot.kinematics import ARM_JOINTS, Body
+
+
+@pytest.fixture(scope="module")
+def regenerated(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demonstrations")
+    return out, dem.generate(out)
+
+
+@pytest.fixture(scope="module")
+def human():
+    return load_human()
+
+
+@pytest.fixture(scope="module")
+def scenes():
+    return json.loads((DATA_DIR / "scenes.json").read_text())
+
+
+def test_committed_files_equal_what_the_generator_makes(regenerated):
+    out, _ = regenerated
+    committed = sorted(p.name for p in DATA_DIR.iterdir())
+    assert sorted(p.name for p in out.iterdir()) == committed
+    for name in committed:
+        assert (out / name).read_bytes() == (DATA_DIR / name).read_bytes(), name
+
+
+def test_manifest_lists_15_training_sequences_and_5_raw_per_primitive():
+    entries = load_manifest()
+    assert len(entries) == 4 * 5 * 4
+    for primitive in dem.PRIMITIVES:
+        mine = [e for e in entries if e.primitive == primitive]
+        training = [e for e in mine if e.training]
+        assert len(training) == 15
+        assert sorted({e.cutoff_hz for e in training}) == [1.0, 5.0, 10.0]
+        assert all(e.cutoff_hz is None for e in mine if not e.training)
+        for e in mine:
+            assert e.seed == dem.repetition_seed(primitive, e.repetition)
+            assert e.generator_version == dem.GENERATOR_VERSION
+    assert len({e.seed for e in entries}) == 20  # one seed per repetition
+
+
+def test_file_columns_are_the_arm_joints():
+    assert JOINT_NAMES == ARM_JOINTS
+    times, angles, _ = read_recording(DATA_DIR / "small_box_rep1_lp05hz.csv")
+    np.testing.assert_allclose(np.diff(times), 1 / dem.SAMPLE_RATE_HZ, atol=2e-6)
+    assert angles.shape == (len(times), 8)
+
+
+def test_palms_sit_on_the_box_faces_at_the_grasp(scenes, human):
+    # Independent of the generator: FK of the recorded clean angles with the
+    # stated lean, against the box stated in scenes.json.
+    for primitive, scene in scenes["primitives"].items():
+        size = np.array(scene["box_size_m"])
+        centre_x = dem.SCENES[primitive].box_centre(-0.0396)[0]  # nominal, shoulders
+        for rep in scene["repetitions"]:
+            demo = dem.demonstrate(primitive, rep["repetition"], human)
+            leaning = Body(human.model, human.base_height,
+                           {"torso_pitch": rep["torso_pitch_rad"]})
+            centre = np.array(rep["box_centre_m"])
+            assert centre[2] == pytest.approx(scene["stand_height_m"] + size[2] / 2)
+            assert abs(centre[0] - centre_x) <= dem.STANCE_JITTER + 1e-3
+            for instant, depth in (("contact", 0.0), ("squeeze", scene["squeeze_depth_m"])):
+                frame = round(rep["instants_s"][instant] * dem.SAMPLE_RATE_HZ)
+                palms = leaning.palm_positions(demo.angles[frame])[0] - centre
+                for side, sign in ((0, -1), (1, 1)):
+                    face = sign * (size[1] / 2 - depth)
+                    assert abs(palms[side, 1] - face) < 0.01, (primitive, rep, instant)
+                    assert (np.abs(palms[side, [0, 2]]) < size[[0, 2]] / 2).all()
+
+
+def test_stand_and_distance_are_the_papers(scenes):
+    small, low, high = (scenes["primitives"][p] for p in ("small_box", "low_box", "high_box"))
+    assert small["stand_height_m"] == 0.84 and small["distance_m"] == 0.20
+    assert small["box_size_m"] == [0.15, 0.20, 0.10]
+    assert scenes["primitives"]["big_box"]["box_size_m"] == [0.20, 0.40, 0.15]
+    assert low["stand_height_m"] == 0.70 and high["stand_height_m"] == 1.50
+
+
+def test_joint_limits_hold_in_every_file(human):
+    for entry in load_manifest():
+        times, angles, _ = read_recording(DATA_DIR / entry.file)
+        assert human.limit_violations(angles, times) == [], entry.file
+
+
+def test_clean_motions_start_in_psi_hold_at_the_end_and_keep_limits(regenerated, human):
+    _, made = regenerated
+    for demos in made.values():
+        for demo in demos:
+            np.testing.assert_array_equal(demo.angles[0], PSI_POSE)
+            assert demo.torso_pitch[0] == 0.0
+            assert human.limit_violations(demo.angles, demo.times) == []
+            hold = demo.times >= demo.instants["lift_end"]
+            assert demo.times[-1] - demo.instants["lift_end"] >= 0.5
+            assert np.ptp(demo.angles[hold], axis=0).max() < 1e-12
+            order = [demo.instants[k] for k in ("contact", "squeeze", "lift_end", "end")]
+            assert order == sorted(order) and order[-1] == pytest.approx(demo.times[-1])
+
+
+def test_recordings_start_near_psi():
+    # Noise of 2 deg (white) on top of the Psi pose: within 5 sigma of it.
+    for entry in load_manifest():
+        _, angles, _ = read_recording(DATA_DIR / entry.file)
+        assert np.abs(angles[0] - PSI_POSE).max() < 5 * dem.WHITE_NOISE, entry.file
+
+
+def test_durations_box_motions_3_to_5_s_high_box_shorter(regenerated):
+    _, made = regenerated
+    length = {p: [d.times[-1] for d in demos] for p, demos in made.items()}
+    for p in ("small_box", "big_box", "low_box"):
+        assert all(3.0 <= t <= 5.0 for t in length[p]), p
+    assert max(length["high_box"]) < min(length["low_box"])
+
+
+def test_big_box_arms_open_before_closing(regenerated, human):
+    _, made = regenerated
+    for demo in made["big_box"]:
+        separation = np.ptp(dem.palm_positions(demo, human)[:, :, 1], axis=1)
+        contact = dem.frame_of(demo, "contact")
+        assert separation[:contact].max() > separation[contact] + 0.2
+    for demo in made["small_box"]:
+        separation = np.ptp(dem.palm_positions(demo, human)[:, :, 1], axis=1)
+        contact = dem.frame_of(demo, "contact")
+        # Straight to the box: never wider than the pre-grasp gap of 5 cm a side.
+        reach = slice(dem.frame_of(demo, "contact") // 2, contact)
+        assert separation[reach].max() < separation[contact] + 0.1 + 2 * dem.VIA_JITTER
+
+
+def test_repetitions_differ_and_are_seeded(human):
+    a = dem.demonstrate("high_box", 1, human)
+    b = dem.demonstrate("high_box", 1, human)
+    c = dem.demonstrate("high_box", 2, human)
+    np.testing.assert_array_equal(a.angles, b.angles)
+    assert a.angles.shape != c.angles.shape or not np.allclose(a.angles, c.angles)
+    assert not np.allclose(a.box_centre, c.box_centre)
+
+
+def test_noise_model_magnitudes():
+    rng = np.random.default_rng(0)
+    noise = dem.kinect_noise((20000, 8), rng)
+    white = np.diff(noise, axis=0).std() / np.sqrt(2)  # differencing removes the drift
+    assert white == pytest.approx(np.hypot(dem.WHITE_NOISE, dem.DRIFT_STEP / np.sqrt(2)),
+                                  rel=0.02)
+
+
+def test_generator_raises_when_a_palm_misses_its_face(human):
+    demo = dem.demonstrate("high_box", 1, human)
+    demo.box_centre = demo.box_centre + [0.0, 0.05, 0.0]
+    with pytest.raises(RuntimeError, match="off the box faces"):
+        dem.check_contacts(demo, human)
+
+
+def test_bad_arguments_are_named():
+    with pytest.raises(ValueError, match="'medium_box'"):
+        dem.demonstrate("medium_box", 1)
+    with pytest.raises(ValueError, match="repetition"):
+        dem.demonstrate("small_box", 6)

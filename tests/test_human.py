@@ -1,0 +1,80 @@
+"""The human demonstrator: Winter's anthropometry on the iCub's kinematic tree."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from robot.human import (
+    ANTHROPOMETRY,
+    BODY_HEIGHT,
+    PSI_POSE,
+    human_model,
+    load_human,
+    segment_lengths,
+    shoulder_points,
+)
+from robot.icub import load_icub
+from robot.kinematics import ARM_JOINTS
+
+
+@pytest.fixture(scope="module")
+def human():
+    return load_human()
+
+
+@pytest.mark.parametrize("height", [1.60, BODY_HEIGHT, 1.90])
+def test_segment_lengths_are_winters_fractions_of_height(height):
+    body = load_human(height)
+    got = segment_lengths(body.model, body.base_height)
+    for name, fraction in ANTHROPOMETRY.items():
+        assert got[name] == pytest.approx(fraction * height, abs=1e-6), name
+
+
+def test_joint_layout_axes_and_limits_are_the_icubs(human):
+    icub = load_icub()
+    assert human.joint_names == icub.joint_names == ARM_JOINTS
+    np.testing.assert_array_equal(human.lower, icub.lower)
+    np.testing.assert_array_equal(human.upper, icub.upper)
+    for i in range(1, icub.model.njoints):
+        assert human.model.names[i] == icub.model.names[i]
+        np.testing.assert_array_equal(human.model.jointPlacements[i].rotation,
+                                      icub.model.jointPlacements[i].rotation)
+    # Same angles give the same palm orientations: only lengths differ.
+    rng = np.random.default_rng(0)
+    angles = rng.uniform(icub.lower, icub.upper)
+    for h, r in zip(human.palm_frames(angles), icub.palm_frames(angles), strict=True):
+        np.testing.assert_allclose(h.rotation, r.rotation, atol=1e-12)
+
+
+def test_human_is_larger_than_the_icub(human):
+    icub = load_icub()
+    angles = np.deg2rad([-60, 20, 0, 30] * 2)
+    reach = lambda body: np.linalg.norm(  # noqa: E731
+        body.palm_positions(angles)[0, 0] - shoulder_points(body)[0])
+    assert reach(human) > 1.5 * reach(icub)
+
+
+def test_psi_pose_raises_both_hands_over_the_head_palms_in(human):
+    palms = human.palm_positions(PSI_POSE)[0]
+    assert (palms[:, 2] > BODY_HEIGHT).all()
+    assert palms[0, 1] < 0 < palms[1, 1]  # left hand on the left (negative y)
+    left, right = human.palm_frames(PSI_POSE)
+    for frame, inward in ((left, [0, 1, 0]), (right, [0, -1, 0])):
+        normal = -frame.rotation[:, 1]
+        assert np.rad2deg(np.arccos(normal @ inward)) < 2.0
+    assert human.limit_violations(PSI_POSE[None], [0.0]) == []
+
+
+def test_human_model_is_a_fresh_copy():
+    a, base = human_model()
+    a.jointPlacements[1].translation *= 2
+    b, _ = human_model()
+    assert not np.allclose(a.jointPlacements[1].translation, b.jointPlacements[1].translation)
+    assert base == pytest.approx(load_human().base_height)
+    assert isinstance(b, pin.Model)
+
+
+@pytest.mark.parametrize("height", [0.5, 3.0, np.nan])
+def test_rejects_implausible_heights(height):
+    with pytest.raises(ValueError, match="body height"):
+        load_human(height)
