@@ -4,12 +4,19 @@ The notebooks are stored executed and checked by ``pytest --nbval`` in strict mo
 their outputs must be the same on every run: ``set_style`` fixes the figure and number
 formats, and ``markdown_table`` rounds every number to a fixed number of decimals.
 ``require`` makes a notebook run out of order fail at once with a clear message.
+
+Store a notebook executed, top to bottom, without per-cell timestamps (so that a re-run
+that changes nothing changes no byte)::
+
+    .venv/bin/python -m replication.notebook notebooks/02_demonstration.ipynb
 """
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Mapping, Sequence
 from numbers import Integral, Real
+from pathlib import Path
 
 import matplotlib as mpl
 import numpy as np
@@ -81,3 +88,28 @@ def _cell(value: object, decimals: int) -> str:
     if isinstance(value, Real):
         return f"{round(float(value), decimals) + 0.0:.{decimals}f}"  # + 0.0: no "-0.00"
     return str(value)
+
+
+def execute_in_place(path: str | Path, timeout: int = 1800) -> None:
+    """Run a notebook top to bottom in its own directory and store it with its outputs.
+
+    ``timeout`` is the longest a cell may take, in seconds.
+    """
+    import nbformat
+    from nbclient import NotebookClient
+
+    path = Path(path)
+    notebook = nbformat.read(path, as_version=4)
+    for cell in notebook.cells:
+        cell.metadata.pop("execution", None)
+    NotebookClient(
+        notebook, timeout=timeout, record_timing=False,
+        resources={"metadata": {"path": str(path.parent)}},
+    ).execute()
+    nbformat.write(notebook, path)
+
+
+if __name__ == "__main__":
+    for name in sys.argv[1:]:
+        execute_in_place(name)
+        print(f"executed and stored: {name}")

@@ -1,9 +1,10 @@
 """The notebook helpers: the order guard and the Markdown tables."""
 
+import nbformat
 import numpy as np
 import pytest
 
-from replication.notebook import NotebookOrderError, markdown_table, require
+from replication.notebook import NotebookOrderError, execute_in_place, markdown_table, require
 
 
 def test_require_names_what_is_missing():
@@ -27,3 +28,18 @@ def test_markdown_table_rounds_each_column_its_own_way():
     assert table.splitlines()[2] == "| 0.5 | 43 |"
     with pytest.raises(ValueError, match=r"decimals \[1\] has not one entry per column"):
         markdown_table(["c", "cm"], [(0.456, 43.0)], decimals=[1])
+
+
+def test_execute_in_place_stores_outputs_without_timestamps(tmp_path):
+    stamp = {"execution": {"iopub.status.busy": "2026-01-01T00:00:00Z"}}
+    notebook = nbformat.v4.new_notebook(cells=[
+        nbformat.v4.new_code_cell("x = 6 * 7", metadata=stamp),
+        nbformat.v4.new_code_cell("print(x)"),
+    ])
+    path = tmp_path / "answer.ipynb"
+    nbformat.write(notebook, path)
+    execute_in_place(path)
+    cells = nbformat.read(path, as_version=4).cells
+    assert [c.execution_count for c in cells] == [1, 2]
+    assert cells[1].outputs[0].text == "42\n"
+    assert all("execution" not in c.metadata for c in cells)
