@@ -188,8 +188,8 @@ def _box_contacts(scene: GraspScene, force_buffer):
     return left, right, on_stand
 
 
-def run_trial(trajectory, times, box: Box, centre, *, settings: TrialSettings = TrialSettings(),
-              scene: GraspScene | None = None) -> TrialResult:
+def run_trial(trajectory, times, box: Box, centre, *, settings: TrialSettings | None = None,
+              scene: GraspScene | None = None, observer=None) -> TrialResult:
     """Execute a ``(T, 8)`` joint trajectory (radians, at ``times`` seconds) on a box.
 
     ``centre`` (3,) metres is where the box centre starts, in the floor frame;
@@ -197,7 +197,10 @@ def run_trial(trajectory, times, box: Box, centre, *, settings: TrialSettings = 
     trajectory, box or placement, and :class:`~robot.kinematics.JointLimitError`
     for angles beyond the iCub's limits unless ``settings.clip``. A simulation
     that blows up is a failure with reason "unstable", not an exception.
+    ``observer(time, scene)``, if given, is called at every recorded sample
+    (``time`` in seconds since the trajectory's first frame), e.g. to render.
     """
+    settings = settings or TrialSettings()
     if not isinstance(box, Box):
         raise TypeError(f"box must be a robot.grasp.Box; got {type(box).__name__}")
     body = _body()
@@ -242,6 +245,8 @@ def run_trial(trajectory, times, box: Box, centre, *, settings: TrialSettings = 
             scene.box_body].reshape(3, 3)
         samples.append((d.time, *qbox[:3], np.arccos(np.clip(d.xmat[scene.box_body][8], -1, 1)),
                         left, right, on_stand, *palm_mid, *box_in_palm.ravel()))
+        if observer is not None:
+            observer(d.time, scene)
     return _result(reason, violations, samples, settings, end, start=centre)
 
 

@@ -108,6 +108,7 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None) -> 
     for name in ARM_JOINTS:
         actuator = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         actuator.set_to_position(kp=physics.kp, kv=physics.kv if physics.kv > 0 else -1)
+    spec.visual.global_.offwidth, spec.visual.global_.offheight = 1280, 960
     option = spec.option
     option.timestep = physics.timestep
     option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{physics.integrator.upper()}")
@@ -145,7 +146,7 @@ def add_environment(spec: mujoco.MjSpec, physics: Physics | None = None) -> mujo
         friction=[1.0, physics.torsional_friction, physics.rolling_friction],
         rgba=[0.2, 0.5, 0.9, 1], **env,
     )
-    world.add_camera(name="front", pos=[-1.6, 0.0, 1.0], xyaxes=[0, -1, 0, 0.25, 0, 1])
+    world.add_camera(name="front", pos=[-1.2, 0.0, 1.35], xyaxes=[0, -1, 0, 0.65, 0, 0.92])
     world.add_camera(name="side", pos=[-0.9, 1.3, 1.0], xyaxes=[-0.82, -0.57, 0, 0.14, -0.2, 1])
     return spec
 
