@@ -92,7 +92,7 @@ def read_recording(path):
         raise FileNotFoundError(f"no recording {path}; regenerate it with `{REGENERATE}`")
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
-    if not rows:
+    if not rows or not rows[0]:
         raise DemonstrationError(f"{path}: empty file, expected a header row")
     header, body = tuple(c.strip() for c in rows[0]), rows[1:]
     expected = ("time",) + JOINT_NAMES
