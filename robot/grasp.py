@@ -278,10 +278,10 @@ def _result(reason, violations, samples, settings, end, start=None):
         elif held and lift >= settings.min_lift:
             ok = slip <= settings.max_slip and turned <= settings.max_tilt
             reason = "lifted" if ok else "slipped"
-        elif held:
-            reason = "slipped"
-        elif lifted_while_held:
+        elif lifted_while_held and not held:
             reason = "dropped"
+        elif (force[-1] > 0).all():  # in both hands, but not raised: they slid along it
+            reason = "slipped"
         elif (travelled > settings.knock_distance or lift < -settings.knock_distance
               or tilt[-1] > settings.max_tilt):
             reason = "knocked off"

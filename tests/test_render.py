@@ -1,0 +1,46 @@
+"""Offscreen renders of a trial (robot.render)."""
+
+import imageio.v3 as iio
+import numpy as np
+import pytest
+
+from robot.grasp import Box, TrialSettings
+from robot.icub import load_icub
+from robot.render import render_keyframes, write_animation
+from robot.scripted import scripted_grasp
+
+CENTRE = np.array([-0.28, 0.0, 0.65])
+
+
+@pytest.fixture(scope="module")
+def motion():
+    return scripted_grasp(load_icub(), 0.16, CENTRE)
+
+
+def test_keyframes_are_deterministic_rgb_pictures_of_the_lift(motion):
+    box = Box.of_width(0.17)
+    frames = render_keyframes(*motion, box, CENTRE, [0.5, 6.5], width=160, height=120)
+    again = render_keyframes(*motion, box, CENTRE, [0.5, 6.5], width=160, height=120)
+    assert len(frames) == 2
+    for f, g in zip(frames, again, strict=True):
+        assert f.shape == (120, 160, 3) and f.dtype == np.uint8
+        np.testing.assert_array_equal(f, g)
+    # Arms up at 0.5 s, box lifted at 6.5 s: the pictures differ.
+    assert np.abs(frames[0].astype(int) - frames[1]).mean() > 1
+    # Not blank: the robot and box add colour to the grey floor.
+    assert frames[0].std() > 10
+
+
+def test_unknown_camera_is_named(motion):
+    with pytest.raises(ValueError, match="unknown camera 'top'"):
+        render_keyframes(*motion, Box.of_width(0.17), CENTRE, [1.0], camera="top")
+
+
+def test_animation_has_one_frame_per_period(motion, tmp_path):
+    path = tmp_path / "grasp.gif"
+    result = write_animation(path, *motion, Box.of_width(0.17), CENTRE, fps=2, width=80,
+                             height=60)
+    assert result.success
+    frames = iio.imread(path)
+    duration = motion[1][-1] + TrialSettings().hold_time
+    assert frames.shape == (int(np.ceil(duration * 2)), 60, 80, 3)
