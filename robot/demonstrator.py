@@ -156,7 +156,9 @@ class Demonstration:
     stance_offset: np.ndarray  #: (2,) metres, x and y shift of the box
     lift: float  #: metres
     lean: float  #: radians, the lean held from the first via point on
-    instants: dict[str, float] = field(default_factory=dict)  #: key instants, s
+    #: Key instants, s: end of the first via segment ("open" or "pregrasp"),
+    #: contact, squeeze (= lift start), lift end, end of the hold.
+    instants: dict[str, float] = field(default_factory=dict)
 
 
 def minimum_jerk(s):
@@ -324,7 +326,7 @@ def demonstrate(primitive, repetition, body=None):
     angles = np.vstack(angles)
     times = np.arange(len(angles)) / SAMPLE_RATE_HZ
     at = {v: float(boundaries[i + 1] / SAMPLE_RATE_HZ) for i, v in enumerate(vias)}
-    instants = {"contact": at["contact"], "squeeze": at["squeeze"],
+    instants = {"approach": at[vias[0]], "contact": at["contact"], "squeeze": at["squeeze"],
                 "lift_start": at["squeeze"], "lift_end": at["lift"], "end": at["end"]}
     body.enforce_limits(angles, times)
     demo = Demonstration(primitive, repetition, seed, times, angles, np.concatenate(torso),

@@ -78,7 +78,7 @@ def test_scenes_cover_every_primitive():
     for scene in scenes["primitives"].values():
         assert len(scene["repetitions"]) == 5
         assert set(scene["repetitions"][0]["instants_s"]) == {
-            "contact", "squeeze", "lift_start", "lift_end", "end"}
+            "approach", "contact", "squeeze", "lift_start", "lift_end", "end"}
 
 
 def test_round_trip_of_a_written_recording(tmp_path):

@@ -103,7 +103,8 @@ def test_clean_motions_start_in_psi_hold_at_the_end_and_keep_limits(regenerated,
             hold = demo.times >= demo.instants["lift_end"]
             assert demo.times[-1] - demo.instants["lift_end"] >= 0.5
             assert np.ptp(demo.angles[hold], axis=0).max() < 1e-12
-            order = [demo.instants[k] for k in ("contact", "squeeze", "lift_end", "end")]
+            keys = ("approach", "contact", "squeeze", "lift_end", "end")
+            order = [demo.instants[k] for k in keys]
             assert order == sorted(order) and order[-1] == pytest.approx(demo.times[-1])
 
 
@@ -165,3 +166,20 @@ def test_bad_arguments_are_named():
         dem.demonstrate("medium_box", 1)
     with pytest.raises(ValueError, match="repetition"):
         dem.demonstrate("small_box", 6)
+
+
+def test_book_figures_are_built():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from robot import drawing
+
+    fig = drawing.key_frames("high_box")
+    assert len(fig.axes) == len(drawing.KEY_INSTANTS)
+    fig = drawing.joint_trajectories()
+    assert [len(ax.lines) for ax in fig.axes] == [5 * 4 + 5] * 2  # 4 joints + contact line
+    fig = drawing.filter_effect()
+    assert len(fig.axes[0].lines) == 5  # clean, raw and three filtered copies
+    plt.close("all")

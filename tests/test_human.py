@@ -78,3 +78,22 @@ def test_human_model_is_a_fresh_copy():
 def test_rejects_implausible_heights(height):
     with pytest.raises(ValueError, match="body height"):
         load_human(height)
+
+
+def test_draw_body_puts_the_palms_where_fk_does(human):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from robot.drawing import draw_body
+
+    fig = plt.figure()
+    ax = fig.add_subplot(projection="3d")
+    angles = np.deg2rad([-40, 20, 10, 50] * 2)
+    palms = draw_body(ax, human, angles, box=(np.array([-0.4, 0, 0.9]), (0.15, 0.2, 0.1)),
+                      stand=((-0.4, 0.0), 0.1, 0.84))
+    np.testing.assert_allclose(palms, human.palm_positions(angles)[0], atol=1e-12)
+    n_segments = human.model.njoints - 1 + 2
+    assert len(ax.lines) == n_segments + 12 + 2 + 4  # body, box edges, stand rims and sides
+    plt.close(fig)
