@@ -27,7 +27,15 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from robot.estimate import GraspEstimate
-from robot.grasp import Box, TrialResult, TrialSettings, check_placement, run_trial, scene_for
+from robot.grasp import (
+    Box,
+    TrialResult,
+    TrialSettings,
+    arm_reach,
+    check_placement,
+    run_trial,
+    scene_for,
+)
 
 #: Feasible box widths, metres: from a box the hands can just pinch to one
 #: wider than the iCub's elbows are apart (Huang 2013 Sec. III).
@@ -75,6 +83,7 @@ def _trial(trajectory, times, box, centre, settings) -> TrialResult:
 
 def _warm_up(settings):
     scene_for(settings.physics)
+    arm_reach()
 
 
 def trial_pool(n_jobs=2, settings: TrialSettings | None = None) -> Executor:
@@ -193,3 +202,30 @@ def confirm_height(trajectory, times, estimate: GraspEstimate, *, width=None, ma
     return _confirm("height", value_range, estimate.box_height, trial_at, resolution, pool,
                     n_jobs, progress)
 
+
+
+def sensitivity(trajectory, times, width, centre, masses, frictions, *,
+                settings: TrialSettings | None = None, pool: Executor | None = None,
+                n_jobs=2, progress=False) -> np.ndarray:
+    """Trial outcomes over box ``masses`` (kg) x ``frictions``: an object array of TrialResult.
+
+    The box is ``width`` metres wide at ``centre`` (3,) metres.
+    """
+    settings = settings or TrialSettings()
+    centre = np.asarray(centre, dtype=float)
+    boxes = [Box.of_width(width, mass=m, friction=f) for m in masses for f in frictions]
+    args = [(trajectory, times, box, centre, settings) for box in boxes]
+    own_pool = pool is None and n_jobs > 1
+    if own_pool:
+        pool = trial_pool(n_jobs, settings)
+    try:
+        mapped = map(_trial, *zip(*args, strict=True)) if pool is None else pool.map(
+            _trial, *zip(*args, strict=True))
+        outcomes = list(tqdm(mapped, total=len(args), desc="sensitivity", disable=not progress,
+                             leave=False))
+    finally:
+        if own_pool:
+            pool.shutdown()
+    table = np.empty((len(masses), len(frictions)), dtype=object)
+    table.ravel()[:] = outcomes
+    return table

@@ -76,7 +76,7 @@ class TrialSettings:
     max_tilt: float = np.deg2rad(10.0)  #: radians the box may turn in the hands
     knock_distance: float = 0.02  #: metres of horizontal box travel that count as knocked off
     max_box_speed: float = 5.0  #: metres per second; faster means the simulation blew up
-    record_every: int = 5  #: simulation steps between recorded samples
+    record_every: int = 10  #: simulation steps between recorded samples (judging uses them)
     clip: bool = False  #: clip joint angles beyond the limits instead of raising
 
     def __post_init__(self):
