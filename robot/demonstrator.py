@@ -16,8 +16,9 @@ How one demonstration is made:
    first open ... and then close", Sec. III-A), contact with the faces, a
    squeeze :data:`SQUEEZE_DEPTH` into them, a lift, and a hold of at least
    0.5 s. Each via point is solved by inverse kinematics on the human model
-   (SLSQP: palm position exact, palm normal as close to +-y as the 4 arm joints
-   allow, joint limits less a :data:`LIMIT_MARGIN`).
+   (Pinocchio): the palm position by damped least squares, then the palm normal
+   turned as close to +-y as the 4 arm joints allow with the position held
+   (SLSQP), all within the joint limits less a :data:`LIMIT_MARGIN`.
 3. When the arms alone cannot reach (the 70 cm low box, and the 84 cm stand at
    0.20 m), the person leans the trunk forward (``torso_pitch``) by the
    smallest whole number of degrees that makes every via point reachable. The
@@ -166,6 +167,19 @@ def minimum_jerk(s):
     return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
 
 
+def via_path(knots, frames):
+    """Minimum-jerk segments through ``knots`` (K+1, D), ``frames[k]`` frames each.
+
+    Returns ``(1 + sum(frames), D)``: the first knot, then each segment's frames,
+    the last of which is the next knot (zero velocity and acceleration there).
+    """
+    out = [knots[:1]]
+    for k, n in enumerate(frames):
+        s = minimum_jerk(np.arange(1, n + 1) / n)[:, None]
+        out.append(knots[k] + s * (knots[k + 1] - knots[k]))
+    return np.vstack(out)
+
+
 class _ArmIK:
     """Palm inverse kinematics for one arm of a body leaning by ``torso_pitch``."""
 
@@ -181,23 +195,24 @@ class _ArmIK:
         self.bounds = list(zip(body.lower[self.columns] + LIMIT_MARGIN,
                                body.upper[self.columns] - LIMIT_MARGIN, strict=True))
 
-    def pose(self, q4, lean, rest):
+    def _configuration(self, q4, lean, rest):
+        """Full configuration: this arm at ``q4``, the other as in ``rest`` (8,), the lean."""
         angles = rest.copy()
         angles[self.columns] = q4
         q = self.body.configuration(angles)
         q[self.torso] = lean
-        pin.forwardKinematics(self.model, self.data, q)
+        return q
+
+    def pose(self, q4, lean, rest):
+        """Palm position (3,) above the floor and palm normal (3,), world frame."""
+        pin.forwardKinematics(self.model, self.data, self._configuration(q4, lean, rest))
         placement = pin.updateFramePlacement(self.model, self.data, self.frame)
         position = placement.translation + np.array([0.0, 0.0, self.body.base_height])
         return position, -placement.rotation[:, 1]
 
     def _position_and_jacobian(self, q4, lean, rest):
-        angles = rest.copy()
-        angles[self.columns] = q4
-        q = self.body.configuration(angles)
-        q[self.torso] = lean
-        jac = pin.computeFrameJacobian(self.model, self.data, q, self.frame,
-                                       pin.LOCAL_WORLD_ALIGNED)
+        jac = pin.computeFrameJacobian(self.model, self.data, self._configuration(q4, lean, rest),
+                                       self.frame, pin.LOCAL_WORLD_ALIGNED)
         position = pin.updateFramePlacement(self.model, self.data, self.frame).translation
         return position + np.array([0.0, 0.0, self.body.base_height]), jac[:3, self.v_index]
 
@@ -298,11 +313,9 @@ def demonstrate(primitive, repetition, body=None):
     centre[:2] += stance
     arms = [_ArmIK(body, 0), _ArmIK(body, 1)]
     grasp = [v for v in vias if v not in ("lift", "end")]
-    def reachable(lean_deg):
-        return _solve_vias(arms, grasp, centre, scene.box_size, 0.0, offsets,
-                           np.deg2rad(lean_deg)) is not None
-
-    lean_deg = next((d for d in range(MAX_LEAN_DEG + 1) if reachable(d)), None)
+    lean_deg = next((d for d in range(MAX_LEAN_DEG + 1)
+                     if _solve_vias(arms, grasp, centre, scene.box_size, 0.0, offsets,
+                                    np.deg2rad(d)) is not None), None)
     if lean_deg is None:
         raise RuntimeError(f"{primitive}: the box at {centre} is out of reach even leaning "
                            f"{MAX_LEAN_DEG} deg")
@@ -314,22 +327,18 @@ def demonstrate(primitive, repetition, body=None):
     else:
         raise RuntimeError(f"{primitive}: the box cannot be lifted at all")
 
-    knots = np.vstack([PSI_POSE, postures])
-    torso_knots = np.r_[0.0, np.full(len(postures), lean)]
+    # The arm angles and the hidden lean (a 9th column) through the knots.
+    knots = np.column_stack([np.vstack([PSI_POSE, postures]),
+                             np.r_[0.0, np.full(len(postures), lean)]])
+    path = via_path(knots, frames)
+    angles, torso = path[:, :8], path[:, 8]
     boundaries = np.r_[0, np.cumsum(frames)]
-    angles = [knots[:1]]
-    torso = [torso_knots[:1]]
-    for k, n in enumerate(frames):
-        s = minimum_jerk(np.arange(1, n + 1) / n)[:, None]
-        angles.append(knots[k] + s * (knots[k + 1] - knots[k]))
-        torso.append(torso_knots[k] + s[:, 0] * (torso_knots[k + 1] - torso_knots[k]))
-    angles = np.vstack(angles)
     times = np.arange(len(angles)) / SAMPLE_RATE_HZ
     at = {v: float(boundaries[i + 1] / SAMPLE_RATE_HZ) for i, v in enumerate(vias)}
     instants = {"approach": at[vias[0]], "contact": at["contact"], "squeeze": at["squeeze"],
                 "lift_start": at["squeeze"], "lift_end": at["lift"], "end": at["end"]}
     body.enforce_limits(angles, times)
-    demo = Demonstration(primitive, repetition, seed, times, angles, np.concatenate(torso),
+    demo = Demonstration(primitive, repetition, seed, times, angles, torso,
                          centre, stance, round(float(lift), 6), float(lean), instants)
     check_contacts(demo, body)
     return demo

@@ -183,3 +183,15 @@ def test_book_figures_are_built():
     fig = drawing.filter_effect()
     assert len(fig.axes[0].lines) == 5  # clean, raw and three filtered copies
     plt.close("all")
+
+
+def test_via_path_passes_the_knots_at_rest():
+    knots = np.array([[0.0, 1.0], [1.0, -1.0], [3.0, -1.0]])
+    path = dem.via_path(knots, [10, 4])
+    assert path.shape == (15, 2)
+    np.testing.assert_array_equal(path[[0, 10, 14]], knots)
+    velocity = np.diff(path[:11, 0])
+    assert (velocity > 0).all()
+    np.testing.assert_allclose(velocity, velocity[::-1], atol=1e-12)  # symmetric bell
+    np.testing.assert_allclose(path[10:, 1], -1.0)
+    np.testing.assert_allclose(dem.minimum_jerk(np.array([0.0, 0.5, 1.0])), [0.0, 0.5, 1.0])
