@@ -9,7 +9,26 @@ outcome with the thresholds of :class:`TrialSettings`.
 Execution: the arms start at rest in the trajectory's first posture; the
 position actuators follow the trajectory linearly interpolated to the
 simulation step; after its last frame the last posture is held for
-``hold_time``. The box is judged over that hold.
+``hold_time``. The box is judged over that hold, in this order:
+
+- "no contact": no arm ever touched the box;
+- "lifted" (success): at the end both arms push on the box, it is off the
+  stand and at least ``min_lift`` above its start; over the hold it moved at
+  most ``max_slip`` relative to the palm midpoint, and since the final
+  two-handed grip began it turned at most ``max_tilt`` relative to the palms;
+  otherwise, held and raised, "slipped";
+- "dropped": it was raised ``min_lift`` in both hands, then left them;
+- "slipped": both arms still push on it but it was not raised;
+- "knocked off": it travelled ``knock_distance`` sideways, fell, or tipped;
+- "slipped" for any remaining touch that did not lift it;
+- "unstable": non-finite state, a MuJoCo bad-acceleration warning, or a box
+  faster than ``max_box_speed``; "penetrates at start": the arms overlap the
+  box in the first posture (the box does not fit).
+
+The tilt is measured against the palms, not the vertical: the 4-DOF arms
+cannot keep the hands' orientation while lifting, so a firmly held box turns
+with them (about 14 degrees in the scripted lift; the paper notes the same
+rotation, Sec. III and Fig. 10). ``upright_tilt`` reports the absolute angle.
 """
 
 from __future__ import annotations
