@@ -110,7 +110,10 @@ def test_chapter_renders(pages, chapter):
 
 
 def test_chapter_one_has_typeset_math_and_its_figure(pages):
-    """The checks above can fail: chapter 1 has math and a figure to check."""
+    """The checks above can fail: chapter 1 has math, a figure and tables to check."""
     dom, _ = pages[chapters()[0]]
     assert len(MATH.findall(dom)) >= 5
     assert len([src for src in IMAGE.findall(dom) if "_images" in src]) >= 1
+    # the chapter map, the versions and the paper's four tables, shown with
+    # display(Markdown(...)): rendered as tables only with nb_render_markdown_format: myst
+    assert dom.count("<table") >= 6
