@@ -162,7 +162,9 @@ def load_manifest(data_dir=None):
                 generator_version=row["generator_version"],
             ))
         except (TypeError, ValueError) as err:
-            raise DemonstrationError(f"{path}, line {line}: {err}") from None
+            raise DemonstrationError(
+                f"{path}, line {line} (file {row.get('file')!r}): {err}"
+            ) from None
     listed = {e.file for e in entries}
     unlisted = sorted(p.name for p in data_dir.glob("*.csv") if p.name not in listed | {MANIFEST})
     if unlisted:

@@ -167,3 +167,12 @@ def test_missing_data_dir_and_manifest_name_the_command(tmp_path):
 def test_unknown_primitive_is_named():
     with pytest.raises(ValueError, match="'tiny_box'"):
         load_primitive("tiny_box")
+
+
+def test_a_malformed_manifest_row_names_the_file(data_copy):
+    manifest = data_copy / "manifest.csv"
+    lines = manifest.read_text().splitlines()
+    lines[3] = lines[3].replace(",2014,", ",,")
+    manifest.write_text("\n".join(lines) + "\n")
+    with pytest.raises(DemonstrationError, match=r"line 4 \(file 'small_box_rep1_lp05hz.csv'\)"):
+        load_manifest(data_copy)

@@ -7,7 +7,7 @@ import pytest
 
 from mimesis.demonstrations import DATA_DIR, JOINT_NAMES, load_manifest, read_recording
 from robot import demonstrator as dem
-from robot.human import PSI_POSE, load_human
+from robot.human import CHEST_FRONT, PSI_POSE, load_human, shoulder_points
 from robot.kinematics import ARM_JOINTS, Body
 
 
@@ -62,7 +62,9 @@ def test_palms_sit_on_the_box_faces_at_the_grasp(scenes, human):
     # stated lean, against the box stated in scenes.json.
     for primitive, scene in scenes["primitives"].items():
         size = np.array(scene["box_size_m"])
-        centre_x = dem.SCENES[primitive].box_centre(-0.0396)[0]  # nominal, shoulders
+        # Nominal: shoulders, chest front, 20 cm gap, stand radius, all along -x.
+        centre_x = (shoulder_points(human)[0, 0] - CHEST_FRONT - scene["distance_m"]
+                    - scene["stand_radius_m"])
         for rep in scene["repetitions"]:
             demo = dem.demonstrate(primitive, rep["repetition"], human)
             leaning = Body(human.model, human.base_height,
