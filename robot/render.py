@@ -18,6 +18,7 @@ import imageio.v3 as iio  # noqa: E402
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
+from robot.estimate import GraspEstimate  # noqa: E402
 from robot.grasp import Box, TrialSettings, run_trial, scene_for  # noqa: E402
 
 
@@ -91,6 +92,17 @@ def _record(trajectory, times, box, centre, at_times, camera, width, height, set
     finally:
         view.close()
     return frames, result
+
+
+def key_times(estimate: GraspEstimate, times, settings: TrialSettings | None = None):
+    """Four instants (seconds) like the paper's Fig. 7 and 10 panels: start, reach, grasp, hold.
+
+    The start, halfway to the FK grasp instant, the grasp instant, and the end
+    of the hold after the trajectory.
+    """
+    settings = settings or TrialSettings()
+    t0, grasp = float(times[0]), estimate.grasp_time
+    return [t0, (t0 + grasp) / 2, grasp, float(times[-1]) + settings.hold_time]
 
 
 def render_keyframes(trajectory, times, box: Box, centre, at_times, width=640, height=480,

@@ -70,17 +70,25 @@ def _quat(rotation):
     return q
 
 
-def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None) -> mujoco.MjSpec:
+def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None,
+               posture: dict | None = None) -> mujoco.MjSpec:
     """The iCub as an ``MjSpec``: 8 arm joints with position actuators, palm sites.
 
     The URDF is read from the installed package and its ``package://`` mesh
     paths made absolute in memory. The root is raised by
     :data:`~robot.icub.ROOT_HEIGHT` so the soles touch the floor (z = 0).
+    Joints outside the 8 are welded at ``posture`` (radians by joint name,
+    default :data:`~robot.icub.POSTURE`; unnamed joints at 0).
     """
     physics = physics or Physics()
+    posture = POSTURE if posture is None else posture
     text = urdf_path(model_name).read_text().replace("package://", f"{package_dir()}/")
     spec = mujoco.MjSpec.from_string(text)
     spec.worldbody.first_body().pos = [0.0, 0.0, ROOT_HEIGHT]
+    held = {j.name for j in spec.joints} - set(ARM_JOINTS)
+    unknown = sorted(set(posture) - held)
+    if unknown:
+        raise KeyError(f"posture names {unknown}, which are not held joints of {model_name}")
     pinocchio_model = _model(model_name)
     for palm in PALM_FRAMES:
         frame = pinocchio_model.frames[pinocchio_model.getFrameId(palm)]
@@ -93,7 +101,7 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None) -> 
         if joint.name in ARM_JOINTS:
             continue
         body = joint.parent
-        angle = POSTURE.get(joint.name, 0.0)
+        angle = posture.get(joint.name, 0.0)
         if angle:
             turn, quat = np.empty(4), np.empty(4)
             mujoco.mju_axisAngle2Quat(turn, np.asarray(joint.axis, dtype=float), angle)
@@ -163,10 +171,11 @@ class GraspScene:
         Geom ids of the left and right arm (upper arm to hand).
     """
 
-    def __init__(self, model_name: str = MODEL_NAME, physics: Physics | None = None):
+    def __init__(self, model_name: str = MODEL_NAME, physics: Physics | None = None,
+                 posture: dict | None = None):
         physics = physics or Physics()
         self.physics = physics
-        self.spec = add_environment(robot_spec(model_name, physics), physics)
+        self.spec = add_environment(robot_spec(model_name, physics, posture), physics)
         self.model = self.spec.compile()
         self.data = mujoco.MjData(self.model)
         m = self.model

@@ -6,7 +6,8 @@ import pytest
 
 from robot.grasp import Box, TrialSettings
 from robot.icub import load_icub
-from robot.render import render_keyframes, write_animation
+from robot.estimate import estimate_grasp
+from robot.render import key_times, render_keyframes, write_animation
 from robot.scripted import scripted_grasp
 
 CENTRE = np.array([-0.28, 0.0, 0.65])
@@ -44,3 +45,12 @@ def test_animation_has_one_frame_per_period(motion, tmp_path):
     frames = iio.imread(path)
     duration = motion[1][-1] + TrialSettings().hold_time
     assert frames.shape == (int(np.ceil(duration * 2)), 60, 80, 3)
+
+
+def test_key_times_give_four_panels_ending_after_the_hold(motion):
+    estimate = estimate_grasp(load_icub(), *motion)
+    at = key_times(estimate, motion[1])
+    assert at[0] == 0 < at[1] < at[2] == estimate.grasp_time < at[3]
+    frames = render_keyframes(*motion, Box.of_width(0.17), CENTRE, at, width=64, height=48,
+                              camera="side")
+    assert len(frames) == 4

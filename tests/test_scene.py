@@ -2,12 +2,20 @@
 
 import mujoco
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from robot.grasp import scene_for
-from robot.icub import load_icub
-from robot.kinematics import ARM_JOINTS
-from robot.scene import BOX_DEPTH, BOX_HEIGHT, Physics, add_environment, robot_spec
+from robot.icub import ROOT_HEIGHT, _model, load_icub
+from robot.kinematics import ARM_JOINTS, Body
+from robot.scene import (
+    BOX_DEPTH,
+    BOX_HEIGHT,
+    GraspScene,
+    Physics,
+    add_environment,
+    robot_spec,
+)
 from robot.scripted import scripted_grasp
 
 
@@ -70,3 +78,17 @@ def test_bad_physics_is_named():
         Physics(timestep=0)
     with pytest.raises(ValueError, match="condim"):
         Physics(condim=2)
+
+
+def test_held_joints_are_welded_at_the_posture():
+    posture = {"torso_pitch": 0.3, "torso_yaw": -0.2, "l_wrist_pitch": 0.4}
+    body = Body(pin.Model(_model("iCubGazeboV2_5")), ROOT_HEIGHT, posture)
+    scene = GraspScene(posture=posture)
+    postures = np.random.default_rng(5).uniform(body.lower, body.upper, (20, 8))
+    got = np.array([scene.palm_positions(q) for q in postures])
+    np.testing.assert_allclose(got, body.palm_positions(postures), atol=1e-6, rtol=0)
+
+
+def test_unknown_joint_in_the_posture_is_named():
+    with pytest.raises(KeyError, match="l_knee_typo"):
+        robot_spec(posture={"l_knee_typo": 0.1})
