@@ -4,9 +4,9 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
+from robot.estimate import estimate_grasp
 from robot.grasp import Box, TrialSettings
 from robot.icub import load_icub
-from robot.estimate import estimate_grasp
 from robot.render import key_times, render_keyframes, write_animation
 from robot.scripted import scripted_grasp
 
