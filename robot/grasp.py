@@ -33,6 +33,8 @@ rotation, Sec. III and Fig. 10). ``upright_tilt`` reports the absolute angle.
 
 from __future__ import annotations
 
+import contextlib
+import warnings
 from dataclasses import dataclass, field
 from functools import cache, lru_cache
 
@@ -186,6 +188,18 @@ def _angle(rotation):
     return float(np.arccos(np.clip((np.trace(rotation) - 1) / 2, -1.0, 1.0)))
 
 
+@contextlib.contextmanager
+def _mujoco_warnings():
+    """Collect MuJoCo's warnings in a list instead of its log file in the working directory."""
+    previous = mujoco.get_mju_user_warning()
+    messages = []
+    mujoco.set_mju_user_warning(messages.append)
+    try:
+        yield messages
+    finally:
+        mujoco.set_mju_user_warning(previous)
+
+
 def _box_contacts(scene: GraspScene, force_buffer):
     """Normal forces (left arm, right arm) on the box and whether it touches the stand."""
     m, d = scene.model, scene.data
@@ -248,24 +262,28 @@ def run_trial(trajectory, times, box: Box, centre, *, settings: TrialSettings | 
                      m.jnt_dofadr[m.body_jntadr[scene.box_body]] + 3)
     samples = []
     reason = None
-    for k in range(n_steps):
-        d.ctrl[:] = ctrl[k]
-        mujoco.mj_step(m, d)
-        if (k + 1) % settings.record_every and k + 1 != n_steps:
-            continue
-        qbox = d.qpos[box_qpos]
-        if (not np.isfinite(d.qpos).all() or d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
-                or np.linalg.norm(d.qvel[box_qvel]) > settings.max_box_speed):
-            reason = "unstable"
-            break
-        left, right, on_stand = _box_contacts(scene, buffer)
-        palm_mid = d.site_xpos[scene.palm_sites].mean(axis=0)
-        box_in_palm = d.site_xmat[scene.palm_sites[0]].reshape(3, 3).T @ d.xmat[
-            scene.box_body].reshape(3, 3)
-        samples.append((d.time, *qbox[:3], np.arccos(np.clip(d.xmat[scene.box_body][8], -1, 1)),
-                        left, right, on_stand, *palm_mid, *box_in_palm.ravel()))
-        if observer is not None:
-            observer(d.time, scene)
+    with _mujoco_warnings() as messages:
+        for k in range(n_steps):
+            d.ctrl[:] = ctrl[k]
+            mujoco.mj_step(m, d)
+            if (k + 1) % settings.record_every and k + 1 != n_steps:
+                continue
+            qbox = d.qpos[box_qpos]
+            if (not np.isfinite(d.qpos).all() or d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+                    or np.linalg.norm(d.qvel[box_qvel]) > settings.max_box_speed):
+                reason = "unstable"
+                break
+            left, right, on_stand = _box_contacts(scene, buffer)
+            palm_mid = d.site_xpos[scene.palm_sites].mean(axis=0)
+            box_in_palm = d.site_xmat[scene.palm_sites[0]].reshape(3, 3).T @ d.xmat[
+                scene.box_body].reshape(3, 3)
+            samples.append((d.time, *qbox[:3], np.arccos(np.clip(d.xmat[scene.box_body][8], -1, 1)),
+                            left, right, on_stand, *palm_mid, *box_in_palm.ravel()))
+            if observer is not None:
+                observer(d.time, scene)
+    if messages and reason != "unstable":
+        warnings.warn(f"MuJoCo warned during a trial: {sorted(set(messages))}", RuntimeWarning,
+                      stacklevel=2)
     return _result(reason, violations, samples, settings, end, start=centre)
 
 

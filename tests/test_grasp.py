@@ -87,12 +87,14 @@ def test_joint_beyond_its_limit_is_reported(body, motion, estimate):
     assert clipped.violations == (v,)
 
 
-def test_unstable_simulation_is_a_failure_not_a_crash(motion, estimate):
+def test_unstable_simulation_is_a_failure_not_a_crash(motion, estimate, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     wild = TrialSettings(physics=Physics(timestep=0.05, kp=1e6, integrator="euler",
                                          noslip_iterations=0))
     result = run_trial(*motion, Box.of_width(estimate.box_size), estimate.box_centre,
                        settings=wild)
     assert not result.success and result.reason == "unstable"
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()  # MuJoCo's warning went to the trial
 
 
 @pytest.mark.parametrize(
