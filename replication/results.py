@@ -1,0 +1,116 @@
+"""Tables I-IV as rows: our values beside the paper's, for the book and for CSV files.
+
+One function turns a :class:`~replication.experiments.ScenarioResult` into the
+rows of the paper's training or testing table; the notebooks show those rows as
+Markdown and :func:`write_csv` writes the same rows to ``data/results/``. Lengths
+are in centimetres, as in the paper.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from replication.experiments import ScenarioResult, measured
+from replication.paper import paper_table
+
+CM = 100.0  #: centimetres per metre
+
+
+def _cm(value):
+    return None if value is None else round(float(value) * CM, 1)
+
+
+def _interval(confirmation):
+    if confirmation is None or confirmation.interval is None:
+        return "none"
+    lo, hi = confirmation.interval
+    return f"{lo * CM:.1f}-{hi * CM:.1f}"
+
+
+def _fk(quantity, estimate):
+    return _cm(estimate.box_size if quantity == "size" else estimate.box_height)
+
+
+def _trials(row):
+    searches = [c for c in (row.size, row.height) if c is not None]
+    return sum(c.trials for c in searches), sum(c.blind_trials for c in searches)
+
+
+def training_rows(result: ScenarioResult) -> list[dict]:
+    """Table I (size) or III (height): one dict per training mixture."""
+    first, second = result.scenario.primitives
+    paper = paper_table(result.scenario.tables[0])
+    rows = []
+    for row, paper_value in zip(result.training, paper.values_cm, strict=True):
+        trials, blind = _trials(row)
+        entry = {
+            f"c_{first}": round(float(row.motion.coefficients[0]), 3),
+            f"c_{second}": round(float(row.motion.coefficients[1]), 3),
+            "fk_estimate_cm": _fk(result.scenario.quantity, row.estimate),
+            "width_interval_cm": _interval(row.size),
+        }
+        if result.scenario.quantity == "height":
+            entry["height_interval_cm"] = _interval(row.height)
+        entry.update({
+            "ours_cm": _cm(measured(row)),
+            "paper_cm": float(paper_value),
+            "trials": trials,
+            "blind_trials": blind,
+        })
+        rows.append(entry)
+    return rows
+
+
+def testing_rows(result: ScenarioResult) -> list[dict]:
+    """Table II (size) or IV (height): one dict per untrained target."""
+    first, second = result.scenario.primitives
+    paper = paper_table(result.scenario.tables[1])
+    rows = []
+    for row, paper_c in zip(result.testing, paper.coefficients, strict=True):
+        trials, blind = _trials(row)
+        trial = row.trial
+        rows.append({
+            "paper_target_cm": _cm(row.paper_target),
+            "target_cm": _cm(row.target),
+            f"c_{first}": round(float(row.motion.coefficients[0]), 3),
+            f"c_{second}": round(float(row.motion.coefficients[1]), 3),
+            f"paper_c_{first}": float(paper_c[0]),
+            f"paper_c_{second}": float(paper_c[1]),
+            "fk_estimate_cm": _fk(result.scenario.quantity, row.estimate),
+            "outcome": "no width held" if trial is None else trial.reason,
+            "lift_cm": None if trial is None or not np.isfinite(trial.lift) else _cm(trial.lift),
+            "interval_cm": _interval(row.size if result.scenario.quantity == "size"
+                                     else row.height),
+            "trials": trials + (trial is not None),
+            "blind_trials": blind,
+        })
+    return rows
+
+
+def effect_summary(result: ScenarioResult) -> dict:
+    """The learned line (Fig. 6 / 9): effect = intercept + slope * c_second, in cm."""
+    effect = result.effect
+    return {
+        "scenario": result.scenario.name,
+        "regressor": f"c_{result.scenario.primitives[1]}",
+        "intercept_cm": round(effect.intercept_ * CM, 2),
+        "slope_cm": round(effect.coef_ * CM, 2),
+        "r2": round(effect.r2_, 4),
+        "loo_rmse_cm": round(effect.loo_rmse_ * CM, 2),
+    }
+
+
+def write_csv(path, rows: list[dict]) -> Path:
+    """Write ``rows`` (dicts with the same keys) to ``path`` as CSV; returns the path."""
+    if not rows:
+        raise ValueError(f"no rows to write to {path}")
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as stream:
+        writer = csv.DictWriter(stream, fieldnames=list(rows[0]), lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+    return path
