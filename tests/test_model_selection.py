@@ -35,6 +35,20 @@ def test_deterministic():
     np.testing.assert_array_equal(a.scores, b.scores)
 
 
+def test_parallel_scores_equal_the_serial_ones():
+    sequences, groups = demonstrations()
+    serial = select_n_states(sequences, groups, candidates=[1, 2, 4], n_folds=3)
+    parallel = select_n_states(sequences, groups, candidates=[1, 2, 4], n_folds=3, n_jobs=2)
+    np.testing.assert_array_equal(parallel.scores, serial.scores)
+    assert (parallel.best, parallel.best_one_se) == (serial.best, serial.best_one_se)
+
+
+def test_bad_n_jobs_is_named():
+    sequences, groups = demonstrations()
+    with pytest.raises(ValueError, match="n_jobs must be a positive integer, got 0"):
+        select_n_states(sequences, groups, candidates=[2], n_folds=3, n_jobs=0)
+
+
 def test_bad_input():
     sequences, groups = demonstrations()
     with pytest.raises(ValueError, match=r"need one group per sequence \(18\)"):
