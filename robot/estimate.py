@@ -6,12 +6,16 @@ distance between the palm frames where the hands stop closing, and the box
 centre is the palms' midpoint there. :mod:`robot.confirmation` verifies it in
 contact simulation.
 
-The grasp instant is the first frame after the peak closing speed of the
-palms at which the closing speed has fallen below ``stop_fraction`` of that
-peak. The peak picks the main closing phase (an arm opening before it, as in
-the paper's big-box motion, does not count), and the relative threshold makes
-the rule independent of the motion's speed and of the sampling rate. A motion
-that keeps closing to its end has its grasp instant at the last frame.
+Where the hands stop closing: the closing speed -ds/dt of the palm
+separation s is taken from a Savitzky-Golay fit over ``SMOOTHING`` seconds
+(robust to the noise of raw and filtered demonstrations). The hands are
+closing while that speed exceeds ``STOP_FRACTION`` of its peak; closing runs
+separated by a pause shorter than ``MIN_PAUSE`` are one movement. The main
+closing movement is the one that closes the palms the most (an arm opening
+or a small adjustment before it, as in the paper's big-box motion, does not
+count), and the grasp instant is the first frame after it. A motion still
+closing at its end has its grasp instant at the last frame. The relative
+threshold makes the rule independent of the motion's speed.
 """
 
 from __future__ import annotations
@@ -19,11 +23,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.signal import savgol_filter
 
 from robot.kinematics import Body
 
 #: Fraction of the peak closing speed below which the hands have stopped closing.
 STOP_FRACTION = 0.1
+#: Window of the Savitzky-Golay derivative of the palm separation, seconds.
+SMOOTHING = 0.3
+#: Shortest stop that ends a closing movement, seconds.
+MIN_PAUSE = 0.2
 
 
 @dataclass(frozen=True)
@@ -72,19 +81,39 @@ def check_times(times, n_frames):
     return times
 
 
-def grasp_instant(separation, times, stop_fraction=STOP_FRACTION):
+def closing_speed(separation, times, smoothing=SMOOTHING):
+    """Closing speed -ds/dt (m/s) of a ``(T,)`` separation, smoothed over ``smoothing`` s."""
+    n = len(separation)
+    step = float(np.median(np.diff(times)))
+    window = min(max(5, int(round(smoothing / step)) | 1), n if n % 2 else n - 1)
+    return -savgol_filter(separation, window, min(2, window - 1), deriv=1, delta=step,
+                          mode="interp")
+
+
+def grasp_instant(separation, times, stop_fraction=STOP_FRACTION, smoothing=SMOOTHING,
+                  min_pause=MIN_PAUSE):
     """Index of the frame where the hands stop closing (see the module docstring)."""
+    separation = np.asarray(separation, dtype=float)
     if len(separation) < 3:
         raise ValueError(f"need at least 3 frames to find the grasp instant; got {len(separation)}")
-    closing = -np.gradient(separation, times)
-    peak = int(np.argmax(closing))
-    if closing[peak] <= 0:
+    closing = closing_speed(separation, times, smoothing)
+    if closing.max() <= 0:
         raise ValueError("the palms never close in this trajectory")
-    stopped = np.flatnonzero(closing[peak:] < stop_fraction * closing[peak])
-    return peak + int(stopped[0]) if len(stopped) else len(separation) - 1
+    on = np.r_[False, closing > stop_fraction * closing.max(), False].astype(int)
+    starts, ends = np.flatnonzero(np.diff(on) == 1), np.flatnonzero(np.diff(on) == -1)
+    runs = [[starts[0], ends[0]]]
+    for start, end in zip(starts[1:], ends[1:], strict=True):
+        if times[start] - times[runs[-1][1] - 1] < min_pause:
+            runs[-1][1] = end
+        else:
+            runs.append([start, end])
+    last = len(separation) - 1
+    start, end = max(runs, key=lambda r: separation[r[0]] - separation[min(r[1], last)])
+    return int(min(end, last))
 
 
-def estimate_grasp(body: Body, trajectory, times, stop_fraction=STOP_FRACTION) -> GraspEstimate:
+def estimate_grasp(body: Body, trajectory, times, stop_fraction=STOP_FRACTION,
+                   smoothing=SMOOTHING, min_pause=MIN_PAUSE) -> GraspEstimate:
     """The FK estimate of the box a ``(T, 8)`` trajectory (radians) grasps.
 
     ``times`` (T,) in seconds. Raises ``ValueError`` naming a bad trajectory,
@@ -95,7 +124,7 @@ def estimate_grasp(body: Body, trajectory, times, stop_fraction=STOP_FRACTION) -
     palms = body.palm_positions(trajectory)
     separation = np.linalg.norm(palms[:, 1] - palms[:, 0], axis=1)
     midpoint = palms.mean(axis=1)
-    k = grasp_instant(separation, times, stop_fraction)
+    k = grasp_instant(separation, times, stop_fraction, smoothing, min_pause)
     return GraspEstimate(
         separation=separation, midpoint=midpoint, grasp_index=k, grasp_time=float(times[k]),
         box_size=float(separation[k]), box_centre=midpoint[k].copy(),

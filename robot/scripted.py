@@ -70,15 +70,15 @@ def palm_normals(body: Body, angles=PSI_POSE):
 
 def scripted_grasp(
     body: Body, width, centre, *, squeeze=0.01, clearance=0.04, above=0.12, lift=0.06,
-    durations=(1.5, 1.0, 1.0, 0.5, 1.5, 0.5), rate=30.0,
+    durations=(1.5, 1.0, 1.0, 0.3, 0.5, 1.5, 0.5), rate=30.0,
 ):
     """A squeeze-and-lift of a box ``width`` metres wide (y) centred at ``centre`` (3,) m.
 
     Phases (``durations``, seconds): joint-space reach from :data:`PSI_POSE`
     to palms ``clearance`` outside the faces and ``above`` over the centre;
-    descend; close to the faces (the palms stop there: the FK grasp instant);
-    squeeze ``squeeze`` metres into each face; lift ``lift`` metres straight
-    up; hold. Every segment has a minimum-jerk profile.
+    descend; close to the faces and pause there (the palms stop: the FK grasp
+    instant); squeeze ``squeeze`` metres into each face; lift ``lift`` metres
+    straight up; hold. Every segment has a minimum-jerk profile.
 
     Returns
     -------
@@ -95,6 +95,7 @@ def scripted_grasp(
     waypoints = [
         palms(half + clearance, above),
         palms(half + clearance, 0.0),
+        palms(half, 0.0),
         palms(half, 0.0),
         palms(half - squeeze, 0.0),
         palms(half - squeeze, lift),

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from robot.estimate import estimate_grasp, grasp_instant
+from robot.estimate import SMOOTHING, estimate_grasp, grasp_instant
 from robot.icub import load_icub
 from robot.scripted import scripted_grasp
 
@@ -43,8 +43,26 @@ def test_grasp_instant_ignores_an_opening_before_the_closing():
     times = np.arange(90) / 30
     s = np.interp(times, [0, 1, 2, 3], [0.2, 0.4, 0.25, 0.25])
     k = grasp_instant(s, times)
-    assert times[k] == pytest.approx(2.0, abs=2 / 30)
-    assert s[k] == pytest.approx(0.25, abs=0.01)
+    # The smoothed speed stops within half a smoothing window of the corner.
+    assert 2.0 <= times[k] <= 2.0 + SMOOTHING / 2 + 1 / 30
+    assert s[k] == pytest.approx(0.25, abs=1e-9)
+
+
+def test_grasp_instant_survives_noise_and_a_short_hesitation():
+    # Close 0.40 -> 0.30 m, hesitate 0.1 s, close on to 0.20 m at 2.2 s, hold; 1 mm noise.
+    times = np.arange(120) / 30
+    s = np.interp(times, [0, 0.5, 1.2, 1.3, 2.2, 4], [0.4, 0.4, 0.3, 0.3, 0.2, 0.2])
+    s = s + np.random.default_rng(0).normal(0, 0.001, len(s))
+    k = grasp_instant(s, times)
+    assert 2.2 <= times[k] <= 2.2 + SMOOTHING / 2 + 1 / 30
+    assert s[k] == pytest.approx(0.2, abs=0.004)
+
+
+def test_main_closing_is_the_largest_not_the_fastest():
+    # A quick 2 cm twitch early, then the slow 15 cm closing onto the box at 3 s.
+    times = np.arange(150) / 30
+    s = np.interp(times, [0, 0.3, 0.4, 1.0, 3.0, 5.0], [0.40, 0.40, 0.38, 0.38, 0.23, 0.23])
+    assert 3.0 <= times[grasp_instant(s, times)] <= 3.0 + SMOOTHING / 2 + 1 / 30
 
 
 def test_grasp_instant_of_a_motion_that_keeps_closing_is_the_last_frame():

@@ -3,6 +3,7 @@
 import imageio.v3 as iio
 import numpy as np
 import pytest
+from PIL import Image, ImageSequence
 
 from robot.estimate import estimate_grasp
 from robot.grasp import Box, TrialSettings
@@ -43,8 +44,14 @@ def test_animation_has_one_frame_per_period(motion, tmp_path):
                              height=60)
     assert result.success
     frames = iio.imread(path)
+    assert frames.shape[1:] == (60, 80, 3)
+    # The GIF writer merges repeated frames (the still hold) and adds up their durations.
+    with Image.open(path) as gif:
+        total = 0
+        for frame in ImageSequence.Iterator(gif):
+            total += frame.info["duration"]
     duration = motion[1][-1] + TrialSettings().hold_time
-    assert frames.shape == (int(np.ceil(duration * 2)), 60, 80, 3)
+    assert total == int(np.ceil(duration * 2)) * 500
 
 
 def test_key_times_give_four_panels_ending_after_the_hold(motion):
