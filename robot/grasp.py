@@ -47,9 +47,10 @@ from robot.icub import MODEL_NAME, load_icub
 from robot.kinematics import LimitViolation
 from robot.scene import BOX_DEPTH, BOX_HEIGHT, GraspScene, Physics
 
-#: Outcomes of a trial; only "lifted" is a success.
+#: Outcomes of a trial; only "lifted" is a success. :func:`run_trial` raises for a box
+#: out of reach; a search (:mod:`robot.confirmation`) records it as "out of reach".
 REASONS = ("lifted", "no contact", "knocked off", "slipped", "dropped", "unstable",
-           "penetrates at start")
+           "penetrates at start", "out of reach")
 
 
 @dataclass(frozen=True)
