@@ -13,7 +13,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from mimesis import generate, interpolate
+from mimesis import LeftToRightHMM, generate, interpolate, recognize
 from mimesis.generation import time_normalise
 from mimesis.hmm import sample_paths
 
@@ -134,6 +134,42 @@ def proto_symbol_space(space, mixtures=None):
         ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
     return fig
+
+
+def linear_variance_mixture(models, coefficients):
+    """The Eq. 5-10 mixture of ``models`` but with variances mixed linearly, sum c_j sigma_j^2.
+
+    Not the paper's rule (Eq. 11 mixes them with c_j^2): a control that shows how
+    much of a mixture's place in the proto-symbol space its narrower variances decide.
+    """
+    coefficients = np.asarray(coefficients, dtype=float)
+    mixed = interpolate(models, coefficients)
+    variances = np.tensordot(coefficients, np.stack([m.variances_ for m in models]), axes=1)
+    return LeftToRightHMM.from_parameters(mixed.means_, variances, mixed.self_transition_)
+
+
+def leave_one_out_recognition(demonstrations, repetition, models, n_states, cutoff_hz=5.0):
+    """Recognise one repetition of a primitive that none of the proto symbols was trained on.
+
+    The primitive's own model is refitted (``n_states`` states) on its other
+    repetitions; ``models`` (label -> fitted HMM) supply the other primitives.
+    ``demonstrations`` is a :class:`~mimesis.demonstrations.Demonstrations`.
+    Returns ``(recognition, n_frames)`` for its ``cutoff_hz`` copy.
+    """
+    groups = np.asarray(demonstrations.groups)
+    if repetition not in groups:
+        raise ValueError(f"no repetition {repetition} of {demonstrations.primitive!r}; "
+                         f"it has {sorted(set(groups.tolist()))}")
+    held = [k for k, (g, cut) in enumerate(zip(groups, demonstrations.cutoffs_hz, strict=True))
+            if g == repetition and cut == cutoff_hz]
+    if not held:
+        raise ValueError(f"no {cutoff_hz!r} Hz copy of repetition {repetition} of "
+                         f"{demonstrations.primitive!r}")
+    train = [s for s, g in zip(demonstrations.sequences, groups, strict=True) if g != repetition]
+    candidates = dict(models)
+    candidates[demonstrations.primitive] = LeftToRightHMM(n_states).fit(train)
+    sequence = demonstrations.sequences[held[0]]
+    return recognize(sequence, candidates), len(sequence)
 
 
 def mixed_stay_times(models, coefficients):
