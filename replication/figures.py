@@ -183,6 +183,21 @@ def mixed_stay_times(models, coefficients):
                      for c in coefficients])
 
 
+def eq8_interval(models):
+    """The coefficients c for which mixing ``(c, 1 - c)`` of two models satisfies Eq. 8.
+
+    Every mixed stay time s_i(c) = s_i^(2) + c (s_i^(1) - s_i^(2)) must be at least one
+    frame. Returns ``(lo, hi)``, with ``-inf`` / ``inf`` where no state sets a bound;
+    it always contains [0, 1], since every s_i^(j) >= 1.
+    """
+    first, second = (np.asarray(m.durations_, dtype=float) for m in models)
+    slope = first - second
+    bound = np.divide(1.0 - second, slope, out=np.zeros_like(slope), where=slope != 0)
+    lo = bound[slope > 0].max(initial=-np.inf)
+    hi = bound[slope < 0].min(initial=np.inf)
+    return float(lo), float(hi)
+
+
 def interpolation_panels(models, names, coefficients, joint, joint_name):
     """Eq. 6, 10 and 11 at work between two proto symbols: a figure of three panels.
 
