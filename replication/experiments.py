@@ -25,7 +25,7 @@ from mimesis.demonstrations import PRIMITIVES, load_primitive
 from replication.paper import paper_table
 from robot.confirmation import Confirmation, confirm_height, confirm_size, trial_pool
 from robot.estimate import GraspEstimate, estimate_grasp
-from robot.grasp import Box, TrialResult, run_trial
+from robot.grasp import Box, TrialResult, TrialSettings, run_trial
 from robot.icub import load_icub
 from robot.kinematics import Body, LimitViolation
 
@@ -42,6 +42,11 @@ N_SAMPLES = 30
 GENERATION_SEED = 0
 #: Coefficients of the first primitive in the training rows (Tables I and III).
 TRAINING_COEFFICIENTS = (0.0, 0.2, 0.5, 0.8, 1.0)
+#: Every MuJoCo trial of the experiments. A generated motion may pass a joint limit
+#: (the paper warns of it for extrapolation); the robot's position control cannot
+#: go there, so the set-points are clipped, and :attr:`Motion.violations` and each
+#: trial's ``violations`` report where and by how much.
+TRIAL_SETTINGS = TrialSettings(clip=True)
 
 
 @dataclass(frozen=True)
@@ -145,11 +150,12 @@ def confirm(quantity, motion: Motion, estimate: GraspEstimate, pool, progress=Fa
     estimated centre. A box exactly as wide as the estimate is merely touched, so
     the height search uses the centre of the confirmed widths.
     """
-    size = confirm_size(motion.trajectory, motion.times, estimate, pool=pool, progress=progress)
+    size = confirm_size(motion.trajectory, motion.times, estimate, settings=TRIAL_SETTINGS,
+                        pool=pool, progress=progress)
     if quantity == "size" or size.reported is None:
         return size, None
     return size, confirm_height(motion.trajectory, motion.times, estimate, width=size.reported,
-                                pool=pool, progress=progress)
+                                settings=TRIAL_SETTINGS, pool=pool, progress=progress)
 
 
 def measured(row: TrainingRow) -> float | None:
@@ -204,11 +210,12 @@ def try_target(quantity, motion: Motion, estimate: GraspEstimate, size: Confirma
     """
     if quantity == "size":
         return run_trial(motion.trajectory, motion.times, Box.of_width(target),
-                         estimate.box_centre)
+                         estimate.box_centre, settings=TRIAL_SETTINGS)
     if size.reported is None:
         return None
     centre = np.r_[estimate.box_centre[:2], target]
-    return run_trial(motion.trajectory, motion.times, Box.of_width(size.reported), centre)
+    return run_trial(motion.trajectory, motion.times, Box.of_width(size.reported), centre,
+                     settings=TRIAL_SETTINGS)
 
 
 def run_testing(scenario: Scenario, models, effect: EffectModel, body: Body, pool,

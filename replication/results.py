@@ -13,7 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from replication.experiments import ScenarioResult, measured
+from mimesis import EffectModel
+from replication.experiments import SCENARIOS, ScenarioResult, measured
 from replication.paper import paper_table
 
 CM = 100.0  #: centimetres per metre
@@ -114,3 +115,29 @@ def write_csv(path, rows: list[dict]) -> Path:
         writer.writeheader()
         writer.writerows(rows)
     return path
+
+
+def paper_self_check(scenario_name: str) -> list[dict]:
+    """The paper checked against itself: its testing table recomputed from its training table.
+
+    The same :class:`~mimesis.EffectModel` the pipeline uses is fitted to the
+    paper's Table I (or III); its inverse query gives the coefficients for the
+    paper's Table II (or IV) targets, beside the coefficients the paper printed.
+    """
+    scenario = SCENARIOS[scenario_name]
+    training, testing = (paper_table(n) for n in scenario.tables)
+    effect = EffectModel().fit(training.coefficients, training.values_cm)
+    first, second = training.labels
+    rows = []
+    for target, printed, recomputed in zip(testing.values_cm, testing.coefficients,
+                                           effect.inverse(testing.values_cm), strict=True):
+        rows.append({
+            "target_cm": float(target),
+            f"paper_c_{first}": float(printed[0]),
+            f"paper_c_{second}": float(printed[1]),
+            "paper_sum": round(float(printed.sum()), 3),
+            f"refit_c_{first}": round(float(recomputed[0]), 3),
+            f"refit_c_{second}": round(float(recomputed[1]), 3),
+            f"difference_c_{second}": round(float(printed[1] - recomputed[1]), 3),
+        })
+    return rows

@@ -110,8 +110,8 @@ def render_keyframes(trajectory, times, box: Box, centre, at_times, width=640, h
     """RGB uint8 pictures ``(height, width, 3)`` of a trial at ``at_times`` (seconds).
 
     The trial is :func:`robot.grasp.run_trial` with the same arguments; times
-    past its end (trajectory plus hold) get no picture. ``camera`` is "front"
-    or "side".
+    past its end (trajectory plus hold) get no picture. ``camera`` is "front",
+    "side" or "close" (an oblique view of the hands and the box).
     """
     return _record(trajectory, times, box, centre, at_times, camera, width, height, settings)[0]
 

@@ -156,6 +156,8 @@ def add_environment(spec: mujoco.MjSpec, physics: Physics | None = None) -> mujo
     )
     world.add_camera(name="front", pos=[-1.2, 0.0, 1.35], xyaxes=[0, -1, 0, 0.65, 0, 0.92])
     world.add_camera(name="side", pos=[-0.9, 1.3, 1.0], xyaxes=[-0.82, -0.57, 0, 0.14, -0.2, 1])
+    world.add_camera(name="close", pos=[-0.85, 0.45, 1.05],
+                     xyaxes=[-0.62, -0.785, 0, 0.356, -0.281, 0.891])
     return spec
 
 
