@@ -14,7 +14,7 @@ mesh, with the palm normal along the hand frame's -y axis.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import icub_models
@@ -49,7 +49,7 @@ def package_dir() -> Path:
 
 def add_palm_frames(model: pin.Model, offsets=PALM_OFFSETS) -> pin.Model:
     """Add the :data:`~robot.kinematics.PALM_FRAMES` to ``model`` in place."""
-    for palm, (hand, offset) in zip(PALM_FRAMES, offsets.items()):
+    for palm, (hand, offset) in zip(PALM_FRAMES, offsets.items(), strict=True):
         hand_id = model.getFrameId(hand)
         hand_frame = model.frames[hand_id]
         placement = hand_frame.placement * pin.SE3(np.eye(3), np.array(offset, dtype=float))
@@ -59,7 +59,7 @@ def add_palm_frames(model: pin.Model, offsets=PALM_OFFSETS) -> pin.Model:
     return model
 
 
-@lru_cache(maxsize=None)
+@cache
 def _model(model_name: str) -> pin.Model:
     return add_palm_frames(pin.buildModelFromUrdf(str(urdf_path(model_name))))
 

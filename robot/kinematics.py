@@ -83,7 +83,8 @@ class Body:
         for name, angle in (posture or {}).items():
             self.neutral[self._joint_q_index(name)] = angle
         self._palm_ids = [model.getFrameId(f) for f in PALM_FRAMES]
-        missing = [f for f, i in zip(PALM_FRAMES, self._palm_ids) if i >= model.nframes]
+        missing = [f for f, i in zip(PALM_FRAMES, self._palm_ids, strict=True)
+                   if i >= model.nframes]
         if missing:
             raise ValueError(f"the model has no palm frame {missing}")
 
@@ -146,7 +147,8 @@ class Body:
             over = excess[:, j] > 0
             if over.any():
                 worst = int(np.argmax(excess[:, j]))
-                found.append(LimitViolation(name, float(times[worst]), float(excess[worst, j]), int(over.sum())))
+                found.append(LimitViolation(name, float(times[worst]), float(excess[worst, j]),
+                                            int(over.sum())))
         return found
 
     def enforce_limits(self, trajectory, times, clip=False):

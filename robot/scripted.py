@@ -12,11 +12,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import least_squares
 
+from robot.demonstrator import minimum_jerk
+from robot.human import PSI_POSE
 from robot.kinematics import Body
-
-#: The Psi pose per arm (shoulder pitch, roll, yaw, elbow), radians: arms
-#: raised, palms facing in (Huang 2013 Sec. III).
-PSI_POSE = np.deg2rad(np.tile([-95.0, 15.0, 15.0, 85.0], 2))
 
 #: Weight of the palm-orientation residual, metres per unit of normal error.
 ORIENTATION_WEIGHT = 0.01
@@ -24,8 +22,7 @@ ORIENTATION_WEIGHT = 0.01
 
 def min_jerk(n):
     """Minimum-jerk progress from 0 to 1 over ``n`` samples, endpoints included."""
-    s = np.linspace(0.0, 1.0, n)
-    return 10 * s**3 - 15 * s**4 + 6 * s**5
+    return minimum_jerk(np.linspace(0.0, 1.0, n))
 
 
 def solve_palms(body: Body, left, right, seed, normals, ups=None, tolerance=1e-3):
