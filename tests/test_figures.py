@@ -1,0 +1,209 @@
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+from mimesis import LeftToRightHMM, ProtoSymbolSpace, StateSelection, generate, interpolate
+from mimesis.demonstrations import Demonstrations
+from replication import figures
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+def toy(means, variance=0.05, stay=(2.0, 5.0, 4.0)):
+    """A 3-state, 2-D model with the given stay times s_i (frames)."""
+    stay = np.asarray(stay, dtype=float)
+    means = np.asarray(means, dtype=float)
+    return LeftToRightHMM.from_parameters(means, np.full(means.shape, variance),
+                                          (stay - 1.0) / stay)
+
+
+A = toy([[0, 0], [1, 0], [2, 0]], stay=(2.0, 5.0, 4.0))
+B = toy([[0, 1], [1, 2], [2, 3]], variance=0.2, stay=(3.0, 1.5, 4.0))
+
+
+def selection(mean, sem, candidates=(2, 4)):
+    mean = np.asarray(mean, dtype=float)
+    return StateSelection(np.asarray(candidates), np.zeros((len(mean), 5)), mean,
+                          np.asarray(sem, dtype=float), candidates[0], candidates[0])
+
+
+def scenes(*leans_deg):
+    reps = [{"torso_pitch_rad": np.deg2rad(d), "duration_s": 4.0 + 0.1 * k, "lift_m": 0.1}
+            for k, d in enumerate(leans_deg)]
+    return {"primitives": {"small_box": {"box_size_m": [0.15, 0.2, 0.1],
+                                         "stand_height_m": 0.84, "repetitions": reps}}}
+
+
+def test_scene_rows_give_ranges_in_table_units():
+    header, rows = figures.scene_rows(scenes(14, 16, 15))
+    assert len(rows) == 1 and len(rows[0]) == len(header)
+    assert rows[0] == ("small box", "15 x 20 x 10", 84, "10", "14-16", "4.0-4.2", 3)
+
+
+def test_scene_rows_name_a_primitive_without_repetitions():
+    with pytest.raises(ValueError, match="'small_box' has no repetitions"):
+        figures.scene_rows(scenes())
+
+
+def test_summed_selection_adds_means_and_standard_errors_in_quadrature():
+    mean, sem = figures.summed_selection([selection([1, 2], [0.3, 0.0]),
+                                          selection([3, 5], [0.4, 1.0])])
+    np.testing.assert_allclose(mean, [4, 7])
+    np.testing.assert_allclose(sem, [0.5, 1.0])
+
+
+def test_summed_selection_refuses_different_candidates():
+    with pytest.raises(ValueError, match=r"candidates differ: \[2, 6\]"):
+        figures.summed_selection([selection([1, 2], [0, 0]),
+                                  selection([1, 2], [0, 0], candidates=(2, 6))])
+
+
+def test_eq8_interval_known_answer_and_its_edges():
+    # s^(1) = (2, 5, 4), s^(2) = (3, 1.5, 4): state 1 bounds c above at 2, state 2 below
+    # at (1 - 1.5) / 3.5; state 3 sets no bound.
+    lo, hi = figures.eq8_interval([A, B])
+    assert lo == pytest.approx(-0.5 / 3.5) and hi == pytest.approx(2.0)
+    with pytest.warns(UserWarning, match="negative"):
+        interpolate([A, B], [hi - 1e-6, 1 - hi + 1e-6])
+        with pytest.raises(ValueError, match="Eq. 8 violated in state 0"):
+            interpolate([A, B], [hi + 1e-3, 1 - hi - 1e-3])
+        with pytest.raises(ValueError, match="Eq. 8 violated in state 1"):
+            interpolate([A, B], [lo - 1e-3, 1 - lo + 1e-3])
+
+
+def test_eq8_interval_is_unbounded_for_equal_stay_times():
+    assert figures.eq8_interval([A, A]) == (-np.inf, np.inf)
+
+
+def test_mixed_stay_times_are_linear_in_c_with_the_anchors_at_the_ends():
+    stays = figures.mixed_stay_times([A, B], [0.0, 0.25, 1.0])
+    np.testing.assert_allclose(stays[0], B.durations_)
+    np.testing.assert_allclose(stays[2], A.durations_)
+    np.testing.assert_allclose(stays[1], 0.25 * A.durations_ + 0.75 * B.durations_)
+
+
+def test_variance_ratio_follows_the_c_squared_rule():
+    for c in (0.0, 0.2, 0.5, 1.0):
+        expected = 1 - 2 * c * (1 - c)
+        assert figures.variance_ratio([A, A], (c, 1 - c)) == pytest.approx(expected)
+    assert figures.variance_ratio([A, B], (0.5, 0.5)) == pytest.approx(0.5)
+
+
+def test_linear_variance_mixture_differs_from_interpolate_only_in_variances():
+    mixed = interpolate([A, B], [0.3, 0.7])
+    control = figures.linear_variance_mixture([A, B], [0.3, 0.7])
+    np.testing.assert_allclose(control.means_, mixed.means_)
+    np.testing.assert_allclose(control.self_transition_, mixed.self_transition_)
+    np.testing.assert_allclose(control.variances_, 0.3 * 0.05 + 0.7 * 0.2)
+
+
+def test_sampled_motions_average_is_what_generate_returns():
+    samples, normalised, average = figures.sampled_motions(A, 12, random_state=3)
+    np.testing.assert_array_equal(average, generate(A, 12, random_state=3))
+    lengths = [len(s) for s in samples]
+    assert len(samples) == 12 and normalised.shape == (12, round(np.mean(lengths)), 2)
+    for s, n in zip(samples, normalised, strict=True):  # Eq. 12 maps ends onto ends
+        np.testing.assert_allclose([n[0], n[-1]], [s[0], s[-1]])
+
+
+def test_generated_lengths_are_the_lengths_of_generate():
+    lengths = figures.generated_lengths(B, 5, seeds=[0, 7])
+    assert lengths.tolist() == [len(generate(B, 5, random_state=s)) for s in (0, 7)]
+
+
+def demonstrations(truth, name, n_reps=3):
+    sequences = truth.sample(n_reps * 2, random_state=1)
+    return Demonstrations(primitive=name, sequences=sequences,
+                          groups=np.repeat(np.arange(1, n_reps + 1), 2),
+                          times=[np.arange(len(s)) / 30 for s in sequences],
+                          joint_names=("x", "y"), files=(),
+                          cutoffs_hz=(1.0, 5.0) * n_reps)
+
+
+def test_leave_one_out_recognition_recognises_the_held_out_repetition():
+    far = toy([[5, -5], [6, -5], [7, -5]])
+    demos = demonstrations(A, "a")
+    models = {"a": A, "b": far}
+    result, frames = figures.leave_one_out_recognition(demos, 2, models, n_states=3)
+    assert result.label == "a" and result.margin > 0
+    assert frames == len(demos.sequences[3])  # repetition 2's 5 Hz copy
+    assert models["a"] is A  # the caller's models are not replaced
+
+
+def test_leave_one_out_recognition_names_a_missing_repetition_or_copy():
+    demos = demonstrations(A, "a")
+    with pytest.raises(ValueError, match="no repetition 9 of 'a'; it has \\[1, 2, 3\\]"):
+        figures.leave_one_out_recognition(demos, 9, {"a": A, "b": B}, n_states=3)
+    with pytest.raises(ValueError, match="no 10.0 Hz copy of repetition 1"):
+        figures.leave_one_out_recognition(demos, 1, {"a": A, "b": B}, 3, cutoff_hz=10.0)
+
+
+def test_selection_curves_has_a_panel_per_view_and_a_curve_per_primitive():
+    fig = figures.selection_curves({"p": selection([1, 2], [0.1, 0.1]),
+                                    "q": selection([2, 3], [0.1, 0.1])}, marked=4)
+    per_primitive, total = fig.axes
+    assert len(per_primitive.containers) == 2 and len(total.containers) == 1
+    np.testing.assert_allclose(total.containers[0].lines[0].get_ydata(), [3, 5])
+
+
+def test_distance_heatmap_annotates_every_entry():
+    d = np.array([[0.0, 2.5], [2.5, 0.0]])
+    fig = figures.distance_heatmap(d, ["a_b", "c"])
+    ax = fig.axes[0]
+    assert len(fig.axes) == 2  # the matrix and its colour bar
+    assert sorted(t.get_text() for t in ax.texts) == ["0.0", "0.0", "2.5", "2.5"]
+    assert [t.get_text() for t in ax.get_yticklabels()] == ["a b", "c"]
+
+
+def test_proto_symbol_space_draws_anchors_and_mixtures_in_3d():
+    C = toy([[1, -1], [2, 0], [0, 2]])
+    D = toy([[3, 3], [0, 0], [1, 1]])
+    space = ProtoSymbolSpace([A, B, C, D], ["a", "b", "c", "d"], n_components=3,
+                             random_state=0)
+    located = np.array([space.locate([0.5, 0.5, 0, 0])])
+    embedded = np.array([space.embed(interpolate([A, B], [0.5, 0.5]))])
+    fig = figures.proto_symbol_space(space, {"ab": (located, embedded)})
+    ax = fig.axes[0]
+    assert ax.name == "3d" and len(ax.texts) == 4
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["ab: locate", "ab: embed"]
+    flat = ProtoSymbolSpace([A, B, C], ["a", "b", "c"], n_components=2, random_state=0)
+    with pytest.raises(ValueError, match="need a 3-D space, got 2"):
+        figures.proto_symbol_space(flat)
+
+
+def test_interpolation_panels_show_one_stay_line_per_state_and_one_mean_line_per_c():
+    fig = figures.interpolation_panels([A, B], ("a", "b"), (0.0, 0.5, 1.0), 1, "y")
+    stays, means, ratio = fig.axes
+    assert len(stays.lines) == A.n_states and len(means.lines) == 3
+    np.testing.assert_allclose(stays.lines[0].get_ydata()[[0, -1]],
+                               [B.durations_[0], A.durations_[0]])
+    np.testing.assert_allclose(ratio.lines[0].get_ydata()[[0, 10, 20]], [1, 0.5, 1])
+
+
+def test_samples_and_average_plots_samples_then_the_average_in_degrees():
+    samples, normalised, average = figures.sampled_motions(A, 4, random_state=0)
+    fig = figures.samples_and_average(samples, normalised, average, 0, "x", 30.0)
+    raw, norm = fig.axes
+    assert len(raw.lines) == 4 and len(norm.lines) == 5
+    np.testing.assert_allclose(norm.lines[-1].get_ydata(), np.rad2deg(average[:, 0]))
+
+
+def test_generated_against_demonstrations_has_a_row_per_joint_and_a_column_per_primitive():
+    demos = {"a": A.sample(3, random_state=0), "b": B.sample(2, random_state=0)}
+    generated = {"a": generate(A, 5, random_state=0), "b": generate(B, 5, random_state=0)}
+    fig = figures.generated_against_demonstrations(demos, generated, [0, 1], ["x", "y"], 30.0)
+    assert len(fig.axes) == 4
+    assert [len(ax.lines) for ax in fig.axes] == [4, 3, 4, 3]  # row-major: joint x, then y
+    assert fig.axes[0].get_title() == "a"
+
+
+def test_length_spread_plots_one_box_per_coefficient_and_the_expected_line():
+    lengths = np.array([[30, 36, 33], [60, 66, 63]])
+    fig = figures.length_spread([0.0, 1.0], lengths, [33, 63], 30.0, "small_box")
+    (ax,) = fig.axes
+    np.testing.assert_allclose(ax.lines[-1].get_ydata(), [1.1, 2.1])
+    assert ax.get_xlabel() == "c (small box)"
