@@ -28,6 +28,10 @@ test: $(READY)
 	$(BIN)/python -m pytest --nbval --nbval-current-env \
 		--nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
 
+# Tables I-IV and Figures 6, 7, 9, 10 as CSV and PNG in data/results/, without the book.
+reproduce: $(READY)
+	$(BIN)/python -m replication reproduce
+
 bench: $(READY)
 	$(BIN)/python -m bench
 
