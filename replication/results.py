@@ -9,13 +9,15 @@ are in centimetres, as in the paper.
 from __future__ import annotations
 
 import csv
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
 from mimesis import EffectModel
-from replication.experiments import SCENARIOS, ScenarioResult, measured
+from replication.experiments import SCENARIOS, TRIAL_SETTINGS, ScenarioResult, measured
 from replication.paper import paper_table
+from robot.grasp import Box, check_placement, run_trial
 
 CM = 100.0  #: centimetres per metre
 
@@ -93,14 +95,25 @@ def testing_rows(result: ScenarioResult) -> list[dict]:
 
 def effect_summary(result: ScenarioResult) -> dict:
     """The learned line (Fig. 6 / 9): effect = intercept + slope * c_second, in cm."""
-    effect = result.effect
+    return _line_summary(result.scenario.name, f"c_{result.scenario.primitives[1]}",
+                         result.effect, CM)
+
+
+def paper_effect_summary(scenario_name: str) -> dict:
+    """The same line fitted to the paper's Table I (or III), as :func:`effect_summary`."""
+    training = paper_table(SCENARIOS[scenario_name].tables[0])
+    effect = EffectModel().fit(training.coefficients, training.values_cm)
+    return _line_summary(scenario_name, f"c_{training.labels[1]}", effect, 1.0)
+
+
+def _line_summary(name, regressor, effect: EffectModel, to_cm):
     return {
-        "scenario": result.scenario.name,
-        "regressor": f"c_{result.scenario.primitives[1]}",
-        "intercept_cm": round(effect.intercept_ * CM, 2),
-        "slope_cm": round(effect.coef_ * CM, 2),
+        "scenario": name,
+        "regressor": regressor,
+        "intercept_cm": round(effect.intercept_ * to_cm, 2),
+        "slope_cm": round(effect.coef_ * to_cm, 2),
         "r2": round(effect.r2_, 4),
-        "loo_rmse_cm": round(effect.loo_rmse_ * CM, 2),
+        "loo_rmse_cm": round(effect.loo_rmse_ * to_cm, 2),
     }
 
 
@@ -141,3 +154,70 @@ def paper_self_check(scenario_name: str) -> list[dict]:
             f"difference_c_{second}": round(float(printed[1] - recomputed[1]), 3),
         })
     return rows
+
+
+def width_scan(row, widths, pool=None) -> list:
+    """The blind alternative to the search: one trial of a row's motion at every width (m).
+
+    The box is centred at the row's FK ``estimate.box_centre`` with the trial settings
+    of the experiments; returns one :class:`~robot.grasp.TrialResult` per width. Widths
+    that cannot be placed there raise (see :func:`robot.grasp.check_placement`). Shows
+    whether the widths a motion lifts form one interval, as the search assumes.
+    """
+    widths = np.asarray(widths, dtype=float)
+    centre = np.asarray(row.estimate.box_centre, dtype=float)
+    boxes = [Box.of_width(w) for w in widths]
+    for box in boxes:
+        check_placement(box, centre)
+    trial = partial(run_trial, settings=TRIAL_SETTINGS)
+    args = ([row.motion.trajectory] * len(boxes), [row.motion.times] * len(boxes), boxes,
+            [centre] * len(boxes))
+    return list(map(trial, *args) if pool is None else pool.map(trial, *args))
+
+
+def success_runs(values, results) -> list[tuple[float, float]]:
+    """The maximal runs of consecutive successes: ``(first, last)`` values of each run.
+
+    ``values`` are sorted grid values and ``results`` their trial results; one run means
+    the successes form one interval.
+    """
+    runs = []
+    start = None
+    for k, (value, result) in enumerate(zip(values, results, strict=True)):
+        if result.success and start is None:
+            start = value
+        if start is not None and (not result.success or k == len(values) - 1):
+            runs.append((float(start), float(value if result.success else values[k - 1])))
+            start = None
+    return runs
+
+
+def scenario_facts(result: ScenarioResult) -> dict:
+    """The numbers chapter 8's summary states about one scenario (lengths in cm).
+
+    ``held``: training motions with a confirmed effect, of ``n_training``;
+    ``monotone``: the confirmed effects change monotonically with c_2 (held rows only);
+    ``lifted``: test motions that lifted their target box, of ``n_testing``;
+    ``fk_shortfall_cm``: mean of confirmed minus FK estimate over the held training rows;
+    ``test_error_cm``: largest |confirmed - target| over the test rows with a confirmation.
+    """
+    quantity = result.scenario.quantity
+    held = [r for r in result.training if measured(r) is not None]
+    c2 = np.array([r.motion.coefficients[1] for r in held])
+    effect = np.array([measured(r) for r in held])[np.argsort(c2)]
+    steps = np.diff(effect)
+    fk = np.array([r.estimate.box_size if quantity == "size" else r.estimate.box_height
+                   for r in held])
+    confirmed_tests = [(measured(r), r.target) for r in result.testing if measured(r) is not None]
+    return {
+        "scenario": result.scenario.name,
+        "n_training": len(result.training),
+        "held": len(held),
+        "monotone": bool(np.all(steps >= 0) or np.all(steps <= 0)),
+        "n_testing": len(result.testing),
+        "lifted": sum(r.trial is not None and r.trial.success for r in result.testing),
+        "fk_shortfall_cm": round(float(np.mean(np.array([measured(r) for r in held]) - fk))
+                                 * CM, 1),
+        "test_error_cm": (None if not confirmed_tests else
+                          round(max(abs(m - t) for m, t in confirmed_tests) * CM, 1)),
+    }
