@@ -37,6 +37,12 @@ def _fk(quantity, estimate):
     return _cm(estimate.box_size if quantity == "size" else estimate.box_height)
 
 
+def _mixture(primitives, coefficients):
+    """The table columns of a mixture: one rounded coefficient per primitive."""
+    return {f"c_{name}": round(float(c), 3) for name, c in zip(primitives, coefficients,
+                                                             strict=True)}
+
+
 def _trials(row):
     searches = [c for c in (row.size, row.height) if c is not None]
     return sum(c.trials for c in searches), sum(c.blind_trials for c in searches)
@@ -44,14 +50,12 @@ def _trials(row):
 
 def training_rows(result: ScenarioResult) -> list[dict]:
     """Table I (size) or III (height): one dict per training mixture."""
-    first, second = result.scenario.primitives
     paper = paper_table(result.scenario.tables[0])
     rows = []
     for row, paper_value in zip(result.training, paper.values_cm, strict=True):
         trials, blind = _trials(row)
         entry = {
-            f"c_{first}": round(float(row.motion.coefficients[0]), 3),
-            f"c_{second}": round(float(row.motion.coefficients[1]), 3),
+            **_mixture(result.scenario.primitives, row.motion.coefficients),
             "fk_estimate_cm": _fk(result.scenario.quantity, row.estimate),
             "width_interval_cm": _interval(row.size),
         }
@@ -78,8 +82,7 @@ def testing_rows(result: ScenarioResult) -> list[dict]:
         rows.append({
             "paper_target_cm": _cm(row.paper_target),
             "target_cm": _cm(row.target),
-            f"c_{first}": round(float(row.motion.coefficients[0]), 3),
-            f"c_{second}": round(float(row.motion.coefficients[1]), 3),
+            **_mixture((first, second), row.motion.coefficients),
             f"paper_c_{first}": float(paper_c[0]),
             f"paper_c_{second}": float(paper_c[1]),
             "fk_estimate_cm": _fk(result.scenario.quantity, row.estimate),
