@@ -7,7 +7,7 @@ Butterworth run causally (``scipy.signal.sosfilt``), started in its steady state
 at the first sample (``sosfilt_zi``) so a recording that begins at rest does not
 start with a transient. Causal, it is a true 2nd-order filter with its -3 dB
 point exactly at the cut-off, and it carries the lag a real-time tracker's
-filter has (the 1 Hz copy trails the motion by about 0.2 s). A zero-phase
+filter has (the 1 Hz copy trails the motion by about 0.2-0.3 s). A zero-phase
 ``sosfiltfilt`` would square the gain (-6 dB at the cut-off, 4th order).
 """
 

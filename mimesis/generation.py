@@ -24,6 +24,20 @@ def time_normalise(outputs, lengths, n_frames):
     return (1.0 - weight) * outputs[rows, lower] + weight * outputs[rows, upper]
 
 
+def sample_normalised(model, n_samples=30, random_state=None):
+    """The sampled motions behind :func:`generate`, before averaging.
+
+    Returns ``(samples, normalised)``: the ``n_samples`` sampled ``(T_k, D)``
+    motions and the same time-normalised to ``(n_samples, T_u, D)`` (Eq. 12),
+    T_u the rounded mean of the sampled lengths.
+    """
+    if not (isinstance(n_samples, int | np.integer) and n_samples >= 1):
+        raise ValueError(f"n_samples must be a positive integer, got {n_samples!r}")
+    outputs, lengths = sample_paths(model, n_samples, np.random.default_rng(random_state))
+    normalised = time_normalise(outputs, lengths, int(round(lengths.mean())))
+    return [out[:n] for out, n in zip(outputs, lengths, strict=True)], normalised
+
+
 def generate(model, n_samples=30, random_state=None):
     """Generate one motion as the average of ``n_samples`` sampled ones.
 
@@ -36,9 +50,4 @@ def generate(model, n_samples=30, random_state=None):
     The reference C++ code draws 30 output sequences over 10 state sequences;
     here every sample has its own state sequence.
     """
-    if not (isinstance(n_samples, int | np.integer) and n_samples >= 1):
-        raise ValueError(f"n_samples must be a positive integer, got {n_samples!r}")
-    rng = np.random.default_rng(random_state)
-    outputs, lengths = sample_paths(model, n_samples, rng)
-    n_frames = int(round(lengths.mean()))
-    return time_normalise(outputs, lengths, n_frames).mean(axis=0)
+    return sample_normalised(model, n_samples, random_state)[1].mean(axis=0)

@@ -203,19 +203,27 @@ def mapped_targets(scenario: Scenario, effect: EffectModel):
     return lo + relative * (hi - lo), paper_targets
 
 
-def try_target(quantity, motion: Motion, estimate: GraspEstimate, size: Confirmation, target):
-    """One MuJoCo trial of ``motion`` on a box of exactly the target width or height (m).
+def fk_value(quantity, estimate: GraspEstimate) -> float:
+    """The FK estimate of a scenario's effect, metres: box width or box-centre height."""
+    return estimate.box_size if quantity == "size" else estimate.box_height
 
-    For a height the box has the confirmed width; ``None`` if no width held.
-    """
+
+def target_box(quantity, estimate: GraspEstimate, size: Confirmation, target):
+    """The ``(box, centre)`` of a target: exactly the target width at the estimated centre,
+    or the confirmed width at exactly the target height; ``None`` if no width held."""
     if quantity == "size":
-        return run_trial(motion.trajectory, motion.times, Box.of_width(target),
-                         estimate.box_centre, settings=TRIAL_SETTINGS)
+        return Box.of_width(target), estimate.box_centre
     if size.reported is None:
         return None
-    centre = np.r_[estimate.box_centre[:2], target]
-    return run_trial(motion.trajectory, motion.times, Box.of_width(size.reported), centre,
-                     settings=TRIAL_SETTINGS)
+    return Box.of_width(size.reported), np.r_[estimate.box_centre[:2], target]
+
+
+def try_target(quantity, motion: Motion, estimate: GraspEstimate, size: Confirmation, target):
+    """One MuJoCo trial of ``motion`` on its :func:`target_box`; ``None`` if there is none."""
+    placed = target_box(quantity, estimate, size, target)
+    if placed is None:
+        return None
+    return run_trial(motion.trajectory, motion.times, *placed, settings=TRIAL_SETTINGS)
 
 
 def run_testing(scenario: Scenario, models, effect: EffectModel, body: Body, pool,

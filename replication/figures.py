@@ -14,8 +14,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from mimesis import LeftToRightHMM, generate, interpolate, recognize
-from mimesis.generation import time_normalise
-from mimesis.hmm import sample_paths
+from mimesis.generation import sample_normalised
 
 
 def _label(name):
@@ -247,10 +246,7 @@ def sampled_motions(model, n_samples, random_state):
     ``n_samples`` sampled ``(T_k, D)`` motions, the same time-normalised to
     ``(n_samples, T_u, D)`` (Eq. 12), and their ``(T_u, D)`` mean.
     """
-    rng = np.random.default_rng(random_state)
-    outputs, lengths = sample_paths(model, n_samples, rng)
-    normalised = time_normalise(outputs, lengths, int(round(lengths.mean())))
-    samples = [out[:n] for out, n in zip(outputs, lengths, strict=True)]
+    samples, normalised = sample_normalised(model, n_samples, random_state)
     return samples, normalised, normalised.mean(axis=0)
 
 

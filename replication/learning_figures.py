@@ -6,12 +6,17 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from mimesis import EffectModel
-from replication.experiments import TRIAL_SETTINGS, ScenarioResult, measured
+from replication.experiments import (
+    TRIAL_SETTINGS,
+    ScenarioResult,
+    fk_value,
+    measured,
+    target_box,
+)
 from replication.paper import paper_table
-from robot.grasp import Box
+from replication.results import CM
 from robot.render import key_times, render_keyframes
 
-CM = 100.0  #: centimetres per metre
 KEY_FRAME_TITLES = ("start", "reach", "grasp", "hold")
 
 
@@ -36,8 +41,7 @@ def regression_figure(result: ScenarioResult):
         searched = row.size if scenario.quantity == "size" else row.height
         c2 = row.motion.coefficients[1]
         if searched is None or searched.interval is None:
-            ours.plot(c2, row.estimate.box_size * CM if scenario.quantity == "size"
-                      else row.estimate.box_height * CM, "x", color="C3")
+            ours.plot(c2, fk_value(scenario.quantity, row.estimate) * CM, "x", color="C3")
             continue
         lo, hi = searched.interval
         ours.errorbar(c2, measured(row) * CM, yerr=[[(measured(row) - lo) * CM],
@@ -68,27 +72,14 @@ def regression_figure(result: ScenarioResult):
     return fig
 
 
-def trial_boxes(result: ScenarioResult):
-    """The (box, centre) each test row's trial used, or None where no width held."""
-    boxes = []
-    for row in result.testing:
-        if result.scenario.quantity == "size":
-            boxes.append((Box.of_width(row.target), row.estimate.box_centre))
-        elif row.size.reported is None:
-            boxes.append(None)
-        else:
-            boxes.append((Box.of_width(row.size.reported),
-                          np.r_[row.estimate.box_centre[:2], row.target]))
-    return boxes
-
-
 def keyframe_figure(result: ScenarioResult, width=320, height=240, camera="close"):
     """Fig. 7 / 10: each test motion on its target box at four key instants (MuJoCo renders)."""
     rows = result.testing
     fig, axes = plt.subplots(len(rows), 4, figsize=(10, 2.0 * len(rows)), squeeze=False)
     unit = "size" if result.scenario.quantity == "size" else "height"
-    for axes_row, row, placed in zip(axes, rows, trial_boxes(result), strict=True):
+    for axes_row, row in zip(axes, rows, strict=True):
         motion = row.motion
+        placed = target_box(result.scenario.quantity, row.estimate, row.size, row.target)
         images = ([] if placed is None else
                   render_keyframes(motion.trajectory, motion.times, *placed,
                                    key_times(row.estimate, motion.times, TRIAL_SETTINGS),

@@ -15,7 +15,13 @@ from pathlib import Path
 import numpy as np
 
 from mimesis import EffectModel
-from replication.experiments import SCENARIOS, TRIAL_SETTINGS, ScenarioResult, measured
+from replication.experiments import (
+    SCENARIOS,
+    TRIAL_SETTINGS,
+    ScenarioResult,
+    fk_value,
+    measured,
+)
 from replication.paper import paper_table
 from robot.grasp import Box, check_placement, run_trial
 
@@ -33,14 +39,15 @@ def _interval(confirmation):
     return f"{lo * CM:.1f}-{hi * CM:.1f}"
 
 
-def _fk(quantity, estimate):
-    return _cm(estimate.box_size if quantity == "size" else estimate.box_height)
-
-
 def _mixture(primitives, coefficients):
     """The table columns of a mixture: one rounded coefficient per primitive."""
     return {f"c_{name}": round(float(c), 3) for name, c in zip(primitives, coefficients,
                                                              strict=True)}
+
+
+def _excursions(motion):
+    """The joint-limit excursions of a generated motion (clipped in MuJoCo), or "none"."""
+    return "; ".join(str(v) for v in motion.violations) or "none"
 
 
 def _trials(row):
@@ -56,7 +63,7 @@ def training_rows(result: ScenarioResult) -> list[dict]:
         trials, blind = _trials(row)
         entry = {
             **_mixture(result.scenario.primitives, row.motion.coefficients),
-            "fk_estimate_cm": _fk(result.scenario.quantity, row.estimate),
+            "fk_estimate_cm": _cm(fk_value(result.scenario.quantity, row.estimate)),
             "width_interval_cm": _interval(row.size),
         }
         if result.scenario.quantity == "height":
@@ -66,6 +73,7 @@ def training_rows(result: ScenarioResult) -> list[dict]:
             "paper_cm": float(paper_value),
             "trials": trials,
             "blind_trials": blind,
+            "limit_excursions": _excursions(row.motion),
         })
         rows.append(entry)
     return rows
@@ -85,13 +93,14 @@ def testing_rows(result: ScenarioResult) -> list[dict]:
             **_mixture((first, second), row.motion.coefficients),
             f"paper_c_{first}": float(paper_c[0]),
             f"paper_c_{second}": float(paper_c[1]),
-            "fk_estimate_cm": _fk(result.scenario.quantity, row.estimate),
+            "fk_estimate_cm": _cm(fk_value(result.scenario.quantity, row.estimate)),
             "outcome": "no width held" if trial is None else trial.reason,
             "lift_cm": None if trial is None or not np.isfinite(trial.lift) else _cm(trial.lift),
             "interval_cm": _interval(row.size if result.scenario.quantity == "size"
                                      else row.height),
             "trials": trials + (trial is not None),
             "blind_trials": blind,
+            "limit_excursions": _excursions(row.motion),
         })
     return rows
 
@@ -209,8 +218,7 @@ def scenario_facts(result: ScenarioResult) -> dict:
     c2 = np.array([r.motion.coefficients[1] for r in held])
     effect = np.array([measured(r) for r in held])[np.argsort(c2)]
     steps = np.diff(effect)
-    fk = np.array([r.estimate.box_size if quantity == "size" else r.estimate.box_height
-                   for r in held])
+    fk = np.array([fk_value(quantity, r.estimate) for r in held])
     confirmed_tests = [(measured(r), r.target) for r in result.testing if measured(r) is not None]
     return {
         "scenario": result.scenario.name,

@@ -6,10 +6,14 @@ over box widths (or box heights) on a grid of ``resolution`` metres: each grid
 value is one MuJoCo trial (:func:`robot.grasp.run_trial`). The search starts
 at the grid value nearest the FK estimate and walks outward, nearest values
 first, until a trial succeeds; then it extends the success to both sides until
-each side fails. It assumes the values at which a motion succeeds form one
-interval, which holds for a squeeze (too narrow: no contact; too wide: the
-hands land on the box) and for a height (too low or too high: the palms miss
-the faces).
+each side fails. It finds one interval of successes: the one nearest the
+estimate. The idea behind it is that a squeeze fails below and above some
+width (too narrow: no contact; too wide: the hands land on the box), and a
+height below and above some height. That is not always so: slip, tilt and
+the 2 cm lift criterion can fail inside a range of widths, so a motion may
+succeed on two or more separate runs of the grid, and the search then
+reports only the run nearest the estimate. A full scan of the grid (what
+``blind_trials`` counts) finds them all; the book shows one.
 
 Trials run in fixed pairs, one per process when ``n_jobs=2``; which trials
 run never depends on ``n_jobs``, so results are the same with one process or

@@ -38,8 +38,11 @@ ROBOT_CONTYPE, ENVIRONMENT_CONTYPE = 2, 1
 class Physics:
     """Every physical parameter of the scene.
 
-    The defaults are the contact settings checked on this machine
-    (``/work/shared/notes/verified-facts.md``); none is tuned to a result.
+    The defaults are contact settings that held a squeezed box when this
+    project started (friction 1, condim 4, elliptic cone, implicitfast, 2 ms,
+    kp 60, gravity compensation, noslip iterations against creep); none is
+    tuned to a result. ``tests/test_grasp.py`` checks that they lift a scripted
+    grasp and fail a box much too wide or too narrow.
     """
 
     timestep: float = 0.002  #: seconds

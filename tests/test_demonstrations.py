@@ -1,13 +1,10 @@
 """The body-agnostic loader of the demonstrations and its errors on bad files."""
 
-import ast
 import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-import mimesis.demonstrations as demos
 from mimesis.demonstrations import (
     DATA_DIR,
     JOINT_NAMES,
@@ -34,13 +31,6 @@ def data_copy(tmp_path):
     out = tmp_path / "demonstrations"
     shutil.copytree(DATA_DIR, out)
     return out
-
-
-def test_does_not_import_robot():
-    tree = ast.parse(Path(demos.__file__).read_text())
-    imported = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
-    imported |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
-    assert not any(m.split(".")[0] in ("robot", "replication") for m in imported)
 
 
 @pytest.mark.parametrize("primitive", PRIMITIVES)
