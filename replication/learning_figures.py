@@ -53,7 +53,7 @@ def regression_figure(result: ScenarioResult):
         ours.plot(row.motion.coefficients[1], row.target * CM, "s", color="C2",
                   markerfacecolor="C2" if lifted else "none")
     ours.plot([], [], "o", color="C0", label="training: confirmed (bar: success interval)")
-    ours.plot([], [], "x", color="C3", label="training: nothing held")
+    ours.plot([], [], "x", color="C3", label="training: nothing held (at its FK estimate)")
     ours.plot([], [], "s", color="C2", label="test: lifted (open: not)")
     ours.set(title="this replication (iCub in MuJoCo)", xlabel=f"c_{second}",
              ylabel=f"{quantity} (cm)")
