@@ -160,7 +160,7 @@ def confirm(quantity, motion: Motion, estimate: GraspEstimate, pool, progress=Fa
 
 def measured(row: TrainingRow) -> float | None:
     """The effect a row's motion achieved, metres: the centre of its confirmed interval."""
-    return (row.size if row.height is None and row.size is not None else row.height).reported
+    return (row.size if row.height is None else row.height).reported
 
 
 def run_training(scenario: Scenario, models, body: Body, pool, progress=False):
