@@ -5,8 +5,8 @@ import time
 
 import numpy as np
 
-from mimesis.demonstrations import PRIMITIVES, load_primitive
 from robot import demonstrator
+from robot.demonstrations import PRIMITIVES, load_primitive
 from robot.human import load_human
 
 

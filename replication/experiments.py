@@ -21,16 +21,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from mimesis import EffectModel, LeftToRightHMM, generate, interpolate
-from mimesis.demonstrations import PRIMITIVES, load_primitive
 from replication.paper import paper_table
 from robot.confirmation import Confirmation, confirm_height, confirm_size, trial_pool
+from robot.demonstrations import PRIMITIVES, SAMPLE_RATE_HZ, load_primitive
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import Box, TrialResult, TrialSettings, run_trial
 from robot.icub import load_icub
 from robot.kinematics import Body, LimitViolation
 
-#: Frames per second of the demonstrations and of every generated motion (Kinect's rate).
-SAMPLE_RATE_HZ = 30.0
 #: States per proto symbol. Huang 2013 uses ten, "determined by five-fold cross
 #: validation"; chapter 3 runs that cross-validation on our demonstrations.
 N_STATES = 10

@@ -52,8 +52,9 @@ import numpy as np
 import pinocchio as pin
 from scipy.optimize import minimize
 
-from mimesis.demonstrations import DATA_DIR, MANIFEST, MANIFEST_COLUMNS, PRIMITIVES
+from mimesis.demonstrations import MANIFEST, MANIFEST_COLUMNS, SCENES_FILE
 from mimesis.filtering import lowpass
+from robot.demonstrations import DATA_DIR, PRIMITIVES, SAMPLE_RATE_HZ
 from robot.human import CHEST_FRONT, PSI_POSE, load_human, shoulder_points
 from robot.kinematics import ARM_JOINTS, PALM_FRAMES
 
@@ -61,7 +62,6 @@ GENERATOR_VERSION = "1.0.0"
 #: The one documented seed; repetition r of primitive p uses
 #: ``BASE_SEED + 100 * p + r`` (p, r counted from 0 and 1).
 BASE_SEED = 2013
-SAMPLE_RATE_HZ = 30.0
 CUTOFFS_HZ = (1.0, 5.0, 10.0)
 N_REPETITIONS = 5
 
@@ -414,6 +414,15 @@ def kinect_noise(shape, rng):
     return rng.normal(0.0, WHITE_NOISE, shape) + drift
 
 
+def file_limits(body):
+    """The body's joint limits (radians) rounded inwards to the files' precision.
+
+    The files keep within them, and ``scenes.json`` records them.
+    """
+    return (np.ceil(body.lower * 10**DECIMALS) / 10**DECIMALS,
+            np.floor(body.upper * 10**DECIMALS) / 10**DECIMALS)
+
+
 def record(demo, body):
     """The raw recording and its filtered copies: ``{cutoff_hz or None: (T, 8) radians}``.
 
@@ -424,9 +433,7 @@ def record(demo, body):
     every file lies within the joint ranges the robot replays.
     """
     rng = np.random.default_rng([demo.seed, 1])
-    # Limits rounded inwards to the files' precision, so the written values keep them.
-    lo = np.ceil(body.lower * 10**DECIMALS) / 10**DECIMALS
-    hi = np.floor(body.upper * 10**DECIMALS) / 10**DECIMALS
+    lo, hi = file_limits(body)
     raw = np.clip(demo.angles + kinect_noise(demo.angles.shape, rng), lo, hi)
     out = {None: raw}
     for cutoff in CUTOFFS_HZ:
@@ -488,6 +495,9 @@ def generate(out_dir=DATA_DIR):
     scenes = {"generator_version": GENERATOR_VERSION, "base_seed": BASE_SEED,
               "sample_rate_hz": SAMPLE_RATE_HZ, "frame": "human floor frame: x backward, "
               "y right, z up, metres; origin below the root on the floor",
+              "joint_limits_rad": {name: [float(a), float(b)]
+                                   for name, a, b in zip(ARM_JOINTS, *file_limits(body),
+                                                         strict=True)},
               "primitives": {}}
     made = {}
     for primitive in PRIMITIVES:
@@ -504,7 +514,7 @@ def generate(out_dir=DATA_DIR):
         scenes["primitives"][primitive] = _scene_entry(primitive, demos)
     with open(out_dir / MANIFEST, "w", newline="") as f:
         csv.writer(f, lineterminator="\n").writerows(manifest)
-    (out_dir / "scenes.json").write_text(json.dumps(scenes, indent=1) + "\n")
+    (out_dir / SCENES_FILE).write_text(json.dumps(scenes, indent=1) + "\n")
     return made
 
 

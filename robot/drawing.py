@@ -18,8 +18,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pinocchio as pin
 
-from mimesis.demonstrations import load_primitive, load_scenes
 from robot import demonstrator
+from robot.demonstrations import load_primitive, load_scenes
 from robot.human import load_human
 from robot.kinematics import PALM_FRAMES
 

@@ -20,11 +20,6 @@ from robot.kinematics import Body
 ORIENTATION_WEIGHT = 0.01
 
 
-def min_jerk(n):
-    """Minimum-jerk progress from 0 to 1 over ``n`` samples, endpoints included."""
-    return minimum_jerk(np.linspace(0.0, 1.0, n))
-
-
 def solve_palms(body: Body, left, right, seed, normals, ups=None, tolerance=1e-3):
     """The 8 arm angles (radians) putting the palms at ``left`` and ``right`` (3,) metres.
 
@@ -100,14 +95,14 @@ def scripted_grasp(
     ]
     counts = [max(2, round(d * rate) + 1) for d in durations]
     q = solve_palms(body, *waypoints[0], PSI_POSE, normals)
-    out = [PSI_POSE + (q - PSI_POSE) * min_jerk(counts[0])[:, None]]
+    out = [PSI_POSE + (q - PSI_POSE) * minimum_jerk(np.linspace(0.0, 1.0, counts[0]))[:, None]]
     ups = None
     segments = zip(waypoints[:-1], waypoints[1:], counts[1:], strict=True)
     for k, (start, end, n) in enumerate(segments):
         if k == 2:  # from contact on, the palms keep the orientation they touched with
             ups = np.array([f.rotation.T @ [0.0, 0.0, 1.0] for f in body.palm_frames(q)])
         segment = []
-        for s in min_jerk(n)[1:]:
+        for s in minimum_jerk(np.linspace(0.0, 1.0, n))[1:]:
             left = start[0] + s * (end[0] - start[0])
             right = start[1] + s * (end[1] - start[1])
             q = solve_palms(body, left, right, q, normals, ups)

@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from mimesis.demonstrations import DATA_DIR, JOINT_NAMES, load_manifest, read_recording
 from robot import demonstrator as dem
+from robot.demonstrations import DATA_DIR, load_manifest, load_scenes, read_recording
 from robot.human import CHEST_FRONT, PSI_POSE, load_human, shoulder_points
 from robot.kinematics import ARM_JOINTS, Body
 
@@ -51,8 +51,7 @@ def test_manifest_lists_15_training_sequences_and_5_raw_per_primitive():
 
 
 def test_file_columns_are_the_arm_joints():
-    assert JOINT_NAMES == ARM_JOINTS
-    times, angles, _ = read_recording(DATA_DIR / "small_box_rep1_lp05hz.csv")
+    times, angles = read_recording(DATA_DIR / "small_box_rep1_lp05hz.csv")
     np.testing.assert_allclose(np.diff(times), 1 / dem.SAMPLE_RATE_HZ, atol=2e-6)
     assert angles.shape == (len(times), 8)
 
@@ -89,9 +88,18 @@ def test_stand_and_distance_are_the_papers(scenes):
     assert low["stand_height_m"] == 0.70 and high["stand_height_m"] == 1.50
 
 
+def test_scenes_record_the_humans_limits_rounded_inwards(human):
+    limits = load_scenes()["joint_limits_rad"]
+    assert list(limits) == list(ARM_JOINTS)
+    lower, upper = np.array(list(limits.values())).T
+    assert (lower >= human.lower).all() and (upper <= human.upper).all()
+    np.testing.assert_allclose(lower, human.lower, atol=1e-6)
+    np.testing.assert_allclose(upper, human.upper, atol=1e-6)
+
+
 def test_joint_limits_hold_in_every_file(human):
     for entry in load_manifest():
-        times, angles, _ = read_recording(DATA_DIR / entry.file)
+        times, angles = read_recording(DATA_DIR / entry.file)
         assert human.limit_violations(angles, times) == [], entry.file
 
 
@@ -113,7 +121,7 @@ def test_clean_motions_start_in_psi_hold_at_the_end_and_keep_limits(regenerated,
 def test_recordings_start_near_psi():
     # Noise of 2 deg (white) on top of the Psi pose: within 5 sigma of it.
     for entry in load_manifest():
-        _, angles, _ = read_recording(DATA_DIR / entry.file)
+        _, angles = read_recording(DATA_DIR / entry.file)
         assert np.abs(angles[0] - PSI_POSE).max() < 5 * dem.WHITE_NOISE, entry.file
 
 
