@@ -7,6 +7,8 @@ from .hmm import check_fitted
 
 def _as_covariance(cov, dim, name):
     cov = np.asarray(cov, dtype=float)
+    if not np.isfinite(cov).all():
+        raise ValueError(f"{name} must be finite, got {cov}")
     if cov.shape == (dim,):
         if not np.all(cov > 0):
             raise ValueError(f"{name} variances must be > 0, got {cov}")
@@ -25,13 +27,17 @@ def bhattacharyya(mean_p, cov_p, mean_q, cov_q):
 
     ``mean_*`` are ``(D,)``; ``cov_*`` are ``(D, D)`` covariance matrices or ``(D,)``
     vectors of variances (a diagonal covariance). BD = -log of the integral of
-    sqrt(p q): 0 for identical Gaussians, symmetric, and >= 0.
+    sqrt(p q): 0 for identical Gaussians, symmetric, and >= 0. Means or
+    covariances that are not finite raise ``ValueError`` naming them.
     """
     mean_p = np.atleast_1d(np.asarray(mean_p, dtype=float))
     mean_q = np.atleast_1d(np.asarray(mean_q, dtype=float))
     if mean_p.ndim != 1 or mean_q.shape != mean_p.shape:
         raise ValueError(f"means must be two (D,) vectors of one length, got shapes "
                          f"{mean_p.shape} and {mean_q.shape}")
+    for name, mean in (("mean_p", mean_p), ("mean_q", mean_q)):
+        if not np.isfinite(mean).all():
+            raise ValueError(f"{name} must be finite, got {mean}")
     dim = len(mean_p)
     cov_p = _as_covariance(cov_p, dim, "cov_p")
     cov_q = _as_covariance(cov_q, dim, "cov_q")

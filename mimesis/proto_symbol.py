@@ -19,12 +19,15 @@ class ProtoSymbolSpace:
     Parameters
     ----------
     models : sequence of fitted LeftToRightHMM
-        The anchors, M >= 2, all with the same number of states and dimensions.
+        The anchors, M >= 2, all with the same number of states and dimensions,
+        no two at Eq. 3 distance 0 (identical anchors would be one point, and a
+        mixture of them ambiguous: ``ValueError`` names the pair).
     labels : sequence
         One hashable label per model.
     n_components : int or None
-        Dimension of the space; default M - 1, in which M points can always be
-        placed exactly (four need three, Huang Sec. III).
+        Dimension of the space, 1 to M - 1; default M - 1, in which M points can
+        always be placed exactly (four need three, Huang Sec. III). More
+        dimensions than M - 1 would carry nothing and raise ``ValueError``.
     random_state : int
         Seed passed to MDS.
 
@@ -58,8 +61,20 @@ class ProtoSymbolSpace:
         self.n_components = len(self.models) - 1 if n_components is None else n_components
         if not (isinstance(self.n_components, int | np.integer) and self.n_components >= 1):
             raise ValueError(f"n_components must be a positive integer, got {n_components!r}")
+        if self.n_components > len(self.models) - 1:
+            raise ValueError(
+                f"n_components = {self.n_components} exceeds M - 1 = {len(self.models) - 1}: "
+                f"{len(self.models)} models span at most {len(self.models) - 1} dimensions"
+            )
         self.random_state = random_state
         self.distances_ = distance_matrix(self.models)
+        same = np.argwhere(np.triu(self.distances_ == 0, k=1))
+        if len(same):
+            i, j = same[0]
+            raise ValueError(
+                f"models {self.labels[i]!r} and {self.labels[j]!r} are at Eq. 3 distance 0 "
+                "(identical proto symbols): they would be one point of the space"
+            )
         mds = MDS(n_components=self.n_components, metric_mds=True, metric="precomputed",
                   init="classical_mds", n_init=1, max_iter=3000, eps=1e-12,
                   normalized_stress=False, random_state=random_state)

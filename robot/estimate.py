@@ -14,7 +14,9 @@ separated by a pause shorter than ``MIN_PAUSE`` are one movement. The main
 closing movement is the one that closes the palms the most (an arm opening
 or a small adjustment before it, as in the paper's big-box motion, does not
 count), and the grasp instant is the first frame after it. A motion still
-closing at its end has its grasp instant at the last frame. The relative
+closing at its end has its grasp instant at the last frame. A motion whose
+main closing movement brings the palms less than ``MIN_CLOSING`` closer
+(a motionless trajectory, say) grasps nothing: an error, not an estimate. The relative
 threshold makes the rule independent of the motion's speed.
 """
 
@@ -33,6 +35,11 @@ STOP_FRACTION = 0.1
 SMOOTHING = 0.3
 #: Shortest stop that ends a closing movement, seconds.
 MIN_PAUSE = 0.2
+#: Least closing of the palms, metres, for a motion to count as a grasp: far
+#: above rounding noise (a motionless trajectory "closes" by about 1e-17 m)
+#: and far below any approach to a box (the demonstrations start their last
+#: approach 5 cm outside each face, 10 cm apart).
+MIN_CLOSING = 0.01
 
 
 @dataclass(frozen=True)
@@ -91,8 +98,12 @@ def closing_speed(separation, times, smoothing=SMOOTHING):
 
 
 def grasp_instant(separation, times, stop_fraction=STOP_FRACTION, smoothing=SMOOTHING,
-                  min_pause=MIN_PAUSE):
-    """Index of the frame where the hands stop closing (see the module docstring)."""
+                  min_pause=MIN_PAUSE, min_closing=MIN_CLOSING):
+    """Index of the frame where the hands stop closing (see the module docstring).
+
+    Raises ``ValueError`` when the palms never close, or close by less than
+    ``min_closing`` metres in their main closing movement.
+    """
     separation = np.asarray(separation, dtype=float)
     if len(separation) < 3:
         raise ValueError(f"need at least 3 frames to find the grasp instant; got {len(separation)}")
@@ -109,22 +120,30 @@ def grasp_instant(separation, times, stop_fraction=STOP_FRACTION, smoothing=SMOO
             runs.append([start, end])
     last = len(separation) - 1
     start, end = max(runs, key=lambda r: separation[r[0]] - separation[min(r[1], last)])
+    closed = separation[start] - separation[min(end, last)]
+    if closed < min_closing:
+        raise ValueError(
+            f"the palms close by only {closed:.3g} m in their main closing movement (less "
+            f"than {min_closing} m): no grasp in this trajectory"
+        )
     return int(min(end, last))
 
 
 def estimate_grasp(body: Body, trajectory, times, stop_fraction=STOP_FRACTION,
-                   smoothing=SMOOTHING, min_pause=MIN_PAUSE) -> GraspEstimate:
+                   smoothing=SMOOTHING, min_pause=MIN_PAUSE,
+                   min_closing=MIN_CLOSING) -> GraspEstimate:
     """The FK estimate of the box a ``(T, 8)`` trajectory (radians) grasps.
 
     ``times`` (T,) in seconds. Raises ``ValueError`` naming a bad trajectory,
-    times, or a motion whose palms never close.
+    times, or a motion whose palms never close or close by less than
+    ``min_closing`` metres (a motionless trajectory).
     """
     trajectory = body.check_trajectory(trajectory)
     times = check_times(times, len(trajectory))
     palms = body.palm_positions(trajectory)
     separation = np.linalg.norm(palms[:, 1] - palms[:, 0], axis=1)
     midpoint = palms.mean(axis=1)
-    k = grasp_instant(separation, times, stop_fraction, smoothing, min_pause)
+    k = grasp_instant(separation, times, stop_fraction, smoothing, min_pause, min_closing)
     return GraspEstimate(
         separation=separation, midpoint=midpoint, grasp_index=k, grasp_time=float(times[k]),
         box_size=float(separation[k]), box_centre=midpoint[k].copy(),

@@ -99,3 +99,18 @@ def test_bad_covariances_are_named():
         bhattacharyya([0, 0], [1.0, -1.0], [0, 0], [1.0, 1.0])
     with pytest.raises(ValueError, match=r"cov_p must be \(2,\) variances or a \(2, 2\) matrix"):
         bhattacharyya([0, 0], np.eye(3), [0, 0], [1.0, 1.0])
+
+
+@pytest.mark.parametrize("mean", [[np.nan, 0.0], [0.0, np.inf]])
+def test_a_mean_that_is_not_finite_is_named_not_a_nan_distance(mean):
+    with pytest.raises(ValueError, match=r"mean_q must be finite, got \["):
+        bhattacharyya([0.0, 0.0], [1.0, 1.0], mean, [1.0, 1.0])
+    with pytest.raises(ValueError, match=r"mean_p must be finite"):
+        bhattacharyya(mean, [1.0, 1.0], [0.0, 0.0], [1.0, 1.0])
+
+
+def test_a_covariance_that_is_not_finite_is_named():
+    with pytest.raises(ValueError, match=r"cov_p must be finite"):
+        bhattacharyya([0, 0], [np.nan, 1.0], [0, 0], [1.0, 1.0])
+    with pytest.raises(ValueError, match=r"cov_q must be finite"):
+        bhattacharyya([0, 0], np.eye(2), [0, 0], [[1.0, np.inf], [np.inf, 1.0]])

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from robot.estimate import SMOOTHING, estimate_grasp, grasp_instant
+from robot.human import PSI_POSE
 from robot.icub import load_icub
 from robot.scripted import scripted_grasp
 
@@ -74,6 +75,27 @@ def test_palms_that_never_close_are_an_error():
     times = np.linspace(0, 1, 10)
     with pytest.raises(ValueError, match="never close"):
         grasp_instant(0.1 + times, times)
+
+
+def test_a_motionless_trajectory_grasps_nothing(body):
+    # Rounding noise in the palm separation used to pass for a closing: a 15.5 cm "box".
+    times = np.arange(60) / 30
+    still = np.tile(PSI_POSE, (60, 1))
+    with pytest.raises(ValueError, match=r"close by only .* m .*less than 0\.01 m.*no grasp"):
+        estimate_grasp(body, still, times)
+
+
+def test_a_closing_below_min_closing_is_an_error_above_it_an_estimate():
+    times = np.arange(90) / 30
+    for closing, ok in ((0.005, False), (0.02, True)):
+        s = np.interp(times, [0, 1, 2, 3], [0.3, 0.3, 0.3 - closing, 0.3 - closing])
+        if ok:
+            assert s[grasp_instant(s, times)] == pytest.approx(0.3 - closing, abs=1e-9)
+        else:
+            with pytest.raises(ValueError, match=r"close by only 0\.005 m"):
+                grasp_instant(s, times)
+    with pytest.raises(ValueError, match="close by only"):
+        grasp_instant(s, times, min_closing=0.03)
 
 
 @pytest.mark.parametrize(

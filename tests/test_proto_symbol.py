@@ -93,3 +93,22 @@ def test_default_dimension_and_bad_input():
         ProtoSymbolSpace([model, model], ["a", "a"])
     with pytest.raises(ValueError, match="n_components must be a positive integer, got 0"):
         ProtoSymbolSpace([model, point_model([1.0, 0.0, 0.0])], ["a", "b"], n_components=0)
+
+
+def test_identical_models_are_refused_naming_the_pair():
+    # Used to give stress nan and thousands of warnings from MDS.
+    a, b = point_model([0.0, 0.0, 0.0]), point_model([1.0, 0.0, 0.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=r"models 'x' and 'z' are at Eq\. 3 distance 0"):
+            ProtoSymbolSpace([a, b, a], ["x", "y", "z"])
+        with pytest.raises(ValueError, match=r"models 'x' and 'y' are at Eq\. 3 distance 0"):
+            ProtoSymbolSpace([a, a], ["x", "y"])
+
+
+@pytest.mark.parametrize("n_components", [4, 5, 10])
+def test_more_dimensions_than_m_minus_1_are_refused(n_components):
+    models = [point_model(p) for p in POINTS]
+    with pytest.raises(ValueError, match=rf"n_components = {n_components} exceeds M - 1 = 3"):
+        ProtoSymbolSpace(models, "abcd", n_components=n_components)
+    assert ProtoSymbolSpace(models, "abcd", n_components=3).coordinates_.shape == (4, 3)
