@@ -1,4 +1,9 @@
-"""Interpolation of proto symbols: new HMMs as mixtures of old ones (Huang 2013 Eq. 5-11)."""
+"""Interpolation of proto symbols: new HMMs as mixtures of old ones (Huang 2013 Eq. 5-11).
+
+:func:`interpolate` is the paper's rule; the other functions describe what it does to
+two proto symbols (stay times along c, the Eq. 8 interval, the Eq. 11 variance ratio)
+and build the control mixture with linearly mixed variances.
+"""
 
 import warnings
 
@@ -60,3 +65,53 @@ def interpolate(models, coefficients, **params):
         self_transition=(stay - 1.0) / stay,
         **params,
     )
+
+
+def linear_variance_mixture(models, coefficients):
+    """The Eq. 5-10 mixture of ``models`` but with variances mixed linearly, sum c_j sigma_j^2.
+
+    Not the paper's rule (Eq. 11 mixes them with c_j^2): a control that shows how
+    much of a mixture's place in the proto-symbol space its narrower variances decide.
+    """
+    coefficients = np.asarray(coefficients, dtype=float)
+    models = list(models)
+    mixed = interpolate(models, coefficients)
+    variances = np.tensordot(coefficients, np.stack([m.variances_ for m in models]), axes=1)
+    return LeftToRightHMM.from_parameters(mixed.means_, variances, mixed.self_transition_)
+
+
+def mixed_stay_times(models, coefficients):
+    """Stay times s_i (frames, ``(K, N)``) of ``models[0]`` mixed with ``models[1]``.
+
+    Row k is :func:`mimesis.interpolate` with coefficients ``(c_k, 1 - c_k)`` for the
+    ``K`` values of ``coefficients`` (Eq. 6: linear in c).
+    """
+    first, second = models
+    return np.array([interpolate([first, second], [c, 1.0 - c]).durations_
+                     for c in coefficients])
+
+
+def eq8_interval(models):
+    """The coefficients c for which mixing ``(c, 1 - c)`` of two models satisfies Eq. 8.
+
+    Every mixed stay time s_i(c) = s_i^(2) + c (s_i^(1) - s_i^(2)) must be at least one
+    frame. Returns ``(lo, hi)``, with ``-inf`` / ``inf`` where no state sets a bound;
+    it always contains [0, 1], since every s_i^(j) >= 1.
+    """
+    first, second = (np.asarray(m.durations_, dtype=float) for m in models)
+    slope = first - second
+    bound = np.divide(1.0 - second, slope, out=np.zeros_like(slope), where=slope != 0)
+    lo = bound[slope > 0].max(initial=-np.inf)
+    hi = bound[slope < 0].min(initial=np.inf)
+    return float(lo), float(hi)
+
+
+def variance_ratio(models, coefficients):
+    """Mean over states and joints of sum c_j^2 sigma_j^2 / sum c_j sigma_j^2 (Eq. 11).
+
+    1 at a vertex; for two models of equal variances 1 - 2 c (1 - c), 0.5 at c = 0.5.
+    """
+    coefficients = np.asarray(coefficients, dtype=float)
+    mixed = interpolate(models, coefficients)
+    linear = np.tensordot(coefficients, np.stack([m.variances_ for m in models]), axes=1)
+    return float(np.mean(mixed.variances_ / linear))

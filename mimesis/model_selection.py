@@ -1,4 +1,9 @@
-"""Choosing the number of HMM states by grouped cross-validation (Huang 2013 Sec. III)."""
+"""Held-out evaluation grouped by demonstration (Huang 2013 Sec. III, Inamura Sec. 3.2).
+
+Choosing the number of HMM states by grouped cross-validation (:func:`select_n_states`,
+the one-standard-error rule, several primitives' curves added) and recognising a
+repetition that no model was trained on (:func:`leave_one_out_recognition`).
+"""
 
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -7,6 +12,7 @@ import numpy as np
 from sklearn.model_selection import GroupKFold
 
 from .hmm import LeftToRightHMM, check_sequences
+from .recognition import recognize
 
 
 @dataclass(frozen=True)
@@ -87,8 +93,69 @@ def select_n_states(sequences, groups, candidates, n_folds=5, random_state=0, n_
     scores = np.array(flat).reshape(len(candidates), n_folds)
     mean = scores.mean(axis=1)
     sem = scores.std(axis=1, ddof=1) / np.sqrt(n_folds)
+    best, best_one_se = one_se_rule(candidates, mean, sem)
+    return StateSelection(candidates=candidates, scores=scores, mean=mean, sem=sem,
+                          best=best, best_one_se=best_one_se)
+
+
+def one_se_rule(candidates, mean, sem):
+    """``(best, one_se)``: the candidate of highest ``mean``, and the smallest candidate
+    whose mean is within one standard error (the best's ``sem``) of it.
+
+    The one-standard-error rule picks the simplest model that is not clearly worse.
+    ``candidates``, ``mean`` and ``sem`` are ``(n,)``; ``mean`` and ``sem`` finite.
+    """
+    candidates = np.asarray(candidates)
+    mean, sem = np.asarray(mean, dtype=float), np.asarray(sem, dtype=float)
+    if not (candidates.ndim == 1 and candidates.size and mean.shape == sem.shape
+            == candidates.shape):
+        raise ValueError(f"need one mean and one standard error per candidate; got shapes "
+                         f"{candidates.shape}, {mean.shape}, {sem.shape}")
+    if not (np.isfinite(mean).all() and np.isfinite(sem).all() and (sem >= 0).all()):
+        raise ValueError(f"means and standard errors must be finite, errors >= 0; got "
+                         f"{mean.tolist()}, {sem.tolist()}")
     top = int(np.argmax(mean))
     within = np.flatnonzero(mean >= mean[top] - sem[top])
-    return StateSelection(candidates=candidates, scores=scores, mean=mean, sem=sem,
-                          best=int(candidates[top]),
-                          best_one_se=int(candidates[within].min()))
+    return int(candidates[top]), int(candidates[within].min())
+
+
+def summed_selection(selections):
+    """The cross-validation curves of several primitives added: ``(mean, sem)`` per candidate.
+
+    ``selections`` are :class:`~mimesis.StateSelection` over the same candidates;
+    the primitives' folds are independent, so their standard errors add in quadrature.
+    """
+    selections = list(selections)
+    candidates = selections[0].candidates
+    for s in selections[1:]:
+        if not np.array_equal(s.candidates, candidates):
+            raise ValueError(f"candidates differ: {s.candidates.tolist()} and "
+                             f"{candidates.tolist()}")
+    mean = np.sum([s.mean for s in selections], axis=0)
+    sem = np.sqrt(np.sum([s.sem**2 for s in selections], axis=0))
+    return mean, sem
+
+
+def leave_one_out_recognition(demonstrations, repetition, models, n_states, cutoff_hz=5.0):
+    """Recognise one repetition of a primitive that none of the proto symbols was trained on.
+
+    The primitive's own model is refitted (``n_states`` states) on its other
+    repetitions; ``models`` (label -> fitted HMM) supply the other primitives.
+    ``demonstrations`` is a :class:`~mimesis.demonstrations.Demonstrations` (or
+    anything with its ``primitive``, ``sequences``, ``groups`` and ``cutoffs_hz``).
+    Returns ``(recognition, n_frames)`` for its ``cutoff_hz`` copy.
+    """
+    groups = np.asarray(demonstrations.groups)
+    if repetition not in groups:
+        raise ValueError(f"no repetition {repetition} of {demonstrations.primitive!r}; "
+                         f"it has {sorted(set(groups.tolist()))}")
+    held = [k for k, (g, cut) in enumerate(zip(groups, demonstrations.cutoffs_hz, strict=True))
+            if g == repetition and cut == cutoff_hz]
+    if not held:
+        raise ValueError(f"no {cutoff_hz!r} Hz copy of repetition {repetition} of "
+                         f"{demonstrations.primitive!r}")
+    train = [s for s, g in zip(demonstrations.sequences, groups, strict=True) if g != repetition]
+    candidates = dict(models)
+    candidates[demonstrations.primitive] = LeftToRightHMM(n_states).fit(train)
+    sequence = demonstrations.sequences[held[0]]
+    return recognize(sequence, candidates), len(sequence)

@@ -1,8 +1,10 @@
-"""Small analyses and figures of the book's chapters (matplotlib).
+"""Figures and tables of the book's chapters on the Mimesis Model (matplotlib).
 
 The drawings of bodies and raw demonstrations are in :mod:`robot.drawing`; this
-module holds what the chapters on abstraction, interpolation and generation
-(Huang 2013 Sec. II-B to II-D) compute from trained proto symbols and plot.
+module draws what the chapters on abstraction, interpolation and generation
+(Huang 2013 Sec. II-B to II-D) compute with :mod:`mimesis` (the analyses
+themselves live there: :mod:`mimesis.interpolation`, :mod:`mimesis.model_selection`,
+:mod:`mimesis.duration`).
 Every function returning a figure takes its numbers as arguments, so that what
 is drawn is what the chapter's tables show. Angles are plotted in degrees, times
 in seconds; frames are at ``sample_rate_hz``.
@@ -13,8 +15,10 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from mimesis import LeftToRightHMM, generate, interpolate, recognize
+from mimesis import interpolate
 from mimesis.generation import sample_normalised
+from mimesis.interpolation import mixed_stay_times, variance_ratio
+from mimesis.model_selection import summed_selection
 
 
 def _label(name):
@@ -49,21 +53,6 @@ def _span(values, decimals):
     return lo if lo == hi else f"{lo}-{hi}"
 
 
-def summed_selection(selections):
-    """The cross-validation curves of several primitives added: ``(mean, sem)`` per candidate.
-
-    ``selections`` are :class:`~mimesis.StateSelection` over the same candidates;
-    the primitives' folds are independent, so their standard errors add in quadrature.
-    """
-    selections = list(selections)
-    candidates = selections[0].candidates
-    for s in selections[1:]:
-        if not np.array_equal(s.candidates, candidates):
-            raise ValueError(f"candidates differ: {s.candidates.tolist()} and "
-                             f"{candidates.tolist()}")
-    mean = np.sum([s.mean for s in selections], axis=0)
-    sem = np.sqrt(np.sum([s.sem**2 for s in selections], axis=0))
-    return mean, sem
 
 
 def selection_curves(selections, marked=None):
@@ -135,66 +124,12 @@ def proto_symbol_space(space, mixtures=None):
     return fig
 
 
-def linear_variance_mixture(models, coefficients):
-    """The Eq. 5-10 mixture of ``models`` but with variances mixed linearly, sum c_j sigma_j^2.
-
-    Not the paper's rule (Eq. 11 mixes them with c_j^2): a control that shows how
-    much of a mixture's place in the proto-symbol space its narrower variances decide.
-    """
-    coefficients = np.asarray(coefficients, dtype=float)
-    mixed = interpolate(models, coefficients)
-    variances = np.tensordot(coefficients, np.stack([m.variances_ for m in models]), axes=1)
-    return LeftToRightHMM.from_parameters(mixed.means_, variances, mixed.self_transition_)
 
 
-def leave_one_out_recognition(demonstrations, repetition, models, n_states, cutoff_hz=5.0):
-    """Recognise one repetition of a primitive that none of the proto symbols was trained on.
-
-    The primitive's own model is refitted (``n_states`` states) on its other
-    repetitions; ``models`` (label -> fitted HMM) supply the other primitives.
-    ``demonstrations`` is a :class:`~mimesis.demonstrations.Demonstrations`.
-    Returns ``(recognition, n_frames)`` for its ``cutoff_hz`` copy.
-    """
-    groups = np.asarray(demonstrations.groups)
-    if repetition not in groups:
-        raise ValueError(f"no repetition {repetition} of {demonstrations.primitive!r}; "
-                         f"it has {sorted(set(groups.tolist()))}")
-    held = [k for k, (g, cut) in enumerate(zip(groups, demonstrations.cutoffs_hz, strict=True))
-            if g == repetition and cut == cutoff_hz]
-    if not held:
-        raise ValueError(f"no {cutoff_hz!r} Hz copy of repetition {repetition} of "
-                         f"{demonstrations.primitive!r}")
-    train = [s for s, g in zip(demonstrations.sequences, groups, strict=True) if g != repetition]
-    candidates = dict(models)
-    candidates[demonstrations.primitive] = LeftToRightHMM(n_states).fit(train)
-    sequence = demonstrations.sequences[held[0]]
-    return recognize(sequence, candidates), len(sequence)
 
 
-def mixed_stay_times(models, coefficients):
-    """Stay times s_i (frames, ``(K, N)``) of ``models[0]`` mixed with ``models[1]``.
-
-    Row k is :func:`mimesis.interpolate` with coefficients ``(c_k, 1 - c_k)`` for the
-    ``K`` values of ``coefficients`` (Eq. 6: linear in c).
-    """
-    first, second = models
-    return np.array([interpolate([first, second], [c, 1.0 - c]).durations_
-                     for c in coefficients])
 
 
-def eq8_interval(models):
-    """The coefficients c for which mixing ``(c, 1 - c)`` of two models satisfies Eq. 8.
-
-    Every mixed stay time s_i(c) = s_i^(2) + c (s_i^(1) - s_i^(2)) must be at least one
-    frame. Returns ``(lo, hi)``, with ``-inf`` / ``inf`` where no state sets a bound;
-    it always contains [0, 1], since every s_i^(j) >= 1.
-    """
-    first, second = (np.asarray(m.durations_, dtype=float) for m in models)
-    slope = first - second
-    bound = np.divide(1.0 - second, slope, out=np.zeros_like(slope), where=slope != 0)
-    lo = bound[slope > 0].max(initial=-np.inf)
-    hi = bound[slope < 0].min(initial=np.inf)
-    return float(lo), float(hi)
 
 
 def interpolation_panels(models, names, coefficients, joint, joint_name):
@@ -227,15 +162,6 @@ def interpolation_panels(models, names, coefficients, joint, joint_name):
     return fig
 
 
-def variance_ratio(models, coefficients):
-    """Mean over states and joints of sum c_j^2 sigma_j^2 / sum c_j sigma_j^2 (Eq. 11).
-
-    1 at a vertex; for two models of equal variances 1 - 2 c (1 - c), 0.5 at c = 0.5.
-    """
-    coefficients = np.asarray(coefficients, dtype=float)
-    mixed = interpolate(models, coefficients)
-    linear = np.tensordot(coefficients, np.stack([m.variances_ for m in models]), axes=1)
-    return float(np.mean(mixed.variances_ / linear))
 
 
 def sampled_motions(model, n_samples, random_state):
@@ -297,9 +223,6 @@ def generated_against_demonstrations(demonstrations, generated, joints, joint_na
     return fig
 
 
-def generated_lengths(model, n_samples, seeds):
-    """Length in frames of the motion generated from ``model`` with each seed, ``(S,)``."""
-    return np.array([len(generate(model, n_samples, random_state=s)) for s in seeds])
 
 
 def length_spread(coefficients, lengths, expected, sample_rate_hz, name):

@@ -3,7 +3,6 @@ import numpy as np
 import pytest
 
 from mimesis import LeftToRightHMM, ProtoSymbolSpace, StateSelection, generate, interpolate
-from mimesis.demonstrations import Demonstrations
 from replication import figures
 
 
@@ -49,56 +48,8 @@ def test_scene_rows_name_a_primitive_without_repetitions():
         figures.scene_rows(scenes())
 
 
-def test_summed_selection_adds_means_and_standard_errors_in_quadrature():
-    mean, sem = figures.summed_selection([selection([1, 2], [0.3, 0.0]),
-                                          selection([3, 5], [0.4, 1.0])])
-    np.testing.assert_allclose(mean, [4, 7])
-    np.testing.assert_allclose(sem, [0.5, 1.0])
 
 
-def test_summed_selection_refuses_different_candidates():
-    with pytest.raises(ValueError, match=r"candidates differ: \[2, 6\]"):
-        figures.summed_selection([selection([1, 2], [0, 0]),
-                                  selection([1, 2], [0, 0], candidates=(2, 6))])
-
-
-def test_eq8_interval_known_answer_and_its_edges():
-    # s^(1) = (2, 5, 4), s^(2) = (3, 1.5, 4): state 1 bounds c above at 2, state 2 below
-    # at (1 - 1.5) / 3.5; state 3 sets no bound.
-    lo, hi = figures.eq8_interval([A, B])
-    assert lo == pytest.approx(-0.5 / 3.5) and hi == pytest.approx(2.0)
-    with pytest.warns(UserWarning, match="negative"):
-        interpolate([A, B], [hi - 1e-6, 1 - hi + 1e-6])
-        with pytest.raises(ValueError, match="Eq. 8 violated in state 0"):
-            interpolate([A, B], [hi + 1e-3, 1 - hi - 1e-3])
-        with pytest.raises(ValueError, match="Eq. 8 violated in state 1"):
-            interpolate([A, B], [lo - 1e-3, 1 - lo + 1e-3])
-
-
-def test_eq8_interval_is_unbounded_for_equal_stay_times():
-    assert figures.eq8_interval([A, A]) == (-np.inf, np.inf)
-
-
-def test_mixed_stay_times_are_linear_in_c_with_the_anchors_at_the_ends():
-    stays = figures.mixed_stay_times([A, B], [0.0, 0.25, 1.0])
-    np.testing.assert_allclose(stays[0], B.durations_)
-    np.testing.assert_allclose(stays[2], A.durations_)
-    np.testing.assert_allclose(stays[1], 0.25 * A.durations_ + 0.75 * B.durations_)
-
-
-def test_variance_ratio_follows_the_c_squared_rule():
-    for c in (0.0, 0.2, 0.5, 1.0):
-        expected = 1 - 2 * c * (1 - c)
-        assert figures.variance_ratio([A, A], (c, 1 - c)) == pytest.approx(expected)
-    assert figures.variance_ratio([A, B], (0.5, 0.5)) == pytest.approx(0.5)
-
-
-def test_linear_variance_mixture_differs_from_interpolate_only_in_variances():
-    mixed = interpolate([A, B], [0.3, 0.7])
-    control = figures.linear_variance_mixture([A, B], [0.3, 0.7])
-    np.testing.assert_allclose(control.means_, mixed.means_)
-    np.testing.assert_allclose(control.self_transition_, mixed.self_transition_)
-    np.testing.assert_allclose(control.variances_, 0.3 * 0.05 + 0.7 * 0.2)
 
 
 def test_sampled_motions_average_is_what_generate_returns():
@@ -110,36 +61,6 @@ def test_sampled_motions_average_is_what_generate_returns():
         np.testing.assert_allclose([n[0], n[-1]], [s[0], s[-1]])
 
 
-def test_generated_lengths_are_the_lengths_of_generate():
-    lengths = figures.generated_lengths(B, 5, seeds=[0, 7])
-    assert lengths.tolist() == [len(generate(B, 5, random_state=s)) for s in (0, 7)]
-
-
-def demonstrations(truth, name, n_reps=3):
-    sequences = truth.sample(n_reps * 2, random_state=1)
-    return Demonstrations(primitive=name, sequences=sequences,
-                          groups=np.repeat(np.arange(1, n_reps + 1), 2),
-                          times=[np.arange(len(s)) / 30 for s in sequences],
-                          joint_names=("x", "y"), files=(),
-                          cutoffs_hz=(1.0, 5.0) * n_reps)
-
-
-def test_leave_one_out_recognition_recognises_the_held_out_repetition():
-    far = toy([[5, -5], [6, -5], [7, -5]])
-    demos = demonstrations(A, "a")
-    models = {"a": A, "b": far}
-    result, frames = figures.leave_one_out_recognition(demos, 2, models, n_states=3)
-    assert result.label == "a" and result.margin > 0
-    assert frames == len(demos.sequences[3])  # repetition 2's 5 Hz copy
-    assert models["a"] is A  # the caller's models are not replaced
-
-
-def test_leave_one_out_recognition_names_a_missing_repetition_or_copy():
-    demos = demonstrations(A, "a")
-    with pytest.raises(ValueError, match="no repetition 9 of 'a'; it has \\[1, 2, 3\\]"):
-        figures.leave_one_out_recognition(demos, 9, {"a": A, "b": B}, n_states=3)
-    with pytest.raises(ValueError, match="no 10.0 Hz copy of repetition 1"):
-        figures.leave_one_out_recognition(demos, 1, {"a": A, "b": B}, 3, cutoff_hz=10.0)
 
 
 def test_selection_curves_has_a_panel_per_view_and_a_curve_per_primitive():

@@ -4,6 +4,12 @@ import numpy as np
 import pytest
 
 from mimesis import LeftToRightHMM, interpolate
+from mimesis.interpolation import (
+    eq8_interval,
+    linear_variance_mixture,
+    mixed_stay_times,
+    variance_ratio,
+)
 
 
 def pair():
@@ -79,3 +85,54 @@ def test_models_must_match_and_exist():
         interpolate([a, other], [0.5, 0.5])
     with pytest.raises(ValueError, match="models is empty"):
         interpolate([], [])
+
+
+def toy(means, variance=0.05, stay=(2.0, 5.0, 4.0)):
+    """A 3-state, 2-D model with the given stay times s_i (frames)."""
+    stay = np.asarray(stay, dtype=float)
+    means = np.asarray(means, dtype=float)
+    return LeftToRightHMM.from_parameters(means, np.full(means.shape, variance),
+                                          (stay - 1.0) / stay)
+
+
+A = toy([[0, 0], [1, 0], [2, 0]], stay=(2.0, 5.0, 4.0))
+B = toy([[0, 1], [1, 2], [2, 3]], variance=0.2, stay=(3.0, 1.5, 4.0))
+
+
+def test_eq8_interval_known_answer_and_its_edges():
+    # s^(1) = (2, 5, 4), s^(2) = (3, 1.5, 4): state 1 bounds c above at 2, state 2 below
+    # at (1 - 1.5) / 3.5; state 3 sets no bound.
+    lo, hi = eq8_interval([A, B])
+    assert lo == pytest.approx(-0.5 / 3.5) and hi == pytest.approx(2.0)
+    with pytest.warns(UserWarning, match="negative"):
+        interpolate([A, B], [hi - 1e-6, 1 - hi + 1e-6])
+        with pytest.raises(ValueError, match="Eq. 8 violated in state 0"):
+            interpolate([A, B], [hi + 1e-3, 1 - hi - 1e-3])
+        with pytest.raises(ValueError, match="Eq. 8 violated in state 1"):
+            interpolate([A, B], [lo - 1e-3, 1 - lo + 1e-3])
+
+
+def test_eq8_interval_is_unbounded_for_equal_stay_times():
+    assert eq8_interval([A, A]) == (-np.inf, np.inf)
+
+
+def test_mixed_stay_times_are_linear_in_c_with_the_anchors_at_the_ends():
+    stays = mixed_stay_times([A, B], [0.0, 0.25, 1.0])
+    np.testing.assert_allclose(stays[0], B.durations_)
+    np.testing.assert_allclose(stays[2], A.durations_)
+    np.testing.assert_allclose(stays[1], 0.25 * A.durations_ + 0.75 * B.durations_)
+
+
+def test_variance_ratio_follows_the_c_squared_rule():
+    for c in (0.0, 0.2, 0.5, 1.0):
+        expected = 1 - 2 * c * (1 - c)
+        assert variance_ratio([A, A], (c, 1 - c)) == pytest.approx(expected)
+    assert variance_ratio([A, B], (0.5, 0.5)) == pytest.approx(0.5)
+
+
+def test_linear_variance_mixture_differs_from_interpolate_only_in_variances():
+    mixed = interpolate([A, B], [0.3, 0.7])
+    control = linear_variance_mixture([A, B], [0.3, 0.7])
+    np.testing.assert_allclose(control.means_, mixed.means_)
+    np.testing.assert_allclose(control.self_transition_, mixed.self_transition_)
+    np.testing.assert_allclose(control.variances_, 0.3 * 0.05 + 0.7 * 0.2)

@@ -1,7 +1,9 @@
 import numpy as np
 import pytest
 
-from mimesis import LeftToRightHMM, select_n_states
+from mimesis import LeftToRightHMM, StateSelection, select_n_states
+from mimesis.demonstrations import Demonstrations
+from mimesis.model_selection import leave_one_out_recognition, one_se_rule, summed_selection
 
 
 def demonstrations(n_demos=6, copies=3):
@@ -59,3 +61,83 @@ def test_bad_input():
         select_n_states(sequences, groups, candidates=[])
     with pytest.raises(ValueError, match="sequence 0 has .* frames, fewer than the 500 states"):
         select_n_states(sequences, groups, candidates=[2, 500])
+
+
+def toy(means, variance=0.05, stay=(2.0, 5.0, 4.0)):
+    """A 3-state, 2-D model with the given stay times s_i (frames)."""
+    stay = np.asarray(stay, dtype=float)
+    means = np.asarray(means, dtype=float)
+    return LeftToRightHMM.from_parameters(means, np.full(means.shape, variance),
+                                          (stay - 1.0) / stay)
+
+
+A = toy([[0, 0], [1, 0], [2, 0]], stay=(2.0, 5.0, 4.0))
+B = toy([[0, 1], [1, 2], [2, 3]], variance=0.2, stay=(3.0, 1.5, 4.0))
+
+
+def selection(mean, sem, candidates=(2, 4)):
+    mean = np.asarray(mean, dtype=float)
+    return StateSelection(np.asarray(candidates), np.zeros((len(mean), 5)), mean,
+                          np.asarray(sem, dtype=float), candidates[0], candidates[0])
+
+
+def test_summed_selection_adds_means_and_standard_errors_in_quadrature():
+    mean, sem = summed_selection([selection([1, 2], [0.3, 0.0]),
+                                          selection([3, 5], [0.4, 1.0])])
+    np.testing.assert_allclose(mean, [4, 7])
+    np.testing.assert_allclose(sem, [0.5, 1.0])
+
+
+def test_summed_selection_refuses_different_candidates():
+    with pytest.raises(ValueError, match=r"candidates differ: \[2, 6\]"):
+        summed_selection([selection([1, 2], [0, 0]),
+                                  selection([1, 2], [0, 0], candidates=(2, 6))])
+
+
+def held_out_demonstrations(truth, name, n_reps=3):
+    sequences = truth.sample(n_reps * 2, random_state=1)
+    return Demonstrations(primitive=name, sequences=sequences,
+                          groups=np.repeat(np.arange(1, n_reps + 1), 2),
+                          times=[np.arange(len(s)) / 30 for s in sequences],
+                          joint_names=("x", "y"), files=(),
+                          cutoffs_hz=(1.0, 5.0) * n_reps)
+
+
+def test_leave_one_out_recognition_recognises_the_held_out_repetition():
+    far = toy([[5, -5], [6, -5], [7, -5]])
+    demos = held_out_demonstrations(A, "a")
+    models = {"a": A, "b": far}
+    result, frames = leave_one_out_recognition(demos, 2, models, n_states=3)
+    assert result.label == "a" and result.margin > 0
+    assert frames == len(demos.sequences[3])  # repetition 2's 5 Hz copy
+    assert models["a"] is A  # the caller's models are not replaced
+
+
+def test_leave_one_out_recognition_names_a_missing_repetition_or_copy():
+    demos = held_out_demonstrations(A, "a")
+    with pytest.raises(ValueError, match="no repetition 9 of 'a'; it has \\[1, 2, 3\\]"):
+        leave_one_out_recognition(demos, 9, {"a": A, "b": B}, n_states=3)
+    with pytest.raises(ValueError, match="no 10.0 Hz copy of repetition 1"):
+        leave_one_out_recognition(demos, 1, {"a": A, "b": B}, 3, cutoff_hz=10.0)
+
+
+def test_one_se_rule_known_answers():
+    # Best at 8 (mean 3.0, SE 0.5): 6 is within 2.5, 4 is not.
+    assert one_se_rule([2, 4, 6, 8, 10], [0.0, 2.4, 2.6, 3.0, 2.9], [0.1] * 3 + [0.5, 0.1]) \
+        == (8, 6)
+    assert one_se_rule([2, 4], [1.0, 0.0], [0.0, 0.0]) == (2, 2)
+    # Exactly one SE below the best still counts.
+    assert one_se_rule([1, 2], [1.0, 1.5], [0.0, 0.5]) == (2, 1)
+
+
+def test_one_se_rule_is_what_select_n_states_reports():
+    sequences, groups = demonstrations()
+    s = select_n_states(sequences, groups, [2, 4, 6], n_folds=3)
+    assert one_se_rule(s.candidates, s.mean, s.sem) == (s.best, s.best_one_se)
+
+
+def test_one_se_rule_names_bad_input():
+    with pytest.raises(ValueError, match="one mean and one standard error per candidate"):
+        one_se_rule([2, 4], [1.0], [0.1])
+    with pytest.raises(ValueError, match="must be finite"):
+        one_se_rule([2, 4], [1.0, np.nan], [0.1, 0.1])
