@@ -344,6 +344,14 @@ def demonstrate(primitive, repetition, body=None):
     return demo
 
 
+def peak_angles(primitive, joints, body=None):
+    """Largest angle (radians) any of ``joints`` reaches in each clean repetition, ``(5,)``."""
+    body = load_human() if body is None else body
+    columns = [ARM_JOINTS.index(j) for j in joints]
+    return np.array([demonstrate(primitive, r, body).angles[:, columns].max()
+                     for r in range(1, N_REPETITIONS + 1)])
+
+
 def repetition_seed(primitive, repetition):
     """The seed of one repetition, derived from :data:`BASE_SEED`."""
     return BASE_SEED + 100 * PRIMITIVES.index(primitive) + repetition

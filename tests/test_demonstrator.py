@@ -205,3 +205,11 @@ def test_via_path_passes_the_knots_at_rest():
     np.testing.assert_allclose(velocity, velocity[::-1], atol=1e-12)  # symmetric bell
     np.testing.assert_allclose(path[10:, 1], -1.0)
     np.testing.assert_allclose(dem.minimum_jerk(np.array([0.0, 0.5, 1.0])), [0.0, 0.5, 1.0])
+
+
+def test_peak_angles_are_the_clean_motions_maxima(regenerated, human):
+    _, made = regenerated
+    peaks = dem.peak_angles("high_box", ("l_elbow", "r_elbow"), human)
+    expected = [d.angles[:, [3, 7]].max() for d in made["high_box"]]
+    np.testing.assert_array_equal(peaks, expected)
+    assert (peaks < human.upper[3]).all()
