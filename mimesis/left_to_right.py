@@ -1,0 +1,152 @@
+"""Forward-backward and Viterbi for a left-to-right model with an exit, in log space.
+
+The model: N emitting states entered in the first one; from state i the next frame
+is in state i with probability a_ii and in state i + 1 with probability 1 - a_ii;
+from the last state, 1 - a_NN is the probability of leaving the model (HTK's exit
+state). A sequence of T frames is admissible only along state paths that start in
+state 0, move to the same or the next state at each frame and leave the last
+state after frame T: so every sequence ends in the last state, and T >= N.
+
+The recursions are Rabiner's (1989, Eq. 19-20 forward, 23-25 backward, 37-38 for
+the posteriors and expected transition counts) restricted to the two
+predecessors of each state and closed by the exit; log P(O) is the likelihood
+P(O | proto symbol) that Inamura computes "by forward algorithm" (Inamura Sec. 3.2,
+the quantity compared by Eq. 5-6). Everything is in log space
+and vectorised over states, so it works for any emission model given as the
+``(T, N)`` log emission densities (or probabilities) of each frame in each state.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Posteriors:
+    """What :func:`forward_backward` returns for one sequence.
+
+    Attributes
+    ----------
+    log_likelihood : float
+        log P(O) (nats).
+    gamma : ndarray (T, N)
+        State posteriors P(q_t = i | O); each row sums to 1, ``gamma[0, 0]`` and
+        ``gamma[-1, -1]`` are 1.
+    stay : ndarray (N,)
+        Expected number of i -> i transitions.
+    leave : ndarray (N,)
+        Expected number of transitions out of i: to i + 1, or for the last state
+        to the exit, which every sequence takes once (``leave[-1] == 1``).
+    """
+
+    log_likelihood: float
+    gamma: np.ndarray
+    stay: np.ndarray
+    leave: np.ndarray
+
+
+def _check(log_b, self_transition):
+    log_b = np.asarray(log_b, dtype=float)
+    a = np.asarray(self_transition, dtype=float)
+    if log_b.ndim != 2:
+        raise ValueError(f"log_b must be (T, N), got shape {log_b.shape}")
+    if a.shape != (log_b.shape[1],):
+        raise ValueError(f"self_transition must have shape ({log_b.shape[1]},), got {a.shape}")
+    bad = np.flatnonzero(~((a >= 0) & (a < 1)))
+    if bad.size:
+        raise ValueError(f"self_transition of state {bad[0]} must lie in [0, 1), got {a[bad[0]]}")
+    if np.isnan(log_b).any() or np.isposinf(log_b).any():
+        t, i = np.argwhere(np.isnan(log_b) | np.isposinf(log_b))[0]
+        raise ValueError(f"log_b holds {log_b[t, i]} at frame {t}, state {i}")
+    with np.errstate(divide="ignore"):
+        return log_b, np.log(a), np.log1p(-a)
+
+
+def _forward(log_b, log_stay, log_move):
+    """Log forward variables alpha, ``(T, N)``: log P(o_1..o_t, q_t = i) (Rabiner Eq. 19-20)."""
+    n_frames, n_states = log_b.shape
+    alpha = np.full((n_frames, n_states), -np.inf)
+    alpha[0, 0] = log_b[0, 0]
+    moved = np.full(n_states, -np.inf)
+    for t in range(1, n_frames):
+        np.add(alpha[t - 1, :-1], log_move[:-1], out=moved[1:])
+        np.logaddexp(alpha[t - 1] + log_stay, moved, out=alpha[t])
+        alpha[t] += log_b[t]
+    return alpha
+
+
+def log_likelihood(log_b, self_transition):
+    """log P(O) (nats) of one sequence: every admissible path, leaving the last state at the end.
+
+    ``log_b`` is ``(T, N)``, the log emission density of frame t in state i;
+    ``self_transition`` the ``(N,)`` a_ii in [0, 1). The forward recursion (Rabiner
+    Eq. 19-21; Inamura Sec. 3.2) closed by the exit: log P(O) = alpha_T(N) + log(1 - a_NN).
+    Returns -inf when T < N (no admissible path).
+    """
+    log_b, log_stay, log_move = _check(log_b, self_transition)
+    if len(log_b) < log_b.shape[1]:
+        return -np.inf
+    return float(_forward(log_b, log_stay, log_move)[-1, -1] + log_move[-1])
+
+
+def forward_backward(log_b, self_transition):
+    """State posteriors and expected transition counts of one sequence, as :class:`Posteriors`.
+
+    Forward as in :func:`log_likelihood`; backward (Rabiner Eq. 23-24) from
+    beta_T(N) = log(1 - a_NN) (the exit) and beta_T(i) = -inf for i < N;
+    gamma_t(i) = alpha_t(i) beta_t(i) / P(O) (Eq. 27), and the expected
+    transition counts sum xi_t(i, j) (Eq. 37) over t for j = i and j = i + 1.
+    Raises ``ValueError`` when the sequence has no admissible path (T < N, or
+    every path has zero probability).
+    """
+    log_b, log_stay, log_move = _check(log_b, self_transition)
+    n_frames, n_states = log_b.shape
+    if n_frames < n_states:
+        raise ValueError(f"a sequence of {n_frames} frames has no path through {n_states} "
+                         "states (each state emits at least one frame)")
+    alpha = _forward(log_b, log_stay, log_move)
+    total = alpha[-1, -1] + log_move[-1]
+    if not np.isfinite(total):
+        raise ValueError("the sequence has probability zero under this model: every "
+                         "admissible path passes a frame of zero emission probability")
+    beta = np.full((n_frames, n_states), -np.inf)
+    beta[-1, -1] = log_move[-1]
+    # emitted[t] = log b_i(o_{t+1}) + beta_{t+1}(i), the part shared by the two successors
+    emitted = np.empty((n_frames - 1, n_states))
+    for t in range(n_frames - 2, -1, -1):
+        np.add(log_b[t + 1], beta[t + 1], out=emitted[t])
+        np.add(emitted[t], log_stay, out=beta[t])
+        np.logaddexp(beta[t, :-1], emitted[t, 1:] + log_move[:-1], out=beta[t, :-1])
+    gamma = np.exp(alpha + beta - total)
+    stay = np.exp(alpha[:-1] + log_stay + emitted - total).sum(axis=0)
+    leave = np.exp(alpha[:-1, :-1] + log_move[:-1] + emitted[:, 1:] - total).sum(axis=0)
+    return Posteriors(log_likelihood=float(total), gamma=gamma, stay=stay,
+                      leave=np.append(leave, 1.0))
+
+
+def viterbi(log_b, self_transition):
+    """The most probable admissible state path of one sequence (Rabiner Eq. 32-35, with the exit).
+
+    Returns ``(log_prob, states)``: the path's log joint probability with the
+    sequence (nats, exit included) and its ``(T,)`` int states, starting at 0 and
+    ending at N - 1. Raises ``ValueError`` when T < N.
+    """
+    log_b, log_stay, log_move = _check(log_b, self_transition)
+    n_frames, n_states = log_b.shape
+    if n_frames < n_states:
+        raise ValueError(f"a sequence of {n_frames} frames has no path through {n_states} "
+                         "states (each state emits at least one frame)")
+    delta = np.full(n_states, -np.inf)
+    delta[0] = log_b[0, 0]
+    moved_in = np.zeros((n_frames, n_states), dtype=bool)
+    moved = np.full(n_states, -np.inf)
+    for t in range(1, n_frames):
+        stayed = delta + log_stay
+        moved[1:] = delta[:-1] + log_move[:-1]
+        moved_in[t] = moved > stayed
+        delta = np.maximum(stayed, moved) + log_b[t]
+    states = np.empty(n_frames, dtype=int)
+    states[-1] = n_states - 1
+    for t in range(n_frames - 1, 0, -1):
+        states[t - 1] = states[t] - moved_in[t, states[t]]
+    return float(delta[-1] + log_move[-1]), states
