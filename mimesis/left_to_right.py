@@ -45,11 +45,11 @@ class Posteriors:
     leave: np.ndarray
 
 
-def _check(log_b, self_transition):
+def _check(log_b, self_transition, name="log_b"):
     log_b = np.asarray(log_b, dtype=float)
     a = np.asarray(self_transition, dtype=float)
     if log_b.ndim != 2:
-        raise ValueError(f"log_b must be (T, N), got shape {log_b.shape}")
+        raise ValueError(f"{name} must be (T, N), got shape {log_b.shape}")
     if a.shape != (log_b.shape[1],):
         raise ValueError(f"self_transition must have shape ({log_b.shape[1]},), got {a.shape}")
     bad = np.flatnonzero(~((a >= 0) & (a < 1)))
@@ -57,19 +57,21 @@ def _check(log_b, self_transition):
         raise ValueError(f"self_transition of state {bad[0]} must lie in [0, 1), got {a[bad[0]]}")
     if np.isnan(log_b).any() or np.isposinf(log_b).any():
         t, i = np.argwhere(np.isnan(log_b) | np.isposinf(log_b))[0]
-        raise ValueError(f"log_b holds {log_b[t, i]} at frame {t}, state {i}")
+        raise ValueError(f"{name} holds {log_b[t, i]} at frame {t}, state {i}")
     with np.errstate(divide="ignore"):
         return log_b, np.log(a), np.log1p(-a)
 
 
 def _forward(log_b, log_stay, log_move):
-    """Log forward variables alpha, ``(T, N)``: log P(o_1..o_t, q_t = i) (Rabiner Eq. 19-20)."""
-    n_frames, n_states = log_b.shape
-    alpha = np.full((n_frames, n_states), -np.inf)
-    alpha[0, 0] = log_b[0, 0]
-    moved = np.full(n_states, -np.inf)
-    for t in range(1, n_frames):
-        np.add(alpha[t - 1, :-1], log_move[:-1], out=moved[1:])
+    """Log forward variables of K sequences, ``(T, K, N)`` like log_b (Rabiner Eq. 19-20).
+
+    alpha_t(i) = log P(o_1..o_t, q_t = i); only states i and i - 1 precede state i.
+    """
+    alpha = np.full(log_b.shape, -np.inf)
+    alpha[0, :, 0] = log_b[0, :, 0]
+    moved = np.full(log_b.shape[1:], -np.inf)
+    for t in range(1, len(log_b)):
+        np.add(alpha[t - 1, :, :-1], log_move[:-1], out=moved[:, 1:])
         np.logaddexp(alpha[t - 1] + log_stay, moved, out=alpha[t])
         alpha[t] += log_b[t]
     return alpha
@@ -86,7 +88,7 @@ def log_likelihood(log_b, self_transition):
     log_b, log_stay, log_move = _check(log_b, self_transition)
     if len(log_b) < log_b.shape[1]:
         return -np.inf
-    return float(_forward(log_b, log_stay, log_move)[-1, -1] + log_move[-1])
+    return float(_forward(log_b[:, None], log_stay, log_move)[-1, 0, -1] + log_move[-1])
 
 
 def forward_backward(log_b, self_transition):
@@ -99,29 +101,58 @@ def forward_backward(log_b, self_transition):
     Raises ``ValueError`` when the sequence has no admissible path (T < N, or
     every path has zero probability).
     """
-    log_b, log_stay, log_move = _check(log_b, self_transition)
-    n_frames, n_states = log_b.shape
-    if n_frames < n_states:
-        raise ValueError(f"a sequence of {n_frames} frames has no path through {n_states} "
-                         "states (each state emits at least one frame)")
+    return forward_backward_many([log_b], self_transition)[0]
+
+
+def forward_backward_many(log_bs, self_transition):
+    """:func:`forward_backward` of each ``(T_k, N)`` array of ``log_bs``, computed together.
+
+    The recursions run once over the longest sequence for all K sequences at once
+    (padded), which is what makes multi-sequence EM fast. Returns a list of
+    :class:`Posteriors`; errors name the sequence index.
+    """
+    checked = [_check(log_b, self_transition, f"log_b of sequence {k}")
+               for k, log_b in enumerate(log_bs)]
+    if not checked:
+        raise ValueError("log_bs is empty: need at least one (T, N) array")
+    _, log_stay, log_move = checked[0]
+    n_states = len(log_stay)
+    lengths = np.array([len(log_b) for log_b, _, _ in checked])
+    for k, (log_b, _, _) in enumerate(checked):
+        if log_b.shape[1] != n_states:
+            raise ValueError(f"log_b of sequence {k} has {log_b.shape[1]} states, "
+                             f"sequence 0 has {n_states}")
+        if len(log_b) < n_states:
+            raise ValueError(f"sequence {k}: a sequence of {len(log_b)} frames has no path "
+                             f"through {n_states} states (each state emits at least one frame)")
+    n_frames = lengths.max()
+    log_b = np.zeros((n_frames, len(checked), n_states))  # zero past each sequence's end
+    for k, (seq, _, _) in enumerate(checked):
+        log_b[:len(seq), k] = seq
     alpha = _forward(log_b, log_stay, log_move)
-    total = alpha[-1, -1] + log_move[-1]
-    if not np.isfinite(total):
-        raise ValueError("the sequence has probability zero under this model: every "
-                         "admissible path passes a frame of zero emission probability")
-    beta = np.full((n_frames, n_states), -np.inf)
-    beta[-1, -1] = log_move[-1]
+    columns = np.arange(len(checked))
+    total = alpha[lengths - 1, columns, -1] + log_move[-1]
+    if not np.all(np.isfinite(total)):
+        raise ValueError(f"sequence {np.flatnonzero(~np.isfinite(total))[0]} has probability "
+                         "zero under this model: every admissible path passes a frame of zero "
+                         "emission probability")
+    # backward; beta is -inf after each sequence's end, and the exit at its last frame
+    beta = np.full(log_b.shape, -np.inf)
+    beta[n_frames - 1, lengths == n_frames, -1] = log_move[-1]
     # emitted[t] = log b_i(o_{t+1}) + beta_{t+1}(i), the part shared by the two successors
-    emitted = np.empty((n_frames - 1, n_states))
+    emitted = np.empty((n_frames - 1, *log_b.shape[1:]))
     for t in range(n_frames - 2, -1, -1):
         np.add(log_b[t + 1], beta[t + 1], out=emitted[t])
         np.add(emitted[t], log_stay, out=beta[t])
-        np.logaddexp(beta[t, :-1], emitted[t, 1:] + log_move[:-1], out=beta[t, :-1])
-    gamma = np.exp(alpha + beta - total)
-    stay = np.exp(alpha[:-1] + log_stay + emitted - total).sum(axis=0)
-    leave = np.exp(alpha[:-1, :-1] + log_move[:-1] + emitted[:, 1:] - total).sum(axis=0)
-    return Posteriors(log_likelihood=float(total), gamma=gamma, stay=stay,
-                      leave=np.append(leave, 1.0))
+        np.logaddexp(beta[t, :, :-1], emitted[t, :, 1:] + log_move[:-1], out=beta[t, :, :-1])
+        beta[t, lengths == t + 1, -1] = log_move[-1]
+    gamma = np.exp(alpha + beta - total[:, None])
+    stay = np.exp(alpha[:-1] + log_stay + emitted - total[:, None]).sum(axis=0)
+    leave = np.exp(alpha[:-1, :, :-1] + log_move[:-1] + emitted[:, :, 1:]
+                   - total[:, None]).sum(axis=0)
+    return [Posteriors(log_likelihood=float(total[k]), gamma=gamma[:lengths[k], k],
+                       stay=stay[k], leave=np.append(leave[k], 1.0))
+            for k in range(len(checked))]
 
 
 def viterbi(log_b, self_transition):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.special import logsumexp
 
-from mimesis.left_to_right import forward_backward, log_likelihood, viterbi
+from mimesis.left_to_right import forward_backward, forward_backward_many, log_likelihood, viterbi
 
 
 def admissible_paths(n_frames, n_states):
@@ -76,6 +76,19 @@ def test_posteriors_are_consistent():
     np.testing.assert_allclose(post.leave, 1.0, atol=1e-9)  # each state is left exactly once
 
 
+def test_many_sequences_together_equal_each_alone():
+    a = random_case(1, 4, 10)[1]
+    log_bs = [random_case(n_frames, 4, 11 + n_frames)[0] for n_frames in (9, 4, 15, 9)]
+    for post, log_b in zip(forward_backward_many(log_bs, a), log_bs, strict=True):
+        total, gamma, stay, leave, *_ = brute_force(log_b, a)
+        assert post.log_likelihood == pytest.approx(total, abs=1e-9)
+        np.testing.assert_allclose(post.gamma, gamma, atol=1e-9)
+        np.testing.assert_allclose(post.stay, stay, atol=1e-9)
+        np.testing.assert_allclose(post.leave, leave, atol=1e-9)
+    with pytest.raises(ValueError, match="sequence 1: a sequence of 3 frames has no path"):
+        forward_backward_many([log_bs[0], log_bs[0][:3]], a)
+
+
 def test_sequence_as_long_as_the_model_has_one_path():
     log_b, a = random_case(4, 4, 5)
     post = forward_backward(log_b, a)
@@ -119,7 +132,7 @@ def test_bad_input_is_named():
     with pytest.raises(ValueError, match=r"self_transition must have shape \(3,\)"):
         log_likelihood(log_b, [0.5, 0.5])
     log_b[4, 1] = np.nan
-    with pytest.raises(ValueError, match="log_b holds nan at frame 4, state 1"):
+    with pytest.raises(ValueError, match="holds nan at frame 4, state 1"):
         forward_backward(log_b, a)
     with pytest.raises(ValueError, match="probability zero"):
         forward_backward(np.full((6, 3), -np.inf), a)
