@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .hmm import sample_paths
+from .hmm import check_fitted, sample_paths
 
 
 def time_normalise(outputs, lengths, n_frames):
@@ -29,11 +29,15 @@ def sample_normalised(model, n_samples=30, random_state=None):
 
     Returns ``(samples, normalised)``: the ``n_samples`` sampled ``(T_k, D)``
     motions and the same time-normalised to ``(n_samples, T_u, D)`` (Eq. 12),
-    T_u the rounded mean of the sampled lengths.
+    T_u the rounded mean of the sampled lengths. ``random_state`` defaults to the
+    model's own.
     """
-    if not (isinstance(n_samples, int | np.integer) and n_samples >= 1):
+    check_fitted(model)
+    if isinstance(n_samples, bool) or not (isinstance(n_samples, int | np.integer)
+                                           and n_samples >= 1):
         raise ValueError(f"n_samples must be a positive integer, got {n_samples!r}")
-    outputs, lengths = sample_paths(model, n_samples, np.random.default_rng(random_state))
+    rng = np.random.default_rng(model.random_state if random_state is None else random_state)
+    outputs, lengths = sample_paths(model, n_samples, rng)
     normalised = time_normalise(outputs, lengths, int(round(lengths.mean())))
     return [out[:n] for out, n in zip(outputs, lengths, strict=True)], normalised
 
@@ -46,6 +50,7 @@ def generate(model, n_samples=30, random_state=None):
     to a common length T_u (Eq. 12) and averaged frame by frame. T_u is the
     rounded mean of the sampled lengths, so mixed durations carry over into the
     generated motion. Returns a ``(T_u, D)`` array in the units of the training data.
+    ``random_state`` defaults to the model's own.
 
     The reference C++ code draws 30 output sequences over 10 state sequences;
     here every sample has its own state sequence.

@@ -1,26 +1,23 @@
 """Left-to-right continuous HMM: the proto symbol of the Mimesis Model.
 
 One diagonal Gaussian per state, start fixed in the first state, only self and
-next-state transitions (Huang 2013 Sec. II-A), trained by Baum-Welch through
-``hmmlearn.hmm.GaussianHMM``.
+next-state transitions (Huang 2013 Sec. II-A) and an exit from the last state
+(HTK's semantics, as in the reference code), trained by Baum-Welch on the
+recursions of :mod:`mimesis.left_to_right`, with hmmlearn's Gaussian log-densities.
 """
 
+import numbers
+
 import numpy as np
-from hmmlearn.hmm import GaussianHMM
-from sklearn.exceptions import NotFittedError
+from hmmlearn.stats import log_multivariate_normal_density
+from sklearn.base import BaseEstimator
+from sklearn.utils.validation import check_is_fitted
 
+from .left_to_right import forward_backward_many, log_likelihood
 
-class _FlooredGaussianHMM(GaussianHMM):
-    """A GaussianHMM whose M-step keeps every variance at least ``min_covar``.
-
-    hmmlearn itself uses ``min_covar`` only in its own initialisation, which is
-    switched off here (``init_params=""``), so the floor is applied after each
-    M-step instead.
-    """
-
-    def _do_mstep(self, stats):
-        super()._do_mstep(stats)
-        self._covars_ = np.maximum(self._covars_, self.min_covar)
+MAX_SAMPLED_FRAMES = 1_000_000
+"""Longest sequence :func:`sample_paths` draws (about 2.8 h at 100 Hz): a state with a_ii
+close to 1 would otherwise ask for an output array of tens of GiB."""
 
 
 def check_sequences(sequences, min_length=1):
@@ -65,30 +62,73 @@ def check_fitted(model):
     """Raise ``NotFittedError`` unless ``model`` is a fitted :class:`LeftToRightHMM`."""
     if not isinstance(model, LeftToRightHMM):
         raise TypeError(f"expected a LeftToRightHMM, got {type(model).__name__}")
-    if not hasattr(model, "means_"):
-        raise NotFittedError(
-            "this LeftToRightHMM is not fitted yet: call fit() or build it with "
-            "LeftToRightHMM.from_parameters()"
-        )
+    check_is_fitted(model, "means_", msg="this LeftToRightHMM is not fitted yet: call fit() or "
+                                         "build it with LeftToRightHMM.from_parameters()")
 
 
-class LeftToRightHMM:
-    """Left-to-right continuous HMM with one diagonal Gaussian per state.
+def _check_integer(name, value, minimum):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+
+
+def _check_real(name, value, positive):
+    if (isinstance(value, bool) or not isinstance(value, numbers.Real)
+            or not np.isfinite(value) or value < 0 or (positive and value == 0)):
+        kind = "positive" if positive else "non-negative"
+        raise ValueError(f"{name} must be a finite {kind} number, got {value!r}")
+
+
+def _overflow_error(sequences):
+    """The error for data whose Gaussian statistics overflow float64, naming the largest value."""
+    k = int(np.argmax([np.abs(seq).max() for seq in sequences]))
+    t, d = np.unravel_index(np.argmax(np.abs(sequences[k])), sequences[k].shape)
+    return ValueError(
+        f"sequence {k} holds {sequences[k][t, d]:g} at frame {t}, column {d}: too large for "
+        "Gaussian statistics in float64 (its squared distance to a state mean overflows); "
+        "rescale the data"
+    )
+
+
+def _log_densities(sequences, means, variances):
+    """``(T_k, N)`` diagonal Gaussian log-densities of each sequence's frames in each state."""
+    frames = np.concatenate(sequences)
+    log_b = log_multivariate_normal_density(frames, means, variances, "diag")
+    if not np.all(np.isfinite(log_b)):
+        raise _overflow_error(sequences)
+    return np.split(log_b, np.cumsum([len(seq) for seq in sequences])[:-1])
+
+
+def _e_step(sequences, means, variances, self_transition):
+    """:class:`~mimesis.left_to_right.Posteriors` of each sequence (Rabiner Eq. 27, 37)."""
+    return forward_backward_many(_log_densities(sequences, means, variances), self_transition)
+
+
+class LeftToRightHMM(BaseEstimator):
+    """Left-to-right continuous HMM with one diagonal Gaussian per state and an exit.
+
+    A sequence enters the first state; from state i each next frame is in state i
+    with probability a_ii and in state i + 1 with probability 1 - a_ii; from the
+    last state, 1 - a_NN is the probability of leaving the model after the
+    current frame. Every sequence therefore starts in the first state, visits
+    every state and ends in the last one (HTK's model, used by the reference
+    C++ code); a sequence shorter than N frames has probability zero.
 
     Parameters
     ----------
     n_states : int
         Number of emitting states N.
     random_state : int, numpy Generator or None
-        Default seed of :meth:`sample`. Fitting is deterministic and does not use it.
+        Default seed of :meth:`sample` and of :func:`mimesis.generate`. Fitting is
+        deterministic and does not use it.
     n_iter : int
         Maximum number of Baum-Welch (EM) iterations.
     tol : float
-        EM stops when the training log-likelihood gains less than this (nats).
+        EM stops when an iteration gains less than this in training
+        log-likelihood (nats).
     variance_floor : float
         Lower bound on every state variance, in the squared units of the data
         (rad^2 for joint angles; the default 1e-4 rad^2 is a standard deviation of
-        0.01 rad, 0.57 deg), applied at the start and after every M-step so that no
+        0.01 rad, 0.57 deg), applied at the start and in every M-step so that no
         state collapses onto a few frames.
 
     Attributes
@@ -102,109 +142,98 @@ class LeftToRightHMM:
         and for the last state 1 - a_NN is the probability of leaving the model.
     durations_ : ndarray (N,)
         Expected number of frames spent in each state, s_i = 1 / (1 - a_ii)
-        (Huang Eq. 5).
+        (Huang Eq. 5); their sum is the expected length of a sequence.
     n_iter_ : int
         EM iterations run (0 for a model built by :meth:`from_parameters`).
     converged_ : bool
         Whether EM met ``tol`` before ``n_iter`` iterations.
+    log_likelihoods_ : ndarray (n_iter_ + 1,)
+        Total training log-likelihood (nats) of the starting model and after each
+        EM iteration; EM never lets it decrease. The last entry is the fitted
+        model's.
 
     Notes
     -----
-    hmmlearn has no exit state (HTK, used by the reference C++ code, has one): its
-    last state never ends, so Baum-Welch gives a_NN = 1. After training, the last
-    state's duration is instead estimated as the expected number of frames the
-    trained model spends in it per training sequence (the sum of its state
-    posteriors over all frames divided by the number of sequences, at least 1), and
-    a_NN is set to 1 - 1 / s_N. :meth:`score` still uses hmmlearn's forward
-    algorithm, in which a sequence may end in any state.
+    Baum-Welch (Rabiner 1989, Eq. 40, and its Gaussian form, Eq. 53-54): the E-step
+    is :func:`mimesis.left_to_right.forward_backward_many` on hmmlearn's diagonal
+    Gaussian log-densities; the M-step sets each state's mean and variance to the
+    posterior-weighted mean and variance of the frames (variances floored) and
+    a_ii = stay_i / (stay_i + leave_i), the expected i -> i transitions over all
+    expected transitions out of i. Every training sequence leaves each state
+    once, the last one through the exit, so 1 - a_NN is learned like the others.
 
     Training starts from an even split of every sequence into N segments (means
     and variances of the frames in each segment, pooled over sequences; a k-means
     start would scramble the state order), with a_ii = 1 - N / mean(T_k) but at
-    least 0.5 (a zero would stay zero in EM). The start probability and the
-    banded shape of the transition matrix stay fixed during EM.
+    least 0.5 (a zero would stay zero in EM).
     """
 
     def __init__(self, n_states=10, random_state=None, *, n_iter=100, tol=1e-2,
                  variance_floor=1e-4):
         self.n_states = n_states
+        self.random_state = random_state
         self.n_iter = n_iter
         self.tol = tol
         self.variance_floor = variance_floor
-        self.random_state = random_state
 
     def _check_params(self):
-        if not (isinstance(self.n_states, int | np.integer) and self.n_states >= 1):
-            raise ValueError(f"n_states must be a positive integer, got {self.n_states!r}")
-        if not (isinstance(self.n_iter, int | np.integer) and self.n_iter >= 1):
-            raise ValueError(f"n_iter must be a positive integer, got {self.n_iter!r}")
-        if not self.variance_floor > 0:
-            raise ValueError(f"variance_floor must be > 0, got {self.variance_floor!r}")
+        _check_integer("n_states", self.n_states, 1)
+        _check_integer("n_iter", self.n_iter, 1)
+        _check_real("tol", self.tol, positive=False)
+        _check_real("variance_floor", self.variance_floor, positive=True)
 
-    def _build_hmm(self, means, variances, self_transition):
-        n = len(means)
-        transmat = np.diag(self_transition)
-        transmat[np.arange(n - 1), np.arange(1, n)] = 1.0 - self_transition[:-1]
-        transmat[-1, -1] = 1.0  # hmmlearn cannot leave the last state
-        startprob = np.zeros(n)
-        startprob[0] = 1.0
-        hmm = _FlooredGaussianHMM(
-            n_components=n, covariance_type="diag", min_covar=self.variance_floor,
-            covars_prior=0.0, covars_weight=1.0, n_iter=self.n_iter, tol=self.tol,
-            params="tmc", init_params="", implementation="log",
-        )
-        hmm.startprob_ = startprob
-        hmm.transmat_ = transmat
-        hmm.n_features = means.shape[1]
-        hmm.means_ = np.array(means, dtype=float)
-        hmm.covars_ = np.array(variances, dtype=float)
-        return hmm
-
-    def _set_fitted(self, hmm, self_transition):
-        self.hmm_ = hmm
-        self.means_ = hmm.means_.copy()
-        self.variances_ = hmm.covars_.diagonal(axis1=1, axis2=2).copy()
+    def _set_parameters(self, means, variances, self_transition):
+        self.means_ = np.asarray(means, dtype=float)
+        self.variances_ = np.asarray(variances, dtype=float)
         self.self_transition_ = np.asarray(self_transition, dtype=float)
         self.durations_ = 1.0 / (1.0 - self.self_transition_)
+
+    def _m_step(self, frames, posteriors):
+        """Means, floored variances and a_ii from the posteriors (Rabiner Eq. 40, 53-54)."""
+        gamma = np.concatenate([post.gamma for post in posteriors])
+        weight = gamma.sum(axis=0)[:, None]  # >= number of sequences: each state is visited
+        means = gamma.T @ frames / weight
+        with np.errstate(over="ignore"):
+            variances = np.einsum("tn,tnd->nd", gamma, (frames[:, None] - means) ** 2) / weight
+        stay = np.sum([post.stay for post in posteriors], axis=0)
+        leave = np.sum([post.leave for post in posteriors], axis=0)
+        return means, np.maximum(variances, self.variance_floor), stay / (stay + leave)
 
     def fit(self, sequences):
         """Train by Baum-Welch on a list of ``(T_k, D)`` arrays, each ``T_k >= N``."""
         self._check_params()
         sequences = check_sequences(sequences, min_length=self.n_states)
         n = self.n_states
+        frames = np.concatenate(sequences)
         segments = [np.array_split(seq, n) for seq in sequences]
         pooled = [np.concatenate([seg[i] for seg in segments]) for i in range(n)]
-        means = np.array([p.mean(axis=0) for p in pooled])
-        variances = np.maximum([p.var(axis=0) for p in pooled], self.variance_floor)
+        with np.errstate(over="ignore", invalid="ignore"):
+            means = np.array([p.mean(axis=0) for p in pooled])
+            variances = np.maximum([p.var(axis=0) for p in pooled], self.variance_floor)
+        if not (np.all(np.isfinite(means)) and np.all(np.isfinite(variances))):
+            raise _overflow_error(sequences)
         mean_length = np.mean([len(seq) for seq in sequences])
-        stay = np.full(n, max(1.0 - n / mean_length, 0.5))
-        hmm = self._build_hmm(means, variances, stay)
-        X = np.concatenate(sequences)
-        lengths = [len(seq) for seq in sequences]
-        hmm.fit(X, lengths)
-        # EM leaves a row at zero when no frame of that state was followed by another one
-        transmat = hmm.transmat_.copy()
-        transmat[-1, -1] = 1.0
-        never_left = np.flatnonzero(transmat.sum(axis=1) == 0)
-        if never_left.size:
-            raise ValueError(f"state {never_left[0]} was only ever occupied by the last frame of "
-                             f"a sequence: sequences of {min(lengths)} frames are too short to "
-                             f"estimate {n} states")
-        hmm.transmat_ = transmat
-        self_transition = transmat.diagonal().copy()
-        last_frames = hmm.predict_proba(X, lengths)[:, -1].sum() / len(sequences)
-        self_transition[-1] = 1.0 - 1.0 / max(last_frames, 1.0)
-        self._set_fitted(hmm, self_transition)
-        self.n_iter_ = len(hmm.monitor_.history)
-        self.converged_ = bool(hmm.monitor_.converged)
+        self_transition = np.full(n, max(1.0 - n / mean_length, 0.5))
+        posteriors = _e_step(sequences, means, variances, self_transition)
+        history = [sum(post.log_likelihood for post in posteriors)]
+        converged = False
+        while not converged and len(history) <= self.n_iter:
+            means, variances, self_transition = self._m_step(frames, posteriors)
+            posteriors = _e_step(sequences, means, variances, self_transition)
+            history.append(sum(post.log_likelihood for post in posteriors))
+            converged = history[-1] - history[-2] < self.tol
+        self._set_parameters(means, variances, self_transition)
+        self.log_likelihoods_ = np.array(history)
+        self.n_iter_ = len(history) - 1
+        self.converged_ = converged
         return self
 
     @classmethod
     def from_parameters(cls, means, variances, self_transition, **params):
         """Build a model from ``(N, D)`` means and variances and ``(N,)`` a_ii, without training.
 
-        The last state's ``1 - a_NN`` is its exit probability (used by :meth:`sample`);
-        every a_ii must lie in [0, 1). ``params`` go to the constructor.
+        The last state's ``1 - a_NN`` is its exit probability; every a_ii must lie
+        in [0, 1). ``params`` go to the constructor.
         """
         means = np.asarray(means, dtype=float)
         variances = np.asarray(variances, dtype=float)
@@ -234,7 +263,7 @@ class LeftToRightHMM:
             )
         model = cls(n_states=len(means), **params)
         model._check_params()
-        model._set_fitted(model._build_hmm(means, variances, self_transition), self_transition)
+        model._set_parameters(means, variances, self_transition)
         model.n_iter_ = 0
         model.converged_ = True
         return model
@@ -245,15 +274,35 @@ class LeftToRightHMM:
         check_fitted(self)
         return self.means_.shape[1]
 
-    def score(self, sequence):
-        """Log-likelihood (nats) of one ``(T, D)`` sequence by hmmlearn's forward algorithm."""
+    def _check_sequence(self, sequence):
         check_fitted(self)
         (sequence,) = check_sequences([sequence])
         if sequence.shape[1] != self.n_features_:
             raise ValueError(
                 f"sequence has {sequence.shape[1]} columns, the model has {self.n_features_}"
             )
-        return float(self.hmm_.score(sequence))
+        return sequence
+
+    def score(self, sequence):
+        """Log-likelihood (nats) of one ``(T, D)`` sequence, every state path summed.
+
+        The paths start in the first state, move to the same or the next state and
+        leave the last state after the last frame
+        (:func:`mimesis.left_to_right.log_likelihood`): the model :meth:`sample`
+        draws from. A sequence of fewer than N frames scores -inf (probability zero).
+        """
+        sequence = self._check_sequence(sequence)
+        (log_b,) = _log_densities([sequence], self.means_, self.variances_)
+        return log_likelihood(log_b, self.self_transition_)
+
+    def predict_proba(self, sequence):
+        """State posteriors ``(T, N)`` of one ``(T, D)`` sequence of at least N frames.
+
+        Row t is P(q_t = i | O); the first row is state 0 and the last row the
+        last state, with probability 1.
+        """
+        sequence = self._check_sequence(sequence)
+        return _e_step([sequence], self.means_, self.variances_, self.self_transition_)[0].gamma
 
     def sample(self, n_sequences=1, random_state=None):
         """Draw ``n_sequences`` output sequences, each from the first state until the last is left.
@@ -273,18 +322,27 @@ def sample_paths(model, n_sequences, rng):
     probability 1 - a_ii (at least one frame); each frame's output is drawn from
     its state's Gaussian. Returns ``outputs`` of shape ``(n_sequences, T_max, D)``
     (zero after each sequence's end) and ``lengths`` of shape ``(n_sequences,)``.
+    Raises ``ValueError`` naming the longest-lived state when a sampled sequence
+    is longer than :data:`MAX_SAMPLED_FRAMES`.
     """
     check_fitted(model)
-    if not (isinstance(n_sequences, int | np.integer) and n_sequences >= 1):
-        raise ValueError(f"n_sequences must be a positive integer, got {n_sequences!r}")
-    stay = rng.geometric(1.0 - model.self_transition_, size=(n_sequences, model.n_states))
+    _check_integer("n_sequences", n_sequences, 1)
+    n_states = len(model.self_transition_)
+    stay = rng.geometric(1.0 - model.self_transition_, size=(n_sequences, n_states))
     lengths = stay.sum(axis=1)
     t_max = lengths.max()
+    if t_max > MAX_SAMPLED_FRAMES:
+        i = int(np.argmax(model.durations_))
+        raise ValueError(
+            f"a sampled sequence has {t_max} frames, more than MAX_SAMPLED_FRAMES = "
+            f"{MAX_SAMPLED_FRAMES}: state {i} has a_ii = {float(model.self_transition_[i])!r}, an "
+            f"expected duration of {model.durations_[i]:.3g} frames"
+        )
     ends = np.cumsum(stay, axis=1)
     frames = np.arange(t_max)
     states = (frames[None, :, None] >= ends[:, None, :]).sum(axis=2)
-    valid = states < model.n_states
-    states = np.minimum(states, model.n_states - 1)
+    valid = states < n_states
+    states = np.minimum(states, n_states - 1)
     noise = rng.standard_normal((n_sequences, t_max, model.n_features_))
     outputs = model.means_[states] + np.sqrt(model.variances_[states]) * noise
     outputs[~valid] = 0.0

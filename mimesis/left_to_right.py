@@ -45,21 +45,38 @@ class Posteriors:
     leave: np.ndarray
 
 
-def _check(log_b, self_transition, name="log_b"):
-    log_b = np.asarray(log_b, dtype=float)
+def _log_transitions(self_transition, n_states):
+    """log a_ii and log(1 - a_ii) of ``(N,)`` a_ii in [0, 1)."""
     a = np.asarray(self_transition, dtype=float)
-    if log_b.ndim != 2:
-        raise ValueError(f"{name} must be (T, N), got shape {log_b.shape}")
-    if a.shape != (log_b.shape[1],):
-        raise ValueError(f"self_transition must have shape ({log_b.shape[1]},), got {a.shape}")
+    if a.shape != (n_states,):
+        raise ValueError(f"self_transition must have shape ({n_states},), got {a.shape}")
     bad = np.flatnonzero(~((a >= 0) & (a < 1)))
     if bad.size:
         raise ValueError(f"self_transition of state {bad[0]} must lie in [0, 1), got {a[bad[0]]}")
-    if np.isnan(log_b).any() or np.isposinf(log_b).any():
-        t, i = np.argwhere(np.isnan(log_b) | np.isposinf(log_b))[0]
-        raise ValueError(f"{name} holds {log_b[t, i]} at frame {t}, state {i}")
     with np.errstate(divide="ignore"):
-        return log_b, np.log(a), np.log1p(-a)
+        return np.log(a), np.log1p(-a)
+
+
+def _as_log_b(log_b, name="log_b"):
+    log_b = np.asarray(log_b, dtype=float)
+    if log_b.ndim != 2:
+        raise ValueError(f"{name} must be (T, N), got shape {log_b.shape}")
+    return log_b
+
+
+def _check_values(log_b, name):
+    """Reject NaN and +inf in ``(T, K, N)`` log_b (-inf, a zero probability, is allowed)."""
+    bad = ~(log_b < np.inf)
+    if bad.any():
+        t, k, i = np.argwhere(bad)[0]
+        raise ValueError(f"{name.format(k=k)} holds {log_b[t, k, i]} at frame {t}, state {i}")
+
+
+def _prepare(log_b, self_transition):
+    """Checked ``(T, 1, N)`` log_b and the log transitions of one sequence."""
+    log_b = _as_log_b(log_b)[:, None]
+    _check_values(log_b, "log_b")
+    return log_b, *_log_transitions(self_transition, log_b.shape[2])
 
 
 def _forward(log_b, log_stay, log_move):
@@ -85,10 +102,10 @@ def log_likelihood(log_b, self_transition):
     Eq. 19-21; Inamura Sec. 3.2) closed by the exit: log P(O) = alpha_T(N) + log(1 - a_NN).
     Returns -inf when T < N (no admissible path).
     """
-    log_b, log_stay, log_move = _check(log_b, self_transition)
-    if len(log_b) < log_b.shape[1]:
+    log_b, log_stay, log_move = _prepare(log_b, self_transition)
+    if len(log_b) < log_b.shape[2]:
         return -np.inf
-    return float(_forward(log_b[:, None], log_stay, log_move)[-1, 0, -1] + log_move[-1])
+    return float(_forward(log_b, log_stay, log_move)[-1, 0, -1] + log_move[-1])
 
 
 def forward_backward(log_b, self_transition):
@@ -111,26 +128,27 @@ def forward_backward_many(log_bs, self_transition):
     (padded), which is what makes multi-sequence EM fast. Returns a list of
     :class:`Posteriors`; errors name the sequence index.
     """
-    checked = [_check(log_b, self_transition, f"log_b of sequence {k}")
-               for k, log_b in enumerate(log_bs)]
-    if not checked:
+    log_bs = [_as_log_b(log_b, f"log_b of sequence {k}") for k, log_b in enumerate(log_bs)]
+    if not log_bs:
         raise ValueError("log_bs is empty: need at least one (T, N) array")
-    _, log_stay, log_move = checked[0]
-    n_states = len(log_stay)
-    lengths = np.array([len(log_b) for log_b, _, _ in checked])
-    for k, (log_b, _, _) in enumerate(checked):
+    n_states = log_bs[0].shape[1]
+    log_stay, log_move = _log_transitions(self_transition, n_states)
+    for k, log_b in enumerate(log_bs):
         if log_b.shape[1] != n_states:
             raise ValueError(f"log_b of sequence {k} has {log_b.shape[1]} states, "
                              f"sequence 0 has {n_states}")
         if len(log_b) < n_states:
             raise ValueError(f"sequence {k}: a sequence of {len(log_b)} frames has no path "
                              f"through {n_states} states (each state emits at least one frame)")
+    lengths = np.array([len(log_b) for log_b in log_bs])
     n_frames = lengths.max()
-    log_b = np.zeros((n_frames, len(checked), n_states))  # zero past each sequence's end
-    for k, (seq, _, _) in enumerate(checked):
-        log_b[:len(seq), k] = seq
+    padded = np.zeros((n_frames, len(log_bs), n_states))  # zero past each sequence's end
+    for k, log_b in enumerate(log_bs):
+        padded[:len(log_b), k] = log_b
+    log_b = padded
+    _check_values(log_b, "log_b of sequence {k}")
     alpha = _forward(log_b, log_stay, log_move)
-    columns = np.arange(len(checked))
+    columns = np.arange(len(log_bs))
     total = alpha[lengths - 1, columns, -1] + log_move[-1]
     if not np.all(np.isfinite(total)):
         raise ValueError(f"sequence {np.flatnonzero(~np.isfinite(total))[0]} has probability "
@@ -138,21 +156,23 @@ def forward_backward_many(log_bs, self_transition):
                          "emission probability")
     # backward; beta is -inf after each sequence's end, and the exit at its last frame
     beta = np.full(log_b.shape, -np.inf)
-    beta[n_frames - 1, lengths == n_frames, -1] = log_move[-1]
+    ending = {t: np.flatnonzero(lengths == t + 1) for t in np.unique(lengths - 1)}
+    beta[n_frames - 1, ending[n_frames - 1], -1] = log_move[-1]
     # emitted[t] = log b_i(o_{t+1}) + beta_{t+1}(i), the part shared by the two successors
     emitted = np.empty((n_frames - 1, *log_b.shape[1:]))
     for t in range(n_frames - 2, -1, -1):
         np.add(log_b[t + 1], beta[t + 1], out=emitted[t])
         np.add(emitted[t], log_stay, out=beta[t])
         np.logaddexp(beta[t, :, :-1], emitted[t, :, 1:] + log_move[:-1], out=beta[t, :, :-1])
-        beta[t, lengths == t + 1, -1] = log_move[-1]
+        if t in ending:
+            beta[t, ending[t], -1] = log_move[-1]
     gamma = np.exp(alpha + beta - total[:, None])
     stay = np.exp(alpha[:-1] + log_stay + emitted - total[:, None]).sum(axis=0)
     leave = np.exp(alpha[:-1, :, :-1] + log_move[:-1] + emitted[:, :, 1:]
                    - total[:, None]).sum(axis=0)
     return [Posteriors(log_likelihood=float(total[k]), gamma=gamma[:lengths[k], k],
                        stay=stay[k], leave=np.append(leave[k], 1.0))
-            for k in range(len(checked))]
+            for k in range(len(log_bs))]
 
 
 def viterbi(log_b, self_transition):
@@ -162,7 +182,8 @@ def viterbi(log_b, self_transition):
     sequence (nats, exit included) and its ``(T,)`` int states, starting at 0 and
     ending at N - 1. Raises ``ValueError`` when T < N.
     """
-    log_b, log_stay, log_move = _check(log_b, self_transition)
+    log_b, log_stay, log_move = _prepare(log_b, self_transition)
+    log_b = log_b[:, 0]
     n_frames, n_states = log_b.shape
     if n_frames < n_states:
         raise ValueError(f"a sequence of {n_frames} frames has no path through {n_states} "

@@ -57,3 +57,19 @@ def test_bad_input():
         generate(LeftToRightHMM())
     with pytest.raises(ValueError, match="n_samples must be a positive integer, got 0"):
         generate(ramp_model(), n_samples=0)
+
+
+def test_default_seed_is_the_models_own():
+    model = ramp_model()
+    model.random_state = 4
+    np.testing.assert_array_equal(generate(model), generate(ramp_model(), random_state=4))
+    assert not np.array_equal(generate(model), generate(ramp_model(), random_state=5))
+
+
+def test_a_state_that_is_almost_never_left_is_named_not_allocated():
+    stay = np.full(6, 0.8)
+    stay[-1] = 1 - 1e-9
+    model = LeftToRightHMM.from_parameters(ramp_model().means_, np.full((6, 2), 1e-4), stay)
+    with pytest.raises(ValueError, match=r"more than MAX_SAMPLED_FRAMES = 1000000: state 5 has "
+                                         r"a_ii = 0.999999999, an expected duration of 1e\+09"):
+        generate(model, random_state=6)

@@ -1,10 +1,15 @@
+import itertools
+import warnings
+
 import numpy as np
 import pytest
 from scipy.special import logsumexp
 from scipy.stats import norm
+from sklearn.base import clone
 from sklearn.exceptions import NotFittedError
 
 from mimesis import LeftToRightHMM
+from mimesis.demonstrations import PRIMITIVES, load_primitive
 
 MEANS = np.array([[0.0, 0.0], [2.0, 1.0], [4.0, -1.0], [6.0, 0.5]])
 VARIANCES = np.full((4, 2), 0.04)
@@ -15,19 +20,22 @@ def known_model():
     return LeftToRightHMM.from_parameters(MEANS, VARIANCES, STAY)
 
 
-def forward_log_likelihood(model, seq):
-    """Log-likelihood by a plain forward recursion, allowing the sequence to end anywhere."""
+def brute_force_score(model, seq):
+    """log P(O) summed over every split of the T frames into N consecutive runs of >= 1 frame.
+
+    A run of d frames in state i has probability a_ii^(d - 1) (1 - a_ii): it stays
+    d - 1 times and leaves once (the last state through the exit).
+    """
     log_b = norm.logpdf(seq[:, None, :], model.means_, np.sqrt(model.variances_)).sum(axis=2)
-    n = model.n_states
-    trans = np.diag(model.self_transition_) + np.diag(1 - model.self_transition_[:-1], 1)
-    trans[-1, -1] = 1.0
-    with np.errstate(divide="ignore"):
-        log_a = np.log(trans)
-    alpha = np.full(n, -np.inf)
-    alpha[0] = log_b[0, 0]
-    for t in range(1, len(seq)):
-        alpha = logsumexp(alpha[:, None] + log_a, axis=0) + log_b[t]
-    return logsumexp(alpha)
+    a = model.self_transition_
+    n_frames, n_states = len(seq), model.n_states
+    terms = []
+    for cuts in itertools.combinations(range(1, n_frames), n_states - 1):
+        runs = np.diff([0, *cuts, n_frames])
+        states = np.repeat(np.arange(n_states), runs)
+        terms.append(log_b[np.arange(n_frames), states].sum()
+                     + np.sum((runs - 1) * np.log(a) + np.log1p(-a)))
+    return logsumexp(terms) if terms else -np.inf
 
 
 def test_from_parameters_durations_follow_eq5():
@@ -69,10 +77,15 @@ def test_variance_floor_holds_for_a_constant_column():
     assert np.all(model.variances_ >= 1e-3)
 
 
-def test_score_matches_a_plain_forward_recursion():
-    model = known_model()
-    seq = model.sample(1, random_state=5)[0]
-    assert model.score(seq) == pytest.approx(forward_log_likelihood(model, seq), rel=1e-9)
+@pytest.mark.parametrize("n_frames", [3, 6])
+def test_score_is_the_sum_over_every_admissible_path(n_frames):
+    model = LeftToRightHMM.from_parameters(MEANS[:3], VARIANCES[:3] * 10, STAY[:3])
+    seq = np.random.default_rng(n_frames).normal(2.0, 2.0, (n_frames, 2))
+    assert model.score(seq) == pytest.approx(brute_force_score(model, seq), abs=1e-9)
+
+
+def test_score_of_a_sequence_shorter_than_the_model_is_minus_infinity():
+    assert known_model().score(np.zeros((3, 2))) == -np.inf
 
 
 def test_sample_lengths_average_the_total_duration():
@@ -151,3 +164,101 @@ def test_sequences_as_long_as_the_model_give_one_frame_states():
 def test_constructor_seed_is_the_default_of_sample():
     seeded = LeftToRightHMM.from_parameters(MEANS, VARIANCES, STAY, random_state=11)
     np.testing.assert_array_equal(seeded.sample(1)[0], known_model().sample(1, 11)[0])
+
+
+# a known 5-state model whose states are 20 standard deviations apart, so that the state of
+# every sampled frame is its nearest mean and the realised durations can be counted
+MEANS_5 = np.column_stack([np.arange(5.0), 0.5 * (np.arange(5) % 2)])
+STAY_5 = np.array([0.9, 0.8, 0.92, 0.85, 0.9])
+
+
+def five_state_training_set():
+    truth = LeftToRightHMM.from_parameters(MEANS_5, np.full((5, 2), 0.0025), STAY_5)
+    train = truth.sample(15, random_state=21)
+    states = [np.argmin(np.linalg.norm(s[:, None] - MEANS_5, axis=2), axis=1) for s in train]
+    assert all(np.all(np.diff(q) >= 0) and q[0] == 0 and q[-1] == 4 for q in states)
+    realised = np.mean([np.bincount(q, minlength=5) for q in states], axis=0)
+    return train, realised
+
+
+def test_fit_matches_realised_durations_and_means_of_a_known_model():
+    train, realised = five_state_training_set()
+    model = LeftToRightHMM(n_states=5).fit(train)
+    np.testing.assert_allclose(model.durations_, realised, rtol=0.05)
+    np.testing.assert_allclose(model.means_, MEANS_5, atol=0.05)
+
+
+def test_every_training_sequence_ends_in_the_last_state():
+    train, _ = five_state_training_set()
+    model = LeftToRightHMM(n_states=5).fit(train)
+    for seq in train:
+        gamma = model.predict_proba(seq)
+        assert gamma[0, 0] == pytest.approx(1.0, abs=1e-12)
+        assert gamma[-1, -1] == pytest.approx(1.0, abs=1e-12)
+
+
+def test_durations_sum_to_the_mean_training_length():
+    # each sequence leaves every state once, so s_i = (frames expected in i) / K
+    train = known_model().sample(15, random_state=22)
+    model = LeftToRightHMM(n_states=4).fit(train)
+    assert model.durations_.sum() == pytest.approx(np.mean([len(s) for s in train]), rel=1e-9)
+
+
+def test_log_likelihood_never_decreases_over_em():
+    overlapping = LeftToRightHMM.from_parameters(MEANS, np.full((4, 2), 1.0), STAY)
+    model = LeftToRightHMM(n_states=4, tol=1e-6).fit(overlapping.sample(15, random_state=23))
+    history = model.log_likelihoods_
+    assert model.n_iter_ >= 10 and len(history) == model.n_iter_ + 1
+    assert np.all(np.diff(history) >= -1e-9 * np.abs(history[1:]))
+    assert history[-1] > history[0]
+
+
+def test_fitted_model_samples_the_lengths_it_was_trained_on():
+    train = known_model().sample(15, random_state=24)
+    model = LeftToRightHMM(n_states=4).fit(train)
+    lengths = [len(s) for s in model.sample(4000, random_state=25)]
+    assert np.mean(lengths) == pytest.approx(model.durations_.sum(), rel=0.03)
+
+
+@pytest.mark.parametrize("primitive", PRIMITIVES)
+def test_durations_match_the_demonstrations_lengths(primitive):
+    sequences = load_primitive(primitive).sequences
+    model = LeftToRightHMM(n_states=10).fit(sequences)
+    assert model.durations_.sum() == pytest.approx(np.mean([len(s) for s in sequences]),
+                                                   rel=0.02)
+    assert all(model.predict_proba(s)[-1, -1] == pytest.approx(1.0) for s in sequences)
+
+
+def test_is_a_scikit_learn_estimator():
+    model = LeftToRightHMM(n_states=4, variance_floor=1e-3)
+    assert model.get_params() == {"n_states": 4, "random_state": None, "n_iter": 100,
+                                  "tol": 1e-2, "variance_floor": 1e-3}
+    fitted = clone(model).set_params(n_states=3).fit(known_model().sample(5, random_state=26))
+    assert fitted.means_.shape == (3, 2)
+    assert not hasattr(model, "means_")
+
+
+@pytest.mark.parametrize(("name", "value", "message"), [
+    ("n_states", True, "n_states must be an integer >= 1, got True"),
+    ("n_states", 2.0, "n_states must be an integer >= 1, got 2.0"),
+    ("n_iter", 0, "n_iter must be an integer >= 1, got 0"),
+    ("variance_floor", np.inf, "variance_floor must be a finite positive number, got inf"),
+    ("variance_floor", 0.0, "variance_floor must be a finite positive number, got 0.0"),
+    ("tol", np.nan, "tol must be a finite non-negative number, got nan"),
+])
+def test_bad_parameters_are_named_in_fit(name, value, message):
+    model = LeftToRightHMM(n_states=4).set_params(**{name: value})  # accepted until fit
+    with pytest.raises(ValueError, match=message):
+        model.fit(known_model().sample(3, random_state=27))
+
+
+def test_values_too_large_for_gaussian_statistics_are_named():
+    train = known_model().sample(3, random_state=28)
+    train[1][3, 1] = 1e154
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match="sequence 1 holds 1e\\+154 at frame 3, column 1: "
+                                             "too large for Gaussian statistics"):
+            LeftToRightHMM(n_states=4).fit(train)
+        with pytest.raises(ValueError, match="sequence 0 holds 1e\\+154 at frame 2"):
+            known_model().score(np.vstack([np.zeros((2, 2)), [[1e154, 0.0]], np.zeros((5, 2))]))
