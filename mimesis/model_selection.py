@@ -119,6 +119,21 @@ def one_se_rule(candidates, mean, sem):
     return int(candidates[top]), int(candidates[within].min())
 
 
+def plateau_start(candidates, mean, sem):
+    """The smallest candidate from which every candidate's mean is within one SE of the best.
+
+    Above it the held-out curve is flat to within its standard error (the best's
+    ``sem``); ``candidates`` in increasing order, ``mean`` and ``sem`` ``(n,)``.
+    """
+    one_se_rule(candidates, mean, sem)  # validates
+    candidates, mean = np.asarray(candidates), np.asarray(mean, dtype=float)
+    if not (np.diff(candidates) > 0).all():
+        raise ValueError(f"candidates must increase, got {candidates.tolist()}")
+    top = int(np.argmax(mean))
+    below = np.flatnonzero(mean < mean[top] - np.asarray(sem, dtype=float)[top])
+    return int(candidates[below.max() + 1]) if below.size else int(candidates[0])
+
+
 def summed_selection(selections):
     """The cross-validation curves of several primitives added: ``(mean, sem)`` per candidate.
 

@@ -55,6 +55,31 @@ def _span(values, decimals):
 
 
 
+def state_durations(models, lengths):
+    """Each model's expected state durations stacked into one bar, beside its data's lengths.
+
+    ``models`` maps primitive -> fitted HMM; ``lengths`` primitive -> the frame
+    counts of its training sequences. One horizontal bar per primitive, a
+    segment per state (``durations_``, frames); the dots are the training
+    lengths and the black tick their mean.
+    """
+    fig, ax = plt.subplots(figsize=(7.0, 0.6 + 0.55 * len(models)))
+    for row, (name, model) in enumerate(models.items()):
+        left = np.r_[0.0, np.cumsum(model.durations_)[:-1]]
+        n = len(model.durations_)
+        ax.barh(row, model.durations_, left=left, height=0.5, edgecolor="w", linewidth=0.8,
+                color=[plt.cm.viridis(i / max(n - 1, 1)) for i in range(n)])
+        frames = np.asarray(lengths[name], dtype=float)
+        ax.plot(frames, np.full(len(frames), row + 0.38), "k.", ms=3)
+        ax.plot([frames.mean()] * 2, [row - 0.3, row + 0.3], "k-", lw=1.5)
+    ax.set_yticks(range(len(models)), [_label(n) for n in models])
+    ax.invert_yaxis()
+    ax.set_xlabel("frames (one segment per state: its expected duration s_i)")
+    ax.grid(axis="y", visible=False)
+    fig.tight_layout()
+    return fig
+
+
 def selection_curves(selections, marked=None):
     """Held-out log-likelihood per frame against the number of states (two panels).
 

@@ -128,3 +128,12 @@ def test_length_spread_plots_one_box_per_coefficient_and_the_expected_line():
     (ax,) = fig.axes
     np.testing.assert_allclose(ax.lines[-1].get_ydata(), [1.1, 2.1])
     assert ax.get_xlabel() == "c (small box)"
+
+
+def test_state_durations_draws_a_segment_per_state_and_the_mean_length():
+    fig = figures.state_durations({"a": A, "b": B}, {"a": [10, 12], "b": [8, 9, 10]})
+    ax = fig.axes[0]
+    widths = [p.get_width() for p in ax.patches]
+    np.testing.assert_allclose(widths, np.r_[A.durations_, B.durations_])
+    means = [line.get_xdata()[0] for line in ax.lines if line.get_linestyle() == "-"]
+    assert means == [11.0, 9.0]

@@ -3,7 +3,12 @@ import pytest
 
 from mimesis import LeftToRightHMM, StateSelection, select_n_states
 from mimesis.demonstrations import Demonstrations
-from mimesis.model_selection import leave_one_out_recognition, one_se_rule, summed_selection
+from mimesis.model_selection import (
+    leave_one_out_recognition,
+    one_se_rule,
+    plateau_start,
+    summed_selection,
+)
 
 
 def demonstrations(n_demos=6, copies=3):
@@ -141,3 +146,15 @@ def test_one_se_rule_names_bad_input():
         one_se_rule([2, 4], [1.0], [0.1])
     with pytest.raises(ValueError, match="must be finite"):
         one_se_rule([2, 4], [1.0, np.nan], [0.1, 0.1])
+
+
+def test_plateau_start_is_where_the_curve_stays_within_one_se():
+    # Best 3.0 +- 0.5 at 8: 4 is out (2.4), 6 in, 10 in, 12 out (2.4) -> nothing flat until 14.
+    candidates = [2, 4, 6, 8, 10, 12, 14]
+    mean = [0.0, 2.4, 2.6, 3.0, 2.9, 2.4, 2.8]
+    sem = [0.1, 0.1, 0.1, 0.5, 0.1, 0.1, 0.1]
+    assert plateau_start(candidates, mean, sem) == 14
+    assert plateau_start(candidates[:5], mean[:5], sem[:5]) == 6
+    assert plateau_start([2, 4], [1.0, 1.0], [0.0, 0.0]) == 2
+    with pytest.raises(ValueError, match="candidates must increase"):
+        plateau_start([4, 2], [1.0, 1.0], [0.1, 0.1])
