@@ -9,7 +9,7 @@ from sklearn.base import clone
 from sklearn.exceptions import NotFittedError
 
 from mimesis import LeftToRightHMM
-from mimesis.demonstrations import PRIMITIVES, load_primitive
+from robot.demonstrations import PRIMITIVES, load_primitive
 
 MEANS = np.array([[0.0, 0.0], [2.0, 1.0], [4.0, -1.0], [6.0, 0.5]])
 VARIANCES = np.full((4, 2), 0.04)
