@@ -1,6 +1,7 @@
 """The demonstrations loader: the committed set loads; every bad file is named with its cause."""
 
 import json
+import re
 import shutil
 
 import numpy as np
@@ -199,22 +200,17 @@ def test_a_recording_cut_at_a_line_end_is_rejected(data_copy):
         load_primitive("small_box", data_copy)
 
 
-def test_a_file_in_degrees_is_rejected(data_copy):
-    path = data_copy / "big_box_rep2_lp10hz.csv"
-    _edit_angles(path, np.rad2deg)
+@pytest.mark.parametrize("primitive, file, edit, column", [
+    ("big_box", "big_box_rep2_lp10hz.csv", np.rad2deg, r"\w+"),  # a file in degrees
+    ("low_box", "low_box_rep3_lp01hz.csv",  # pitch and roll swapped under a correct header
+     lambda a: a[:, [1, 0, 2, 3, 4, 5, 6, 7]], "l_shoulder_(pitch|roll)"),
+])
+def test_angles_outside_the_joint_limits_are_rejected(data_copy, primitive, file, edit, column):
+    _edit_angles(data_copy / file, edit)
     with pytest.raises(DemonstrationError,
-                       match=r"big_box_rep2_lp10hz\.csv: column '\w+', line \d+: .* rad is "
-                             r"outside the joint's limits"):
-        load_primitive("big_box", data_copy)
-
-
-def test_columns_swapped_under_a_correct_header_are_rejected(data_copy):
-    path = data_copy / "low_box_rep3_lp01hz.csv"
-    _edit_angles(path, lambda a: a[:, [1, 0, 2, 3, 4, 5, 6, 7]])
-    with pytest.raises(DemonstrationError,
-                       match=r"low_box_rep3_lp01hz\.csv: column 'l_shoulder_(pitch|roll)'.*"
-                             r"outside the joint's limits"):
-        load_primitive("low_box", data_copy)
+                       match=re.escape(file) + rf": column '{column}', line \d+: .* rad "
+                                               r"is outside the joint's limits"):
+        load_primitive(primitive, data_copy)
 
 
 def test_times_off_the_sample_grid_are_rejected(data_copy):
@@ -230,13 +226,19 @@ def test_times_off_the_sample_grid_are_rejected(data_copy):
         load_primitive("high_box", data_copy)
 
 
-def test_a_big_box_file_labelled_small_box_is_rejected(data_copy):
-    _manifest_row(data_copy, "big_box_rep1_lp05hz.csv",
-                  lambda line: line.replace(",big_box,", ",small_box,"))
-    with pytest.raises(DemonstrationError,
-                       match=r"line \d+: file 'big_box_rep1_lp05hz\.csv' is labelled primitive "
-                             r"'small_box'"):
-        load_primitive("small_box", data_copy)
+@pytest.mark.parametrize("file, old, new, primitive, message", [
+    # A big-box file labelled small_box.
+    ("big_box_rep1_lp05hz.csv", ",big_box,", ",small_box,", "small_box",
+     r"line \d+: file 'big_box_rep1_lp05hz\.csv' is labelled primitive 'small_box'"),
+    ("small_box_rep2_lp01hz.csv", ",2015,", ",2014,", "small_box",
+     r"small_box_rep2_lp01hz\.csv has seed 2014 in the manifest, but scenes\.json gives "
+     r"'small_box' repetition 2 seed 2015"),
+])
+def test_a_manifest_row_that_contradicts_its_file_is_rejected(data_copy, file, old, new,
+                                                               primitive, message):
+    _manifest_row(data_copy, file, lambda line: line.replace(old, new))
+    with pytest.raises(DemonstrationError, match=message):
+        load_primitive(primitive, data_copy)
 
 
 def test_another_repetitions_recording_under_a_files_name_is_rejected(data_copy):
@@ -244,15 +246,6 @@ def test_another_repetitions_recording_under_a_files_name_is_rejected(data_copy)
     shutil.copy(data_copy / "big_box_rep1_lp05hz.csv", data_copy / "small_box_rep1_lp05hz.csv")
     with pytest.raises(DemonstrationError,
                        match=r"small_box_rep1_lp05hz\.csv: 131 frames .* lasts 4\.2 s"):
-        load_primitive("small_box", data_copy)
-
-
-def test_a_seed_that_disagrees_with_the_scene_file_is_rejected(data_copy):
-    _manifest_row(data_copy, "small_box_rep2_lp01hz.csv",
-                  lambda line: line.replace(",2015,", ",2014,"))
-    with pytest.raises(DemonstrationError,
-                       match=r"small_box_rep2_lp01hz\.csv has seed 2014 in the manifest, but "
-                             r"scenes\.json gives 'small_box' repetition 2 seed 2015"):
         load_primitive("small_box", data_copy)
 
 

@@ -1,8 +1,9 @@
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from toy_models import A, B, toy
 
-from mimesis import LeftToRightHMM, ProtoSymbolSpace, StateSelection, generate, interpolate
+from mimesis import ProtoSymbolSpace, StateSelection, generate, interpolate
 from replication import figures
 
 
@@ -10,18 +11,6 @@ from replication import figures
 def _close_figures():
     yield
     plt.close("all")
-
-
-def toy(means, variance=0.05, stay=(2.0, 5.0, 4.0)):
-    """A 3-state, 2-D model with the given stay times s_i (frames)."""
-    stay = np.asarray(stay, dtype=float)
-    means = np.asarray(means, dtype=float)
-    return LeftToRightHMM.from_parameters(means, np.full(means.shape, variance),
-                                          (stay - 1.0) / stay)
-
-
-A = toy([[0, 0], [1, 0], [2, 0]], stay=(2.0, 5.0, 4.0))
-B = toy([[0, 1], [1, 2], [2, 3]], variance=0.2, stay=(3.0, 1.5, 4.0))
 
 
 def selection(mean, sem, candidates=(2, 4)):
@@ -48,10 +37,6 @@ def test_scene_rows_name_a_primitive_without_repetitions():
         figures.scene_rows(scenes())
 
 
-
-
-
-
 def test_sampled_motions_average_is_what_generate_returns():
     samples, normalised, average = figures.sampled_motions(A, 12, random_state=3)
     np.testing.assert_array_equal(average, generate(A, 12, random_state=3))
@@ -59,8 +44,6 @@ def test_sampled_motions_average_is_what_generate_returns():
     assert len(samples) == 12 and normalised.shape == (12, round(np.mean(lengths)), 2)
     for s, n in zip(samples, normalised, strict=True):  # Eq. 12 maps ends onto ends
         np.testing.assert_allclose([n[0], n[-1]], [s[0], s[-1]])
-
-
 
 
 def test_selection_curves_has_a_panel_per_view_and_a_curve_per_primitive():

@@ -2,6 +2,7 @@ import warnings
 
 import numpy as np
 import pytest
+from toy_models import A, B
 
 from mimesis import LeftToRightHMM, interpolate
 from mimesis.interpolation import (
@@ -85,18 +86,6 @@ def test_models_must_match_and_exist():
         interpolate([a, other], [0.5, 0.5])
     with pytest.raises(ValueError, match="models is empty"):
         interpolate([], [])
-
-
-def toy(means, variance=0.05, stay=(2.0, 5.0, 4.0)):
-    """A 3-state, 2-D model with the given stay times s_i (frames)."""
-    stay = np.asarray(stay, dtype=float)
-    means = np.asarray(means, dtype=float)
-    return LeftToRightHMM.from_parameters(means, np.full(means.shape, variance),
-                                          (stay - 1.0) / stay)
-
-
-A = toy([[0, 0], [1, 0], [2, 0]], stay=(2.0, 5.0, 4.0))
-B = toy([[0, 1], [1, 2], [2, 3]], variance=0.2, stay=(3.0, 1.5, 4.0))
 
 
 def test_eq8_interval_known_answer_and_its_edges():

@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from toy_models import A, B, toy
 
 from mimesis import LeftToRightHMM, StateSelection, select_n_states
 from mimesis.demonstrations import Demonstrations
@@ -66,18 +67,6 @@ def test_bad_input():
         select_n_states(sequences, groups, candidates=[])
     with pytest.raises(ValueError, match="sequence 0 has .* frames, fewer than the 500 states"):
         select_n_states(sequences, groups, candidates=[2, 500])
-
-
-def toy(means, variance=0.05, stay=(2.0, 5.0, 4.0)):
-    """A 3-state, 2-D model with the given stay times s_i (frames)."""
-    stay = np.asarray(stay, dtype=float)
-    means = np.asarray(means, dtype=float)
-    return LeftToRightHMM.from_parameters(means, np.full(means.shape, variance),
-                                          (stay - 1.0) / stay)
-
-
-A = toy([[0, 0], [1, 0], [2, 0]], stay=(2.0, 5.0, 4.0))
-B = toy([[0, 1], [1, 2], [2, 3]], variance=0.2, stay=(3.0, 1.5, 4.0))
 
 
 def selection(mean, sem, candidates=(2, 4)):
