@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .hmm import check_fitted, sample_paths
+from .hmm import check_fitted, check_positive_integer, sample_paths
 
 
 def time_normalise(outputs, lengths, n_frames):
@@ -33,9 +33,7 @@ def sample_normalised(model, n_samples=30, random_state=None):
     model's own.
     """
     check_fitted(model)
-    if isinstance(n_samples, bool) or not (isinstance(n_samples, int | np.integer)
-                                           and n_samples >= 1):
-        raise ValueError(f"n_samples must be a positive integer, got {n_samples!r}")
+    check_positive_integer("n_samples", n_samples)
     rng = np.random.default_rng(model.random_state if random_state is None else random_state)
     outputs, lengths = sample_paths(model, n_samples, rng)
     normalised = time_normalise(outputs, lengths, int(round(lengths.mean())))

@@ -66,9 +66,10 @@ def check_fitted(model):
                                          "build it with LeftToRightHMM.from_parameters()")
 
 
-def _check_integer(name, value, minimum):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+def check_positive_integer(name, value):
+    """Raise ``ValueError`` naming ``name`` unless ``value`` is an int >= 1 (not a bool)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
+        raise ValueError(f"{name} must be a positive integer, got {value!r}")
 
 
 def _check_real(name, value, positive):
@@ -177,8 +178,8 @@ class LeftToRightHMM(BaseEstimator):
         self.variance_floor = variance_floor
 
     def _check_params(self):
-        _check_integer("n_states", self.n_states, 1)
-        _check_integer("n_iter", self.n_iter, 1)
+        check_positive_integer("n_states", self.n_states)
+        check_positive_integer("n_iter", self.n_iter)
         _check_real("tol", self.tol, positive=False)
         _check_real("variance_floor", self.variance_floor, positive=True)
 
@@ -326,7 +327,7 @@ def sample_paths(model, n_sequences, rng):
     is longer than :data:`MAX_SAMPLED_FRAMES`.
     """
     check_fitted(model)
-    _check_integer("n_sequences", n_sequences, 1)
+    check_positive_integer("n_sequences", n_sequences)
     n_states = len(model.self_transition_)
     stay = rng.geometric(1.0 - model.self_transition_, size=(n_sequences, n_states))
     lengths = stay.sum(axis=1)

@@ -57,6 +57,8 @@ def test_bad_input():
         generate(LeftToRightHMM())
     with pytest.raises(ValueError, match="n_samples must be a positive integer, got 0"):
         generate(ramp_model(), n_samples=0)
+    with pytest.raises(ValueError, match="n_samples must be a positive integer, got True"):
+        generate(ramp_model(), n_samples=True)
 
 
 def test_default_seed_is_the_models_own():

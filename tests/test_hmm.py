@@ -239,9 +239,9 @@ def test_is_a_scikit_learn_estimator():
 
 
 @pytest.mark.parametrize(("name", "value", "message"), [
-    ("n_states", True, "n_states must be an integer >= 1, got True"),
-    ("n_states", 2.0, "n_states must be an integer >= 1, got 2.0"),
-    ("n_iter", 0, "n_iter must be an integer >= 1, got 0"),
+    ("n_states", True, "n_states must be a positive integer, got True"),
+    ("n_states", 2.0, "n_states must be a positive integer, got 2.0"),
+    ("n_iter", 0, "n_iter must be a positive integer, got 0"),
     ("variance_floor", np.inf, "variance_floor must be a finite positive number, got inf"),
     ("variance_floor", 0.0, "variance_floor must be a finite positive number, got 0.0"),
     ("tol", np.nan, "tol must be a finite non-negative number, got nan"),
