@@ -7,11 +7,11 @@ state). A sequence of T frames is admissible only along state paths that start i
 state 0, move to the same or the next state at each frame and leave the last
 state after frame T: so every sequence ends in the last state, and T >= N.
 
-The recursions are Rabiner's (1989, Eq. 19-20 forward, 23-25 backward, 37-38 for
-the posteriors and expected transition counts) restricted to the two
-predecessors of each state and closed by the exit; log P(O) is the likelihood
-P(O | proto symbol) that Inamura computes "by forward algorithm" (Inamura Sec. 3.2,
-the quantity compared by Eq. 5-6). Everything is in log space
+The recursions are Rabiner's (1989: Eq. 19-21 forward, 23-24 backward, 27 and 37
+for the state posteriors and expected transition counts, 32-35 Viterbi) restricted
+to the two predecessors of each state and closed by the exit; log P(O) is the
+likelihood P(O | proto symbol) that Inamura computes "by forward algorithm"
+(Inamura Sec. 3.2, the quantity compared by Eq. 5-6). Everything is in log space
 and vectorised over states, so it works for any emission model given as the
 ``(T, N)`` log emission densities (or probabilities) of each frame in each state.
 """
