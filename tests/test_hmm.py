@@ -10,6 +10,7 @@ from sklearn.exceptions import NotFittedError
 
 from mimesis import LeftToRightHMM
 from mimesis.demonstrations import PRIMITIVES, load_primitive
+from mimesis.left_to_right import log_likelihood
 
 MEANS = np.array([[0.0, 0.0], [2.0, 1.0], [4.0, -1.0], [6.0, 0.5]])
 VARIANCES = np.full((4, 2), 0.04)
@@ -262,3 +263,17 @@ def test_values_too_large_for_gaussian_statistics_are_named():
             LeftToRightHMM(n_states=4).fit(train)
         with pytest.raises(ValueError, match="sequence 0 holds 1e\\+154 at frame 2"):
             known_model().score(np.vstack([np.zeros((2, 2)), [[1e154, 0.0]], np.zeros((5, 2))]))
+
+
+def test_sample_and_score_describe_the_same_lengths():
+    # with emissions ignored (log b = 0) the forward recursion gives P(T = t), the length
+    # distribution that sample() draws from; with the exit it sums to 1 over t
+    model = known_model()
+    t_range = np.arange(1, 300)
+    p_length = np.exp([log_likelihood(np.zeros((t, 4)), model.self_transition_)
+                       for t in t_range])
+    assert 1 - 1e-5 < p_length.sum() <= 1 + 1e-12  # the rest is the tail beyond 299 frames
+    lengths = np.array([len(s) for s in model.sample(5000, random_state=29)])
+    empirical = np.bincount(lengths, minlength=t_range[-1] + 1)[t_range] / len(lengths)
+    assert np.abs(empirical - p_length).max() < 0.01  # about 4 binomial SD
+    assert np.abs(np.cumsum(empirical) - np.cumsum(p_length)).max() < 0.03  # KS, 0.1 %
