@@ -13,7 +13,7 @@ from hmmlearn.stats import log_multivariate_normal_density
 from sklearn.base import BaseEstimator
 from sklearn.utils.validation import check_is_fitted
 
-from .left_to_right import forward_backward_many, log_likelihood
+from .left_to_right import forward_backward_many, log_likelihood, viterbi
 
 MAX_SAMPLED_FRAMES = 1_000_000
 """Longest sequence :func:`sample_paths` draws (about 2.8 h at 100 Hz): a state with a_ii
@@ -304,6 +304,17 @@ class LeftToRightHMM(BaseEstimator):
         """
         sequence = self._check_sequence(sequence)
         return _e_step([sequence], self.means_, self.variances_, self.self_transition_)[0].gamma
+
+    def decode(self, sequence):
+        """The most probable state path of one ``(T, D)`` sequence of at least N frames.
+
+        Returns ``(log_prob, states)`` as hmmlearn's ``decode``: the path's log joint
+        probability with the sequence (nats) and its ``(T,)`` states, from 0 to N - 1
+        (:func:`mimesis.left_to_right.viterbi`).
+        """
+        sequence = self._check_sequence(sequence)
+        (log_b,) = _log_densities([sequence], self.means_, self.variances_)
+        return viterbi(log_b, self.self_transition_)
 
     def sample(self, n_sequences=1, random_state=None):
         """Draw ``n_sequences`` output sequences, each from the first state until the last is left.

@@ -198,6 +198,16 @@ def test_every_training_sequence_ends_in_the_last_state():
         assert gamma[-1, -1] == pytest.approx(1.0, abs=1e-12)
 
 
+def test_decode_finds_the_sampled_states():
+    train, _ = five_state_training_set()
+    model = LeftToRightHMM.from_parameters(MEANS_5, np.full((5, 2), 0.0025), STAY_5)
+    for seq in train[:3]:
+        log_prob, states = model.decode(seq)
+        nearest = np.argmin(np.linalg.norm(seq[:, None] - MEANS_5, axis=2), axis=1)
+        np.testing.assert_array_equal(states, nearest)
+        assert log_prob <= model.score(seq)
+
+
 def test_durations_sum_to_the_mean_training_length():
     # each sequence leaves every state once, so s_i = (frames expected in i) / K
     train = known_model().sample(15, random_state=22)
