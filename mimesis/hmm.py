@@ -13,7 +13,7 @@ from hmmlearn.stats import log_multivariate_normal_density
 from sklearn.base import BaseEstimator
 from sklearn.utils.validation import check_is_fitted
 
-from .left_to_right import forward_backward_many, log_likelihood
+from .left_to_right import forward_backward_many, log_likelihood, viterbi
 
 MAX_SAMPLED_FRAMES = 1_000_000
 """Longest sequence :func:`sample_paths` draws (about 2.8 h at 100 Hz): a state with a_ii
@@ -66,9 +66,10 @@ def check_fitted(model):
                                          "build it with LeftToRightHMM.from_parameters()")
 
 
-def _check_integer(name, value, minimum):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+def check_positive_integer(name, value):
+    """Raise ``ValueError`` naming ``name`` unless ``value`` is an int >= 1 (not a bool)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
+        raise ValueError(f"{name} must be a positive integer, got {value!r}")
 
 
 def _check_real(name, value, positive):
@@ -177,8 +178,8 @@ class LeftToRightHMM(BaseEstimator):
         self.variance_floor = variance_floor
 
     def _check_params(self):
-        _check_integer("n_states", self.n_states, 1)
-        _check_integer("n_iter", self.n_iter, 1)
+        check_positive_integer("n_states", self.n_states)
+        check_positive_integer("n_iter", self.n_iter)
         _check_real("tol", self.tol, positive=False)
         _check_real("variance_floor", self.variance_floor, positive=True)
 
@@ -304,6 +305,17 @@ class LeftToRightHMM(BaseEstimator):
         sequence = self._check_sequence(sequence)
         return _e_step([sequence], self.means_, self.variances_, self.self_transition_)[0].gamma
 
+    def decode(self, sequence):
+        """The most probable state path of one ``(T, D)`` sequence of at least N frames.
+
+        Returns ``(log_prob, states)`` as hmmlearn's ``decode``: the path's log joint
+        probability with the sequence (nats) and its ``(T,)`` states, from 0 to N - 1
+        (:func:`mimesis.left_to_right.viterbi`).
+        """
+        sequence = self._check_sequence(sequence)
+        (log_b,) = _log_densities([sequence], self.means_, self.variances_)
+        return viterbi(log_b, self.self_transition_)
+
     def sample(self, n_sequences=1, random_state=None):
         """Draw ``n_sequences`` output sequences, each from the first state until the last is left.
 
@@ -326,7 +338,7 @@ def sample_paths(model, n_sequences, rng):
     is longer than :data:`MAX_SAMPLED_FRAMES`.
     """
     check_fitted(model)
-    _check_integer("n_sequences", n_sequences, 1)
+    check_positive_integer("n_sequences", n_sequences)
     n_states = len(model.self_transition_)
     stay = rng.geometric(1.0 - model.self_transition_, size=(n_sequences, n_states))
     lengths = stay.sum(axis=1)

@@ -9,6 +9,7 @@ from sklearn.base import clone
 from sklearn.exceptions import NotFittedError
 
 from mimesis import LeftToRightHMM
+from mimesis.left_to_right import log_likelihood
 from robot.demonstrations import PRIMITIVES, load_primitive
 
 MEANS = np.array([[0.0, 0.0], [2.0, 1.0], [4.0, -1.0], [6.0, 0.5]])
@@ -197,6 +198,16 @@ def test_every_training_sequence_ends_in_the_last_state():
         assert gamma[-1, -1] == pytest.approx(1.0, abs=1e-12)
 
 
+def test_decode_finds_the_sampled_states():
+    train, _ = five_state_training_set()
+    model = LeftToRightHMM.from_parameters(MEANS_5, np.full((5, 2), 0.0025), STAY_5)
+    for seq in train[:3]:
+        log_prob, states = model.decode(seq)
+        nearest = np.argmin(np.linalg.norm(seq[:, None] - MEANS_5, axis=2), axis=1)
+        np.testing.assert_array_equal(states, nearest)
+        assert log_prob <= model.score(seq)
+
+
 def test_durations_sum_to_the_mean_training_length():
     # each sequence leaves every state once, so s_i = (frames expected in i) / K
     train = known_model().sample(15, random_state=22)
@@ -239,9 +250,9 @@ def test_is_a_scikit_learn_estimator():
 
 
 @pytest.mark.parametrize(("name", "value", "message"), [
-    ("n_states", True, "n_states must be an integer >= 1, got True"),
-    ("n_states", 2.0, "n_states must be an integer >= 1, got 2.0"),
-    ("n_iter", 0, "n_iter must be an integer >= 1, got 0"),
+    ("n_states", True, "n_states must be a positive integer, got True"),
+    ("n_states", 2.0, "n_states must be a positive integer, got 2.0"),
+    ("n_iter", 0, "n_iter must be a positive integer, got 0"),
     ("variance_floor", np.inf, "variance_floor must be a finite positive number, got inf"),
     ("variance_floor", 0.0, "variance_floor must be a finite positive number, got 0.0"),
     ("tol", np.nan, "tol must be a finite non-negative number, got nan"),
@@ -262,3 +273,17 @@ def test_values_too_large_for_gaussian_statistics_are_named():
             LeftToRightHMM(n_states=4).fit(train)
         with pytest.raises(ValueError, match="sequence 0 holds 1e\\+154 at frame 2"):
             known_model().score(np.vstack([np.zeros((2, 2)), [[1e154, 0.0]], np.zeros((5, 2))]))
+
+
+def test_sample_and_score_describe_the_same_lengths():
+    # with emissions ignored (log b = 0) the forward recursion gives P(T = t), the length
+    # distribution that sample() draws from; with the exit it sums to 1 over t
+    model = known_model()
+    t_range = np.arange(1, 300)
+    p_length = np.exp([log_likelihood(np.zeros((t, 4)), model.self_transition_)
+                       for t in t_range])
+    assert 1 - 1e-5 < p_length.sum() <= 1 + 1e-12  # the rest is the tail beyond 299 frames
+    lengths = np.array([len(s) for s in model.sample(5000, random_state=29)])
+    empirical = np.bincount(lengths, minlength=t_range[-1] + 1)[t_range] / len(lengths)
+    assert np.abs(empirical - p_length).max() < 0.01  # about 4 binomial SD
+    assert np.abs(np.cumsum(empirical) - np.cumsum(p_length)).max() < 0.03  # KS, 0.1 %
