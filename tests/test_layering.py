@@ -30,3 +30,15 @@ def test_the_check_sees_imports(tmp_path):
     module = tmp_path / "m.py"
     module.write_text("import numpy as np\nfrom robot.icub import load_icub\nfrom .hmm import x\n")
     assert imported_packages(module) == {"numpy", "robot"}
+
+
+@pytest.mark.parametrize("path", sorted(p.relative_to(ROOT)
+                                        for p in (ROOT / "mimesis").glob("*.py")), ids=str)
+def test_the_mimesis_model_holds_no_dataset_specifics(path):
+    """No recorded body's joint names and no path into the repository in ``mimesis/``."""
+    from robot.demonstrations import PRIMITIVES
+    from robot.kinematics import ARM_JOINTS
+
+    source = (ROOT / path).read_text()
+    found = [name for name in (*ARM_JOINTS, *PRIMITIVES, "__file__") if name in source]
+    assert not found, f"{path} names {found}: pass them in from robot/ or replication/"
