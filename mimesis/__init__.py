@@ -5,7 +5,12 @@ Train one :class:`LeftToRightHMM` per primitive, measure their distances
 Eq. 4), interpolate new proto symbols (Eq. 5-11), generate motions from them
 (Sec. II-D), recognise motions (Inamura Eq. 5-6) and learn how a mixing
 coefficient maps to a physical effect (Sec. II-E). Body-agnostic: nothing here
-knows about robots.
+knows about robots or about one data set (the demonstrations loader takes the
+folder and the joint names as arguments). The analyses the book reports live
+beside the methods: :mod:`mimesis.interpolation` (stay times along c, the Eq. 8
+interval, the Eq. 11 variance ratio), :mod:`mimesis.model_selection` (the
+one-standard-error rule, leave-one-out recognition), :mod:`mimesis.duration`
+(lengths of generated motions).
 """
 
 from .distance import bhattacharyya, distance_matrix, hmm_distance

@@ -273,15 +273,24 @@ def _repetition(scenes, entry, path):
     if entry.primitive not in primitives:
         raise DemonstrationError(f"{path}: primitive {entry.primitive!r} of {entry.file} "
                                  f"is not in {SCENES_FILE} ({sorted(primitives)})")
-    reps = {r["repetition"]: r for r in primitives[entry.primitive]["repetitions"]}
+    scene_file = path.parent / SCENES_FILE
+    try:
+        reps = {r["repetition"]: r for r in primitives[entry.primitive]["repetitions"]}
+    except (KeyError, TypeError) as err:
+        raise DemonstrationError(f"{scene_file}: the entry of {entry.primitive!r} lacks {err} "
+                                 f"(needed to check {entry.file})") from None
     if entry.repetition not in reps:
         raise DemonstrationError(f"{path}: {entry.file} is repetition {entry.repetition} of "
                                  f"{entry.primitive!r}, which {SCENES_FILE} does not have")
     rep = reps[entry.repetition]
+    missing = [key for key in ("seed", "duration_s") if key not in rep]
+    if missing:
+        raise DemonstrationError(f"{scene_file}: the entry of {entry.primitive!r} lacks "
+                                 f"{missing[0]!r} (needed to check {entry.file})")
     if rep["seed"] != entry.seed:
         raise DemonstrationError(
-            f"{path}: {entry.file} has seed {entry.seed} in the manifest, but {SCENES_FILE} gives "
-            f"{entry.primitive!r} repetition {entry.repetition} seed {rep['seed']}"
+            f"{path}: {entry.file} has seed {entry.seed} in the manifest, but {SCENES_FILE} "
+            f"gives {entry.primitive!r} repetition {entry.repetition} seed {rep['seed']}"
         )
     return rep
 

@@ -257,6 +257,15 @@ def test_a_repetition_missing_from_the_scene_file_is_rejected(data_copy):
         load_primitive("low_box", data_copy)
 
 
+def test_a_scene_entry_without_a_duration_is_named(data_copy):
+    scenes = json.loads((data_copy / "scenes.json").read_text())
+    del scenes["primitives"]["big_box"]["repetitions"][2]["duration_s"]
+    (data_copy / "scenes.json").write_text(json.dumps(scenes))
+    with pytest.raises(DemonstrationError, match=r"scenes\.json: the entry of 'big_box' lacks "
+                                                 r"'duration_s' \(needed to check big_box_rep3"):
+        load_primitive("big_box", data_copy)
+
+
 def test_a_duplicate_manifest_row_is_rejected(data_copy):
     def duplicate(lines):
         return lines + [next(line for line in lines if line.startswith("high_box_rep2_lp05hz"))]
