@@ -1,26 +1,48 @@
-"""Speed of the robot side: FK estimate, one grasp trial, one confirmation search.
+"""Speed of the robot side: FK estimate, one grasp trial against bare physics, one success set.
 
-Targets: the FK estimate of a 300-frame trajectory under 5 ms; a grasp trial
-at least 30x real time on one core; one table row's confirmation search under
-10 s on 2 cores. Also prints the trials the FK seed saves against a blind
-scan, and how success depends on box mass and friction.
+Targets: the FK estimate of a 300-frame trajectory under 5 ms; one grasp
+trial (placing the box and stand in the compiled model, simulating,
+recording, judging) at most 1.1x the wall time of a bare ``mj_step`` loop
+over the same steps with the same controls on the same compiled model; a
+success set that needs far fewer trials than a blind scan. Also prints how
+success depends on box mass and friction.
 """
 
 import os
-import time
 import timeit
 
+import mujoco
 import numpy as np
 
-from robot.confirmation import confirm_height, confirm_size, sensitivity, trial_pool
+from robot.confirmation import SIZE_RANGE, sensitivity, success_set
 from robot.estimate import estimate_grasp
-from robot.grasp import Box, TrialSettings, run_trial, scene_for
+from robot.grasp import Box, Stand, TrialSettings, run_trial, scene_for
 from robot.icub import load_icub
 from robot.scripted import scripted_grasp
 
 WIDTH, CENTRE = 0.16, np.array([-0.28, 0.0, 0.65])
+STAND = Stand(tuple(CENTRE[:2]))
 MASSES = (0.15, 0.5, 1.0, 2.0, 4.0)  # kg
 FRICTIONS = (0.05, 0.1, 0.2, 0.5, 1.0)
+REPEATS = 7
+
+
+def bare_loop(scene, trajectory, times, settings):
+    """A function running the trial's steps with its controls and nothing else."""
+    m, d = scene.model, scene.data
+    every = settings.record_every
+    block = m.opt.timestep * every
+    n_blocks = int(np.ceil((times[-1] - times[0] + settings.hold_time) / block))
+    knots = np.arange(n_blocks + 1) * block
+    setpoints = np.column_stack([np.interp(knots, times - times[0], q) for q in trajectory.T])
+    velocities = np.diff(setpoints, axis=0) / block
+
+    def run():
+        for v in velocities:
+            d.ctrl[:8] = v
+            mujoco.mj_step(m, d, every)
+
+    return run, n_blocks * every
 
 
 def main():
@@ -34,35 +56,41 @@ def main():
     fk = min(timeit.repeat(lambda: estimate_grasp(body, long, frames), repeat=20, number=1))
     print(f"FK estimate, 300 frames: {fk * 1e3:.2f} ms (target < 5 ms)")
 
-    estimate = estimate_grasp(body, trajectory, times)
-    box = Box.of_width(estimate.box_size)
-    scene_for()
-    wall = min(timeit.repeat(lambda: run_trial(trajectory, times, box, estimate.box_centre),
-                             repeat=3, number=1))
-    simulated = times[-1] - times[0] + TrialSettings().hold_time
-    print(f"grasp trial: {simulated:.1f} s simulated in {wall:.3f} s, "
-          f"{simulated / wall:.0f}x real time on one core (target >= 30x)")
+    settings = TrialSettings()
+    scene = scene_for()
+    box = Box.of_width(WIDTH)
+    bare, n_steps = bare_loop(scene, trajectory, times, settings)
+    trial_times, bare_times = [], []
+    for _ in range(REPEATS):  # interleaved, so that both see the same load
+        trial_times.append(min(timeit.repeat(
+            lambda: run_trial(trajectory, times, box, CENTRE, stand=STAND), repeat=1, number=1)))
+        scene.reset(trajectory[0])
+        bare_times.append(min(timeit.repeat(bare, repeat=1, number=1)))
+    wall, physics = min(trial_times), min(bare_times)
+    simulated = n_steps * scene.model.opt.timestep
+    print(f"grasp trial: {n_steps} steps ({simulated:.1f} s simulated) in {wall:.3f} s, "
+          f"{simulated / wall:.0f}x real time; bare mj_step loop {physics:.3f} s; "
+          f"ratio {wall / physics:.3f} (target <= 1.1; best of {REPEATS} each)")
 
-    start = time.perf_counter()
-    with trial_pool(2) as pool:
-        list(pool.map(abs, range(2)))
-        ready = time.perf_counter()
-        size = confirm_size(trajectory, times, estimate, pool=pool)
-        searched = time.perf_counter()
-        height = confirm_height(trajectory, times, estimate, width=size.reported, pool=pool)
-        table = sensitivity(trajectory, times, size.reported, estimate.box_centre, MASSES,
-                            FRICTIONS, pool=pool)
-    print(f"process pool start (2 workers, scene compiled): {ready - start:.2f} s")
-    for name, c, seconds in (("size", size, searched - ready), ("height", height, None)):
-        lo, hi = c.interval
-        timing = f" in {seconds:.2f} s on 2 processes (target < 10 s)" if seconds else ""
-        print(f"confirm {name}: estimate {c.estimate:.3f} m, success {lo:.3f}-{hi:.3f} m, "
-              f"reported {c.reported:.3f} m; {c.trials} trials vs {c.blind_trials} blind "
-              f"({c.blind_trials / c.trials:.1f}x fewer){timing}")
-    print(f"success by box mass (rows, kg) and friction (columns), {size.reported:.3f} m box:")
-    print("        " + "".join(f"{f:>13}" for f in FRICTIONS))
+    estimate = estimate_grasp(body, trajectory, times)
+
+    def job_at(width):
+        return trajectory, times, Box.of_width(width), CENTRE, STAND, settings
+
+    start = timeit.default_timer()
+    found = success_set(job_at, SIZE_RANGE, estimate.box_size)
+    seconds = timeit.default_timer() - start
+    runs = ", ".join(f"{lo * 100:.1f}-{hi * 100:.1f} cm" for lo, hi in found.runs) or "none"
+    print(f"success set of the scripted grasp over {SIZE_RANGE[0] * 100:.0f}-"
+          f"{SIZE_RANGE[1] * 100:.0f} cm: {runs}; {found.trials} trials against "
+          f"{found.blind_trials} blind ({found.blind_trials / found.trials:.1f}x fewer), "
+          f"{seconds:.1f} s in one process")
+
+    table = sensitivity(trajectory, times, WIDTH, CENTRE, MASSES, FRICTIONS, stand=STAND)
+    print(f"outcome by box mass (rows, kg) and friction (columns), {WIDTH * 100:.0f} cm box:")
+    print("        " + "".join(f"{f:>18}" for f in FRICTIONS))
     for m, row in zip(MASSES, table, strict=True):
-        print(f"{m:>6.2f}  " + "".join(f"{r.reason:>13}" for r in row))
+        print(f"{m:>6.2f}  " + "".join(f"{r.reason:>18}" for r in row))
 
 
 if __name__ == "__main__":

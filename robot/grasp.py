@@ -3,32 +3,36 @@
 Huang 2013 Sec. III-A: "The motion that can hold a box and lift it vertically
 without any slipping is considered to be a successful grasp." The paper ran
 the iCub in Webots; we run a joint trajectory on the iCub in MuJoCo
-(:mod:`robot.scene`) with a free box on a cylindrical stand and judge the
-outcome with the thresholds of :class:`TrialSettings`.
+(:mod:`robot.scene`) with a free :class:`Box` resting on a :class:`Stand`.
 
-Execution: the arms start at rest in the trajectory's first posture; the
-position actuators follow the trajectory linearly interpolated to the
-simulation step; after its last frame the last posture is held for
-``hold_time``. The box is judged over that hold, in this order:
+Simulating and judging are separate. :func:`simulate` runs the trial and
+returns a :class:`TrialRecord` of samples (box pose, palm positions, contact
+forces between the hands, arms, body, box, stand and floor); :func:`judge`
+decides the outcome from the record and the thresholds of
+:class:`TrialSettings`, so a threshold can be moved and every recorded trial
+re-judged without simulating again. :func:`run_trial` does both.
 
-- "no contact": no arm ever touched the box;
-- "lifted" (success): at the end both arms push on the box, it is off the
-  stand and at least ``min_lift`` above its start; over the hold it moved at
-  most ``max_slip`` relative to the palm midpoint, and since the final
-  two-handed grip began it turned at most ``max_tilt`` relative to the palms;
-  otherwise, held and raised, "slipped";
-- "dropped": it was raised ``min_lift`` in both hands, then left them;
-- "slipped": both arms still push on it but it was not raised;
-- "knocked off": it travelled ``knock_distance`` sideways, fell, or tipped;
-- "slipped" for any remaining touch that did not lift it;
-- "unstable": non-finite state, a MuJoCo bad-acceleration warning, or a box
-  faster than ``max_box_speed``; "penetrates at start": the arms overlap the
-  box in the first posture (the box does not fit).
+Execution: the arms start at rest in the trajectory's first posture; their
+servos follow the trajectory linearly interpolated; after its last frame the
+last posture is held for ``hold_time``. A trial stops early only when the box
+touches the floor (it fell: no threshold can make that a success, and every
+sample until then is kept) or the simulation blows up.
 
-The tilt is measured against the palms, not the vertical: the 4-DOF arms
-cannot keep the hands' orientation while lifting, so a firmly held box turns
-with them (about 14 degrees in the scripted lift; the paper notes the same
-rotation, Sec. III and Fig. 10). ``upright_tilt`` reports the absolute angle.
+The success test, Huang's sentence made measurable (``judge``):
+
+- *held in the palms*: both hand links (not the forearms or upper arms) touch
+  the box in every sample from the **grip** to the end. The grip is the start
+  of the final uninterrupted two-palm contact; it must begin while the box
+  still rests on the stand, so the palms took it from the stand;
+- *without any slipping*: from the grip to the end (the squeeze, the lift and
+  the hold), the palm midpoint moves at most ``max_slip`` over the box (its
+  position in the box's own frame);
+- *vertically*: from the grip to the end the box's vertical axis stays within
+  ``max_tilt`` of the world vertical;
+- *lift it*: over the final ``min_hold`` seconds the box is at least
+  ``min_lift`` above its start, in both palms and off the stand.
+
+The outcome's reason is the first of :data:`REASONS` that applies.
 """
 
 from __future__ import annotations
@@ -47,10 +51,46 @@ from robot.icub import MODEL_NAME, load_icub
 from robot.kinematics import LimitViolation
 from robot.scene import BOX_DEPTH, BOX_HEIGHT, GraspScene, Physics
 
-#: Outcomes of a trial; only "lifted" is a success. :func:`run_trial` raises for a box
-#: out of reach; a search (:mod:`robot.confirmation`) records it as "out of reach".
-REASONS = ("lifted", "no contact", "knocked off", "slipped", "dropped", "unstable",
-           "penetrates at start", "out of reach")
+#: Every outcome of a trial with its definition, in the order :func:`judge` tests
+#: them; only "lifted" is a success.
+REASONS = {
+    "unstable": "the simulation blew up: non-finite state, a MuJoCo bad-acceleration "
+                "warning, or a box faster than max_box_speed",
+    "penetrates at start": "the robot overlaps the box in the first posture (the box does "
+                           "not fit)",
+    "out of reach": "the box cannot be placed where the arms could reach it "
+                    "(:func:`trial` only; run_trial raises)",
+    "lifted": "the success test of the module docstring holds",
+    "hit the stand": "the robot touched the stand while the box still rested on it",
+    "no contact": "the robot never touched the box",
+    "dropped": "the box was raised min_lift in both palms, then left them",
+    "knocked off": "the box left the palms (or was never in both) and fell more than "
+                   "knock_distance below its start",
+    "not in the palms": "the box is not held by both palms from a grip that took it from "
+                        "the stand to the end (e.g. held between the forearms)",
+    "slipped": "held from the grip on, but the palms moved more than max_slip over the box",
+    "tilted": "held without slipping, but the box leaned more than max_tilt from vertical",
+    "not raised": "held, steady and upright, but not at least min_lift above its start, "
+                  "off the stand, for the final min_hold seconds",
+}
+
+#: Columns of :attr:`TrialRecord.force`: (category, category) pairs of :data:`CATEGORIES`.
+FORCE_PAIRS = (
+    ("box", "left hand"), ("box", "right hand"), ("box", "left arm"), ("box", "right arm"),
+    ("box", "body"), ("box", "stand"), ("box", "floor"),
+    ("stand", "left hand"), ("stand", "right hand"), ("stand", "left arm"),
+    ("stand", "right arm"), ("stand", "body"),
+)
+_PAIR_CODES = GraspScene.pair_codes(FORCE_PAIRS)
+_COLUMN = {pair: k for k, pair in enumerate(FORCE_PAIRS)}
+_ROBOT = ("left hand", "right hand", "left arm", "right arm", "body")
+
+
+def _finite(name, value, *, positive=True):
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not np.isfinite(value) or (value <= 0 if positive else value < 0):
+        kind = "positive" if positive else "non-negative"
+        raise ValueError(f"{name} must be a {kind} finite number; got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -88,47 +128,147 @@ class Box:
 
 
 @dataclass(frozen=True)
+class Stand:
+    """The stand: a rectangular pillar from the floor up to the box's bottom face.
+
+    ``position`` (x, y) metres is its axis in the floor frame; ``top`` (depth
+    x, width y) metres its cross-section. Its height is not a field: it
+    follows from the box bottom. The default top is 4 cm wide along the
+    squeeze axis, narrower than the narrowest box of
+    :data:`robot.confirmation.SIZE_RANGE` (5 cm), so palms that close on a box
+    cannot land on the stand; it is 6 cm deep, half the box depth, so the box
+    rests on it stably.
+    """
+
+    position: tuple = (-0.28, 0.0)
+    top: tuple = (0.06, 0.04)
+
+    def __post_init__(self):
+        position = tuple(float(v) for v in np.ravel(self.position))
+        top = tuple(float(v) for v in np.ravel(self.top))
+        if len(position) != 2 or not np.isfinite(position).all():
+            raise ValueError(
+                f"Stand.position must be 2 finite metres (x, y); got {self.position!r}")
+        if len(top) != 2 or not (np.isfinite(top).all() and min(top) > 0):
+            raise ValueError(
+                f"Stand.top must be 2 positive metres (depth, width); got {self.top!r}")
+        object.__setattr__(self, "position", position)
+        object.__setattr__(self, "top", top)
+
+    @classmethod
+    def under(cls, centre, **kwargs):
+        """A stand whose axis is under a box ``centre`` (3,) metres."""
+        return cls(position=tuple(np.asarray(centre, dtype=float)[:2]), **kwargs)
+
+
+@dataclass(frozen=True)
 class TrialSettings:
-    """Every parameter of a trial: the physics and the success criteria."""
+    """Every parameter of a trial: the physics, the simulation, and the success thresholds.
+
+    The thresholds were fixed before any table was computed, from the robot's
+    size, the demonstrations and the paper's words (not tuned to a result):
+
+    - ``min_lift`` = 3 cm: half the demonstrated 10 cm lift (robot.demonstrator)
+      scaled by body height to the iCub (10 cm x 1.04 / 1.75 = 5.9 cm). The
+      trajectories are joint angles, so the demonstrated lift shrinks with the
+      arms; half of it is a lift clearly made by the motion, not by a squeeze
+      pushing the box up a few millimetres.
+    - ``max_slip`` = 1 cm: "without any slipping", allowing for what a soft
+      contact model does to a firmly held box (millimetres of creep, and of
+      give as the squeeze builds up), a third of ``min_lift``: a box that slid
+      further has given a large part of its lift back to the palms.
+    - ``max_tilt`` = 15 deg: "lift it vertically". The 4-DOF arms turn the
+      hands as they lift, and the paper reports the same ("the box may rotate
+      some angle after lifting", Sec. III, Fig. 10); 15 deg tilts the 12 cm
+      deep box's ends by +-1.6 cm, so every corner of a box raised ``min_lift``
+      is still above where it started.
+    - ``min_hold`` = 1 s: the demonstrations hold the box at least 0.5 s; the
+      robot must hold it twice that, long enough for a box that creeps out to
+      show it. The simulation runs ``hold_time`` = 1.5 s past the trajectory,
+      so ``min_hold`` up to +50 % can be re-judged from the record.
+    - ``knock_distance`` = 2 cm: a box this far below its start has left the
+      stand (only names the failure "knocked off").
+    """
 
     physics: Physics = field(default_factory=Physics)
-    hold_time: float = 1.0  #: seconds the last posture is held before judging
-    min_lift: float = 0.02  #: metres the box must rise above its start
-    max_slip: float = 0.005  #: metres of box motion relative to the palms in the hold
-    max_tilt: float = np.deg2rad(10.0)  #: radians the box may turn in the hands
-    knock_distance: float = 0.02  #: metres of horizontal box travel that count as knocked off
+    hold_time: float = 1.5  #: seconds simulated after the trajectory's last frame
+    min_lift: float = 0.03  #: metres the box must be above its start during the final hold
+    max_slip: float = 0.01  #: metres the palms may move over the box from the grip on
+    max_tilt: float = float(np.deg2rad(15.0))  #: radians from the world vertical, from the grip
+    min_hold: float = 1.0  #: seconds the box must be held raised at the end
+    knock_distance: float = 0.02  #: metres below its start that count as fallen off
     max_box_speed: float = 5.0  #: metres per second; faster means the simulation blew up
     record_every: int = 10  #: simulation steps between recorded samples (judging uses them)
     clip: bool = False  #: clip joint angles beyond the limits instead of raising
 
     def __post_init__(self):
-        for name in ("hold_time", "min_lift", "max_slip", "max_tilt", "knock_distance",
-                     "max_box_speed"):
-            if not getattr(self, name) > 0:
-                value = getattr(self, name)
-                raise ValueError(f"TrialSettings.{name} must be positive; got {value!r}")
-        if int(self.record_every) < 1:
-            raise ValueError(f"TrialSettings.record_every must be >= 1; got {self.record_every!r}")
+        for name in ("hold_time", "min_lift", "max_slip", "max_tilt", "min_hold",
+                     "knock_distance", "max_box_speed"):
+            _finite(f"TrialSettings.{name}", getattr(self, name))
+        if self.min_hold > self.hold_time:
+            raise ValueError(f"TrialSettings.min_hold ({self.min_hold} s) cannot exceed the "
+                             f"simulated hold_time ({self.hold_time} s)")
+        if not isinstance(self.physics, Physics):
+            raise TypeError(f"TrialSettings.physics must be a robot.scene.Physics; "
+                            f"got {type(self.physics).__name__}")
+        if isinstance(self.record_every, bool) or int(self.record_every) != self.record_every \
+                or self.record_every < 1:
+            raise ValueError(f"TrialSettings.record_every must be an integer >= 1; "
+                             f"got {self.record_every!r}")
+
+
+@dataclass(frozen=True)
+class TrialRecord:
+    """What :func:`simulate` recorded: everything :func:`judge` needs, ``n`` samples.
+
+    Samples are taken every ``record_every`` steps; each holds the state at
+    which that step's contacts were computed.
+    """
+
+    start: np.ndarray  #: (3,) m, the box centre at rest on the stand
+    box: Box
+    stand: Stand
+    trajectory_end: float  #: s from the first frame: the hold starts here
+    planned_end: float  #: s, trajectory_end + hold_time: where the trial ends unless stopped
+    stopped: str | None  #: "unstable", "box on the floor", or None (ran to planned_end)
+    penetrates: bool  #: the robot overlapped the box in the first posture
+    violations: tuple[LimitViolation, ...]  #: joint-limit excursions of the trajectory
+    times: np.ndarray = field(repr=False)  #: (n,) s from the first frame
+    box_position: np.ndarray = field(repr=False)  #: (n, 3) m
+    box_rotation: np.ndarray = field(repr=False)  #: (n, 3, 3), box frame in the floor frame
+    palms: np.ndarray = field(repr=False)  #: (n, 2, 3) m, left and right palm points
+    force: np.ndarray = field(repr=False)  #: (n, len(FORCE_PAIRS)) N, normal forces
+
+    def pair(self, a, b) -> np.ndarray:
+        """The ``(n,)`` normal force (N) between categories ``a`` and ``b``."""
+        return self.force[:, _COLUMN[(a, b)] if (a, b) in _COLUMN else _COLUMN[(b, a)]]
 
 
 @dataclass(frozen=True)
 class TrialResult:
-    """The outcome of one trial. Forces are the squeeze: the mean of the two arms'
-    total normal force on the box, newtons."""
+    """The outcome of one trial, as :func:`judge` decided it from ``record``.
+
+    The squeeze force is the mean of the two palms' normal forces on the box.
+    Values that need a grip (``slip``, ``tilt``) are nan without one.
+    """
 
     success: bool
     reason: str  #: one of :data:`REASONS`
-    lift: float  #: metres the box rose, at the end
-    slip: float  #: metres of box motion relative to the palm midpoint over the hold
-    tilt: float  #: radians the box turned relative to the left palm in the final two-handed hold
-    upright_tilt: float  #: radians between the box's z axis and the vertical, at the end
-    max_force: float  #: N, over the whole trial
-    mean_force: float  #: N, over the hold
+    lift: float  #: m, the lowest box height above its start over the final min_hold (nan: none)
+    slip: float  #: m, the farthest the palm midpoint moved over the box from the grip on
+    tilt: float  #: rad, the largest angle of the box's axis from the vertical from the grip on
+    max_force: float  #: N, squeeze, over the whole trial
+    mean_force: float  #: N, squeeze, over the final min_hold
+    hand_stand: bool  #: a hand link touched the stand
+    arm_stand: bool  #: a forearm or upper arm touched the stand
     violations: tuple[LimitViolation, ...] = ()  #: joint-limit excursions (when clipped)
-    times: np.ndarray = field(default=None, repr=False)  #: (n,) s, recorded samples
-    box_position: np.ndarray = field(default=None, repr=False)  #: (n, 3) m
-    box_tilt: np.ndarray = field(default=None, repr=False)  #: (n,) rad from upright
-    force: np.ndarray = field(default=None, repr=False)  #: (n, 2) N, left and right arm
+    record: TrialRecord | None = field(default=None, repr=False)
+
+
+def failure(reason, violations=()) -> TrialResult:
+    """A failed result with nothing recorded (e.g. "out of reach")."""
+    nan = float("nan")
+    return TrialResult(False, reason, nan, nan, nan, 0.0, 0.0, False, False, tuple(violations))
 
 
 def scene_for(physics: Physics | None = None, model_name: str = MODEL_NAME) -> GraspScene:
@@ -163,7 +303,8 @@ def arm_reach():
 
 
 def check_placement(box: Box, centre):
-    """Return ``centre`` as a (3,) array, or raise naming it if the box cannot be placed there."""
+    """Return ``centre`` as a (3,) array, or raise naming it if the box cannot be placed there
+    (below the floor, or beyond the arms' reach)."""
     centre = np.asarray(centre, dtype=float)
     if centre.shape != (3,) or not np.isfinite(centre).all():
         raise ValueError(f"box centre must be 3 finite metres; got {centre!r}")
@@ -184,9 +325,22 @@ def check_placement(box: Box, centre):
     return centre
 
 
-def _angle(rotation):
-    """Rotation angle (radians) of a 3x3 rotation matrix."""
-    return float(np.arccos(np.clip((np.trace(rotation) - 1) / 2, -1.0, 1.0)))
+def check_stand(box: Box, centre, stand: Stand):
+    """Raise naming the problem unless the box at ``centre`` rests on ``stand``'s top
+    (its centre above the top) and is wider than the top."""
+    if not isinstance(stand, Stand):
+        raise TypeError(f"stand must be a robot.grasp.Stand; got {type(stand).__name__}")
+    offset = np.abs(np.asarray(centre, dtype=float)[:2] - stand.position)
+    if (offset > np.asarray(stand.top) / 2).any():
+        raise ValueError(
+            f"box centre {np.round(centre, 3).tolist()} m is not above the stand's top "
+            f"{stand.top} m at {stand.position} m"
+        )
+    if stand.top[1] >= box.width:
+        raise ValueError(
+            f"the stand's top ({stand.top[1]:.3f} m wide) is not narrower than the box "
+            f"({box.width:.3f} m): the palms could land on it"
+        )
 
 
 @contextlib.contextmanager
@@ -201,133 +355,198 @@ def _mujoco_warnings():
         mujoco.set_mju_user_warning(previous)
 
 
-def _box_contacts(scene: GraspScene, force_buffer):
-    """Normal forces (left arm, right arm) on the box and whether it touches the stand."""
-    m, d = scene.model, scene.data
-    left = right = 0.0
-    on_stand = False
-    for i in range(d.ncon):
-        g1, g2 = d.contact.geom[i]
-        if scene.box_geom not in (g1, g2):
-            continue
-        other = g2 if g1 == scene.box_geom else g1
-        if other == scene.stand_geom:
-            on_stand = True
-            continue
-        mujoco.mj_contactForce(m, d, i, force_buffer)
-        if other in scene.left_geoms:
-            left += force_buffer[0]
-        elif other in scene.right_geoms:
-            right += force_buffer[0]
-    return left, right, on_stand
-
-
-def run_trial(trajectory, times, box: Box, centre, *, settings: TrialSettings | None = None,
-              scene: GraspScene | None = None, observer=None) -> TrialResult:
+def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
+             settings: TrialSettings | None = None, scene: GraspScene | None = None,
+             observer=None) -> TrialRecord:
     """Execute a ``(T, 8)`` joint trajectory (radians, at ``times`` seconds) on a box.
 
-    ``centre`` (3,) metres is where the box centre starts, in the floor frame;
-    the stand fills the space below it. Raises ``ValueError`` for a bad
-    trajectory, box or placement, and :class:`~robot.kinematics.JointLimitError`
-    for angles beyond the iCub's limits unless ``settings.clip``. A simulation
-    that blows up is a failure with reason "unstable", not an exception.
-    ``observer(time, scene)``, if given, is called at every recorded sample
-    (``time`` in seconds since the trajectory's first frame), e.g. to render.
+    ``centre`` (3,) metres is where the box centre starts, in the floor frame,
+    on ``stand`` (default: :meth:`Stand.under` the centre). Raises
+    ``ValueError`` for a bad trajectory, box or placement, and
+    :class:`~robot.kinematics.JointLimitError` for angles beyond the iCub's
+    limits unless ``settings.clip``. ``observer(time, scene)``, if given, is
+    called at every recorded sample (``time`` in seconds since the
+    trajectory's first frame), e.g. to render.
     """
     settings = settings or TrialSettings()
     if not isinstance(box, Box):
         raise TypeError(f"box must be a robot.grasp.Box; got {type(box).__name__}")
     body = _body()
     trajectory = body.check_trajectory(trajectory)
+    if len(trajectory) < 2:
+        raise ValueError(f"a trajectory needs at least 2 frames; got {len(trajectory)}")
     times = check_times(times, len(trajectory))
     violations = tuple(body.limit_violations(trajectory, times))
     trajectory = body.enforce_limits(trajectory, times, clip=settings.clip)
     centre = check_placement(box, centre)
+    stand = Stand.under(centre) if stand is None else stand
+    check_stand(box, centre, stand)
     scene = scene or scene_for(settings.physics)
     m, d = scene.model, scene.data
-    scene.place_box(box.size, box.mass, box.friction, centre)
+    scene.place(box.size, box.mass, box.friction, centre, stand.top, stand.position)
     scene.reset(trajectory[0])
 
     dt = m.opt.timestep
-    end = times[-1] - times[0]
-    n_steps = int(np.ceil((end + settings.hold_time) / dt))
-    step_times = np.arange(1, n_steps + 1) * dt
-    ctrl = np.column_stack([np.interp(step_times, times - times[0], q) for q in trajectory.T])
+    every = int(settings.record_every)
+    end = float(times[-1] - times[0])
+    n_blocks = int(np.ceil((end + settings.hold_time) / (dt * every)))
+    knots = np.arange(n_blocks + 1) * dt * every
+    setpoints = np.column_stack([np.interp(knots, times - times[0], q) for q in trajectory.T])
+    velocities = np.diff(setpoints, axis=0) / (dt * every)  # intvelocity servos integrate these
 
-    buffer = np.zeros(6)
-    left, right, _ = _box_contacts(scene, buffer)
-    if left or right:
-        return _result("penetrates at start", violations, [], settings, end)
-    box_qpos = slice(scene.box_qpos, scene.box_qpos + 7)
-    box_qvel = slice(m.jnt_dofadr[m.body_jntadr[scene.box_body]],
-                     m.jnt_dofadr[m.body_jntadr[scene.box_body]] + 3)
     samples = []
-    reason = None
-    with _mujoco_warnings() as messages:
-        for k in range(n_steps):
-            d.ctrl[:] = ctrl[k]
-            mujoco.mj_step(m, d)
-            if (k + 1) % settings.record_every and k + 1 != n_steps:
-                continue
-            qbox = d.qpos[box_qpos]
-            if (not np.isfinite(d.qpos).all() or d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
-                    or np.linalg.norm(d.qvel[box_qvel]) > settings.max_box_speed):
-                reason = "unstable"
-                break
-            left, right, on_stand = _box_contacts(scene, buffer)
-            palm_mid = d.site_xpos[scene.palm_sites].mean(axis=0)
-            box_in_palm = d.site_xmat[scene.palm_sites[0]].reshape(3, 3).T @ d.xmat[
-                scene.box_body].reshape(3, 3)
-            samples.append((d.time, *qbox[:3], np.arccos(np.clip(d.xmat[scene.box_body][8], -1, 1)),
-                            left, right, on_stand, *palm_mid, *box_in_palm.ravel()))
-            if observer is not None:
-                observer(d.time, scene)
-    if messages and reason != "unstable":
-        warnings.warn(f"MuJoCo warned during a trial: {sorted(set(messages))}", RuntimeWarning,
-                      stacklevel=2)
-    return _result(reason, violations, samples, settings, end, start=centre)
+    forces = scene.contact_forces(_PAIR_CODES)
+    penetrates = bool(forces[[_COLUMN["box", c] for c in _ROBOT]].any())
+    stopped = None
+    n_arm = len(trajectory.T)
+    floor = _COLUMN["box", "floor"]
+    warning = d.warning[mujoco.mjtWarning.mjWARN_BADQACC]
+    box_speed = slice(scene.box_dof, scene.box_dof + 3)
+    limit = settings.max_box_speed ** 2
+    box_body, palm_sites = scene.box_body, scene.palm_sites
+    if not penetrates:
+        with _mujoco_warnings() as messages:
+            for k in range(n_blocks):
+                d.ctrl[:n_arm] = velocities[k]
+                mujoco.mj_step(m, d, every)
+                speed = d.qvel[box_speed]
+                if warning.number or not speed @ speed <= limit:  # False for nan too
+                    stopped = "unstable"
+                    break
+                force = scene.contact_forces(_PAIR_CODES)
+                samples.append((d.time - dt, d.xpos[box_body].copy(), d.xmat[box_body].copy(),
+                                d.site_xpos[palm_sites].copy(), force))
+                if observer is not None:
+                    observer(d.time, scene)
+                if force[floor] > 0:
+                    stopped = "box on the floor"
+                    break
+        if messages and stopped != "unstable":
+            warnings.warn(f"MuJoCo warned during a trial: {sorted(set(messages))}",
+                          RuntimeWarning, stacklevel=2)
+    n = len(samples)
+    columns = list(zip(*samples, strict=True)) if n else [()] * 5
+    return TrialRecord(
+        start=centre, box=box, stand=stand, trajectory_end=end,
+        planned_end=float(knots[-1]), stopped=stopped, penetrates=penetrates,
+        violations=violations,
+        times=np.array(columns[0], dtype=float),
+        box_position=np.array(columns[1], dtype=float).reshape(n, 3),
+        box_rotation=np.array(columns[2], dtype=float).reshape(n, 3, 3),
+        palms=np.array(columns[3], dtype=float).reshape(n, 2, 3),
+        force=np.array(columns[4], dtype=float).reshape(n, len(FORCE_PAIRS)),
+    )
 
 
-def _result(reason, violations, samples, settings, end, start=None):
+def grip_index(record: TrialRecord) -> int | None:
+    """Index of the first sample of the final uninterrupted two-palm contact, or None.
+
+    None when the palms do not both touch the box in the last sample, or the
+    trial stopped early.
+    """
+    palms = (record.pair("box", "left hand") > 0) & (record.pair("box", "right hand") > 0)
+    if record.stopped or not len(palms) or not palms[-1]:
+        return None
+    apart = np.flatnonzero(~palms)
+    return int(apart[-1] + 1) if len(apart) else 0
+
+
+def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialResult:
+    """Decide a recorded trial's outcome with ``settings``' thresholds (module docstring).
+
+    Every threshold can be re-judged from the same record, for any value,
+    except ``min_hold`` beyond the simulated hold (raises: simulate longer);
+    a trial that stopped early (box on the floor, unstable) fails for every
+    threshold value.
+    """
+    s = settings or TrialSettings()
+    hold_length = record.planned_end - record.trajectory_end
+    if s.min_hold > hold_length + 1e-9:
+        raise ValueError(f"cannot judge min_hold = {s.min_hold} s on a record with a "
+                         f"{hold_length:.3f} s hold: simulate with hold_time >= min_hold")
     nan = float("nan")
-    if not samples:
-        return TrialResult(False, reason, nan, nan, nan, nan, 0.0, 0.0, violations)
-    s = np.array(samples, dtype=float)
-    t, pos, tilt, force, on_stand = s[:, 0], s[:, 1:4], s[:, 4], s[:, 5:7], s[:, 7]
-    palm_mid, box_in_palm = s[:, 8:11], s[:, 11:20].reshape(-1, 3, 3)
-    hold = t >= end - 1e-9
-    if not hold.any():
-        hold[-1] = True
-    lift = float(pos[-1, 2] - start[2])
-    rel = pos[hold] - palm_mid[hold]
-    slip = float(np.linalg.norm(rel[-1] - rel[0]))
-    apart = np.flatnonzero(~(force > 0).all(axis=1))
-    grip = apart[-1] + 1 if len(apart) else 0  # start of the final two-handed hold
-    turned = _angle(box_in_palm[grip].T @ box_in_palm[-1]) if grip < len(t) else 0.0
-    squeeze = force.mean(axis=1)
-    touched = (force > 0).any()
-    held = bool(force[-1, 0] > 0 and force[-1, 1] > 0 and not on_stand[-1])
-    if reason is None:
-        lifted_while_held = ((pos[:, 2] - start[2] >= settings.min_lift)
-                             & (force > 0).all(axis=1)).any()
-        travelled = np.linalg.norm(pos[-1, :2] - start[:2])
-        if not touched:
-            reason = "no contact"
-        elif held and lift >= settings.min_lift:
-            ok = slip <= settings.max_slip and turned <= settings.max_tilt
-            reason = "lifted" if ok else "slipped"
-        elif lifted_while_held and not held:
+    if record.penetrates or record.stopped == "unstable" or not len(record.times):
+        reason = "penetrates at start" if record.penetrates else "unstable"
+        return TrialResult(False, reason, nan, nan, nan, 0.0, 0.0, False, False,
+                           record.violations, record)
+    t, f = record.times, record.pair
+    rise = record.box_position[:, 2] - record.start[2]
+    in_palms = (f("box", "left hand") > 0) & (f("box", "right hand") > 0)
+    touched = sum(f("box", c) for c in _ROBOT) > 0
+    on_stand = f("box", "stand") > 0
+    hand_stand = f("stand", "left hand") + f("stand", "right hand") > 0
+    arm_stand = f("stand", "left arm") + f("stand", "right arm") > 0
+    robot_stand = hand_stand | arm_stand | (f("stand", "body") > 0)
+    last_rest = np.flatnonzero(on_stand)
+    last_rest = int(last_rest[-1]) if len(last_rest) else -1
+    squeeze = (f("box", "left hand") + f("box", "right hand")) / 2
+    final = t >= t[-1] - s.min_hold + 1e-9
+    if record.stopped:
+        final[:] = False
+
+    grip = grip_index(record)
+    slip = tilt = nan
+    if grip is not None:
+        # The palm midpoint in the box's frame; its travel from the grip is the slip.
+        offset = record.palms[grip:].mean(axis=1) - record.box_position[grip:]
+        local = np.einsum("nji,nj->ni", record.box_rotation[grip:], offset)
+        slip = float(np.linalg.norm(local - local[0], axis=1).max())
+        tilt = float(np.arccos(np.clip(record.box_rotation[grip:, 2, 2], -1, 1)).max())
+    held_raised = in_palms & ~on_stand & (rise >= s.min_lift)
+    lift = float(rise[final].min()) if final.any() else nan
+    success = bool(grip is not None and last_rest >= grip and slip <= s.max_slip
+                   and tilt <= s.max_tilt and final.any() and held_raised[final].all())
+    if success:
+        reason = "lifted"
+    elif robot_stand[:last_rest + 1].any():
+        reason = "hit the stand"
+    elif not touched.any():
+        reason = "no contact"
+    elif grip is None:
+        if (in_palms & (rise >= s.min_lift)).any():
             reason = "dropped"
-        elif (force[-1] > 0).all():  # in both hands, but not raised: they slid along it
-            reason = "slipped"
-        elif (travelled > settings.knock_distance or lift < -settings.knock_distance
-              or tilt[-1] > settings.max_tilt):
+        elif record.stopped or rise[-1] < -s.knock_distance:
             reason = "knocked off"
         else:
-            reason = "slipped"
+            reason = "not in the palms"
+    elif last_rest < grip:
+        reason = "not in the palms"
+    elif slip > s.max_slip:
+        reason = "slipped"
+    elif tilt > s.max_tilt:
+        reason = "tilted"
+    else:
+        reason = "not raised"
     return TrialResult(
-        success=reason == "lifted", reason=reason, lift=lift, slip=slip, tilt=turned,
-        upright_tilt=float(tilt[-1]),
-        max_force=float(squeeze.max()), mean_force=float(squeeze[hold].mean()),
-        violations=violations, times=t, box_position=pos, box_tilt=tilt, force=force,
+        success=success, reason=reason, lift=lift, slip=slip, tilt=tilt,
+        max_force=float(squeeze.max()),
+        mean_force=float(squeeze[final].mean()) if final.any() else 0.0,
+        hand_stand=bool(hand_stand.any()), arm_stand=bool(arm_stand.any()),
+        violations=record.violations, record=record,
     )
+
+
+def run_trial(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
+              settings: TrialSettings | None = None, scene: GraspScene | None = None,
+              observer=None) -> TrialResult:
+    """:func:`simulate` then :func:`judge` with the same ``settings``.
+
+    A simulation that blows up is a failure with reason "unstable", not an
+    exception; bad input raises as in :func:`simulate`.
+    """
+    settings = settings or TrialSettings()
+    record = simulate(trajectory, times, box, centre, stand=stand, settings=settings,
+                      scene=scene, observer=observer)
+    return judge(record, settings)
+
+
+def trial(trajectory, times, box: Box, centre, stand: Stand | None = None,
+          settings: TrialSettings | None = None) -> TrialResult:
+    """One trial for a map over jobs (picklable, top level): :func:`run_trial`'s arguments
+    positionally. A box below the floor or beyond the arms' reach is a failure "out of
+    reach", not an exception; a box not on its stand still raises."""
+    try:
+        check_placement(box, centre)
+    except ValueError:
+        return failure("out of reach")
+    return run_trial(trajectory, times, box, centre, stand=stand, settings=settings)

@@ -2,14 +2,22 @@
 
 The paper's robot ran in Webots (Huang 2013 Sec. II-C); we use MuJoCo for the
 contact simulation. The scene holds the iCub standing on the floor, a
-cylindrical stand and a free box on it, and one position actuator on each of
-the paper's 8 arm joints. Every other joint (legs, torso, head, wrists) is
-removed and its link welded at :data:`robot.icub.POSTURE`, so the robot has
-exactly the 8 DOF of the paper; the wrists are therefore rigid, unlike the
-paper's compliant Webots wrists (Sec. III).
+rectangular stand and a free box on it, and one actuator on each of the
+paper's 8 arm joints. Every other joint (legs, torso, head, wrists) is by
+default removed and its link welded at :data:`robot.icub.POSTURE`, so the
+robot has exactly the 8 DOF of the paper; the wrists are therefore rigid,
+unlike the paper's compliant Webots wrists (Sec. III). ``Physics(held_joints=
+"servo")`` keeps those joints instead, each held at its posture by a stiff
+position servo.
+
+The arm actuators are position servos whose set-point is integrated from the
+commanded joint velocity (MuJoCo's ``intvelocity``): a trial commands one
+velocity per block of steps and MuJoCo runs the block in C
+(``mj_step(..., nstep)``), which follows a trajectory linearly interpolated
+between the block ends exactly.
 
 Compiling the robot's meshes costs about a second, so a :class:`GraspScene` is
-compiled once and :meth:`GraspScene.place_box` changes the box and stand in
+compiled once and :meth:`GraspScene.place` changes the box and stand in
 the compiled model; ``tests/test_scene.py`` checks this against a fresh
 compile.
 """
@@ -33,38 +41,75 @@ BOX_HEIGHT = 0.10
 #: Contact bit masks: robot geoms collide with the environment, not with each other.
 ROBOT_CONTYPE, ENVIRONMENT_CONTYPE = 2, 1
 
+#: MuJoCo's integrators and friction cones, by the lower-case names Physics takes.
+INTEGRATORS = tuple(n[len("mjINT_"):].lower() for n in mujoco.mjtIntegrator.__members__)
+CONES = tuple(n[len("mjCONE_"):].lower() for n in mujoco.mjtCone.__members__)
+#: What happens to the joints outside the 8 arm joints.
+HELD_JOINTS = ("weld", "servo")
+
+#: Geom categories of :attr:`GraspScene.category`, the rows and columns of contact forces.
+CATEGORIES = ("left hand", "right hand", "left arm", "right arm", "body", "box", "stand",
+              "floor")
+
+
+def _number(name, value, *, positive=False, integer=False):
+    bad = isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating))
+    if not bad:
+        bad = (integer and int(value) != value) or not np.isfinite(value) or (
+            value <= 0 if positive else value < 0)
+    if bad:
+        kind = "a positive" if positive else "a non-negative"
+        kind += " integer" if integer else " finite number"
+        raise ValueError(f"Physics.{name} must be {kind}; got {value!r}")
+
 
 @dataclass(frozen=True)
 class Physics:
-    """Every physical parameter of the scene.
+    """Every physical parameter of the scene (hashable: scenes are cached per Physics).
 
     The defaults are contact settings that held a squeezed box when this
     project started (friction 1, condim 4, elliptic cone, implicitfast, 2 ms,
     kp 60, gravity compensation, noslip iterations against creep); none is
-    tuned to a result. ``tests/test_grasp.py`` checks that they lift a scripted
-    grasp and fail a box much too wide or too narrow.
+    tuned to a result. The physics variants of the robustness study change
+    ``noslip_iterations`` (0, 10, 50), ``cone``, ``timestep`` (2 ms, 1 ms),
+    ``arm_damping`` and ``held_joints``; the box's mass and friction are
+    :class:`robot.grasp.Box` fields.
     """
 
     timestep: float = 0.002  #: seconds
-    integrator: str = "implicitfast"
-    cone: str = "elliptic"
+    integrator: str = "implicitfast"  #: one of :data:`INTEGRATORS`
+    cone: str = "elliptic"  #: friction cone, "elliptic" or "pyramidal"
     condim: int = 4  #: sliding and torsional friction on the box
     noslip_iterations: int = 10  #: removes the creep of a squeezed box under gravity
     torsional_friction: float = 0.005  #: metres
     rolling_friction: float = 0.0001  #: metres
     kp: float = 60.0  #: position gain of the arm actuators, N m / rad
     kv: float = 0.0  #: velocity gain of the arm actuators, N m s / rad
+    arm_damping: float = 0.0  #: passive damping of the 8 arm joints, N m s / rad
     gravity_compensation: bool = True  #: on every robot body
-    stand_radius: float = 0.05  #: metres
-    stand_friction: float = 1.0
+    held_joints: str = "weld"  #: "weld": removed and welded; "servo": stiff position servos
+    servo_kp: float = 600.0  #: gain of the held-joint servos (ten times ``kp``), N m / rad
+    servo_damping: float = 5.0  #: passive damping of the servo-held joints, N m s / rad
+    stand_friction: float = 1.0  #: of robot-stand contacts (the box's own friction governs its)
     floor_friction: float = 1.0
 
     def __post_init__(self):
-        for name in ("timestep", "kp", "stand_radius"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"Physics.{name} must be positive; got {getattr(self, name)!r}")
+        for name in ("timestep", "kp", "servo_kp"):
+            _number(name, getattr(self, name), positive=True)
+        for name in ("torsional_friction", "rolling_friction", "kv", "arm_damping",
+                     "servo_damping", "stand_friction", "floor_friction"):
+            _number(name, getattr(self, name))
+        _number("noslip_iterations", self.noslip_iterations, integer=True)
+        for name, allowed in (("integrator", INTEGRATORS), ("cone", CONES),
+                              ("held_joints", HELD_JOINTS)):
+            if getattr(self, name) not in allowed:
+                raise ValueError(f"Physics.{name} must be one of {allowed}; "
+                                 f"got {getattr(self, name)!r}")
         if self.condim not in (1, 3, 4, 6):
             raise ValueError(f"Physics.condim must be 1, 3, 4 or 6; got {self.condim!r}")
+        if not isinstance(self.gravity_compensation, bool):
+            raise ValueError("Physics.gravity_compensation must be True or False; "
+                             f"got {self.gravity_compensation!r}")
 
 
 def _quat(rotation):
@@ -80,8 +125,11 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None,
     The URDF is read from the installed package and its ``package://`` mesh
     paths made absolute in memory. The root is raised by
     :data:`~robot.icub.ROOT_HEIGHT` so the soles touch the floor (z = 0).
-    Joints outside the 8 are welded at ``posture`` (radians by joint name,
-    default :data:`~robot.icub.POSTURE`; unnamed joints at 0).
+    Joints outside the 8 are held at ``posture`` (radians by joint name,
+    default :data:`~robot.icub.POSTURE`; unnamed joints at 0): welded there, or
+    with ``physics.held_joints == "servo"`` kept and driven there by position
+    servos (actuators after the 8 arm actuators). The hand links' geoms are
+    named ``l_hand`` and ``r_hand``.
     """
     physics = physics or Physics()
     posture = POSTURE if posture is None else posture
@@ -92,6 +140,9 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None,
     unknown = sorted(set(posture) - held)
     if unknown:
         raise KeyError(f"posture names {unknown}, which are not held joints of {model_name}")
+    for hand in ("l_hand", "r_hand"):
+        for k, geom in enumerate(spec.body(hand).geoms):
+            geom.name = hand if k == 0 else f"{hand}_{k}"
     pinocchio_model = _model(model_name)
     for palm in PALM_FRAMES:
         frame = pinocchio_model.frames[pinocchio_model.getFrameId(palm)]
@@ -100,8 +151,14 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None,
             name=palm, pos=frame.placement.translation, quat=_quat(frame.placement.rotation),
             size=[0.01, 0, 0], rgba=[1, 0, 0, 1],
         )
+    servos = []
     for joint in list(spec.joints):
         if joint.name in ARM_JOINTS:
+            joint.damping = [physics.arm_damping, 0, 0]
+            continue
+        if physics.held_joints == "servo":
+            joint.damping = [physics.servo_damping, 0, 0]
+            servos.append(joint.name)
             continue
         body = joint.parent
         angle = posture.get(joint.name, 0.0)
@@ -118,7 +175,12 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None,
         geom.contype, geom.conaffinity = ROBOT_CONTYPE, ENVIRONMENT_CONTYPE
     for name in ARM_JOINTS:
         actuator = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        actuator.set_to_position(kp=physics.kp, kv=physics.kv if physics.kv > 0 else -1)
+        actuator.set_to_intvelocity(kp=physics.kp, kv=physics.kv if physics.kv > 0 else -1,
+                                    inheritrange=True)
+        actuator.actearly = True
+    for name in servos:
+        actuator = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        actuator.set_to_position(kp=physics.servo_kp)
     spec.visual.global_.offwidth, spec.visual.global_.offheight = 1280, 960
     option = spec.option
     option.timestep = physics.timestep
@@ -131,9 +193,10 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None,
 def add_environment(spec: mujoco.MjSpec, physics: Physics | None = None) -> mujoco.MjSpec:
     """Add floor, stand, free box and a light to ``spec`` in place.
 
-    The box and stand get placeholder sizes; :meth:`GraspScene.place_box`
-    sets the real ones. The box geom has contact priority, so its friction
-    and ``condim`` govern all its contacts.
+    The box and stand get placeholder sizes; :meth:`GraspScene.place`
+    sets the real ones. The stand is a rectangular pillar (a box geom). The
+    box geom has contact priority, so its friction and ``condim`` govern all
+    its contacts.
     """
     physics = physics or Physics()
     world = spec.worldbody
@@ -145,7 +208,7 @@ def add_environment(spec: mujoco.MjSpec, physics: Physics | None = None) -> mujo
         friction=[physics.floor_friction, 0.005, 0.0001], rgba=[0.8, 0.8, 0.8, 1], **env,
     )
     world.add_geom(
-        name="stand", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[physics.stand_radius, 0.3, 0],
+        name="stand", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.03, 0.02, 0.3],
         pos=[-0.3, 0, 0.3], friction=[physics.stand_friction, 0.005, 0.0001],
         rgba=[0.45, 0.3, 0.2, 1], **env,
     )
@@ -172,15 +235,17 @@ class GraspScene:
     model, data : mujoco.MjModel, mujoco.MjData
     arm_qpos : ndarray (8,)
         ``qpos`` addresses of :data:`~robot.kinematics.ARM_JOINTS`.
-    left_geoms, right_geoms : ndarray
-        Geom ids of the left and right arm (upper arm to hand).
+    category : ndarray (ngeom,)
+        Index into :data:`CATEGORIES` of every geom: the hand links, the rest
+        of each arm (upper arm and forearm), the rest of the robot, box, stand, floor.
     """
 
     def __init__(self, model_name: str = MODEL_NAME, physics: Physics | None = None,
                  posture: dict | None = None):
         physics = physics or Physics()
         self.physics = physics
-        self.spec = add_environment(robot_spec(model_name, physics, posture), physics)
+        self.posture = dict(POSTURE if posture is None else posture)
+        self.spec = add_environment(robot_spec(model_name, physics, self.posture), physics)
         self.model = self.spec.compile()
         self.data = mujoco.MjData(self.model)
         m = self.model
@@ -188,13 +253,26 @@ class GraspScene:
         self.arm_qpos = np.array(
             [m.jnt_qposadr[name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in ARM_JOINTS]
         )
+        held = [m.actuator(i).name for i in range(len(ARM_JOINTS), m.nu)]
+        self.held_qpos = np.array(
+            [m.jnt_qposadr[name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in held], dtype=int)
+        self.held_angles = np.array([self.posture.get(j, 0.0) for j in held])
         self.palm_sites = np.array([name2id(m, mujoco.mjtObj.mjOBJ_SITE, p) for p in PALM_FRAMES])
         self.box_body = name2id(m, mujoco.mjtObj.mjOBJ_BODY, "box")
         self.box_geom = name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "box")
         self.stand_geom = name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "stand")
         self.box_qpos = m.jnt_qposadr[name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "box")]
-        self.left_geoms = self._arm_geoms("l_shoulder_1")
-        self.right_geoms = self._arm_geoms("r_shoulder_1")
+        self.box_dof = m.jnt_dofadr[name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "box")]
+        category = np.full(m.ngeom, CATEGORIES.index("body"))
+        for side, shoulder in (("left", "l_shoulder_1"), ("right", "r_shoulder_1")):
+            category[self._arm_geoms(shoulder)] = CATEGORIES.index(f"{side} arm")
+        for side, hand in (("left", "l_hand"), ("right", "r_hand")):
+            hand_geoms = [g for g in range(m.ngeom)
+                          if m.geom(g).name == hand or m.geom(g).name.startswith(f"{hand}_")]
+            category[hand_geoms] = CATEGORIES.index(f"{side} hand")
+        for name in ("box", "stand", "floor"):
+            category[name2id(m, mujoco.mjtObj.mjOBJ_GEOM, name)] = CATEGORIES.index(name)
+        self.category = category
 
     def _arm_geoms(self, shoulder):
         m = self.model
@@ -205,12 +283,13 @@ class GraspScene:
                 bodies.append(b)
         return np.flatnonzero(np.isin(m.geom_bodyid, bodies))
 
-    def place_box(self, size, mass, friction, centre):
-        """Resize the box and stand, and set the box at rest on the stand at ``centre``.
+    def place(self, size, mass, friction, centre, stand_top, stand_position):
+        """Resize the box and stand; set the box at rest on the stand at ``centre``.
 
-        ``size`` is (depth x, width y, height z) in metres, ``mass`` kg, ``centre``
-        (3,) metres in the floor frame. The stand reaches from the floor to the
-        box's bottom face.
+        ``size`` is the box's (depth x, width y, height z) in metres, ``mass``
+        kg, ``centre`` (3,) metres in the floor frame; the stand's top is
+        ``stand_top`` (depth x, width y) metres, its axis at ``stand_position``
+        (x, y) metres, and it reaches from the floor to the box's bottom face.
         """
         m = self.model
         half = np.asarray(size, dtype=float) / 2
@@ -222,13 +301,12 @@ class GraspScene:
         b = self.box_body
         m.body_mass[b] = mass
         m.body_inertia[b] = mass / 3 * (np.sum(half**2) - half**2)
-        stand_half = (centre[2] - half[2]) / 2
+        stand_half = np.r_[np.asarray(stand_top, dtype=float) / 2, (centre[2] - half[2]) / 2]
         s = self.stand_geom
-        m.geom_size[s, :2] = self.physics.stand_radius, stand_half
-        m.geom_pos[s] = centre[0], centre[1], stand_half
-        m.geom_rbound[s] = np.hypot(self.physics.stand_radius, stand_half)
-        m.geom_aabb[s] = np.r_[0, 0, 0, self.physics.stand_radius, self.physics.stand_radius,
-                               stand_half]
+        m.geom_size[s] = stand_half
+        m.geom_pos[s] = *stand_position, stand_half[2]
+        m.geom_rbound[s] = np.linalg.norm(stand_half)
+        m.geom_aabb[s] = np.r_[0, 0, 0, stand_half]
         m.qpos0[self.box_qpos:self.box_qpos + 7] = np.r_[centre, 1, 0, 0, 0]
         m.body_pos[b] = centre
         mujoco.mj_setConst(m, self.data)
@@ -236,12 +314,49 @@ class GraspScene:
     def reset(self, angles):
         """Put the arms at ``angles`` (8,) radians, at rest, and the box at its start."""
         mujoco.mj_resetData(self.model, self.data)
+        n = len(ARM_JOINTS)
         self.data.qpos[self.arm_qpos] = angles
-        self.data.ctrl[:] = angles
+        self.data.act[:n] = angles
+        self.data.qpos[self.held_qpos] = self.held_angles
+        self.data.ctrl[n:] = self.held_angles
         mujoco.mj_forward(self.model, self.data)
 
     def palm_positions(self, angles):
         """Palm positions (2, 3) in metres for arm ``angles`` (8,), by MuJoCo kinematics."""
         self.data.qpos[self.arm_qpos] = angles
+        self.data.qpos[self.held_qpos] = self.held_angles
         mujoco.mj_kinematics(self.model, self.data)
         return self.data.site_xpos[self.palm_sites].copy()
+
+    def contact_forces(self, pairs) -> np.ndarray:
+        """Total normal force (N) between geom categories, one value per pair of ``pairs``.
+
+        ``pairs`` is an int array of ``a * len(CATEGORIES) + b`` with ``a <= b``
+        (indices into :data:`CATEGORIES`, see :meth:`pair_codes`); forces from
+        the contacts of the last ``mj_forward`` or ``mj_step``.
+        """
+        d = self.data
+        if d.ncon == 0:
+            return np.zeros(len(pairs))
+        contact = d.contact
+        address = contact.efc_address
+        if self.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
+            normal = d.efc_force[address]
+        else:  # a pyramid's normal force is the sum of its edge forces
+            dim = contact.dim
+            rows = np.where(dim > 1, 2 * (dim - 1), 1)
+            first = np.cumsum(rows) - rows
+            flat = np.repeat(address - first, rows) + np.arange(rows.sum())
+            normal = np.add.reduceat(d.efc_force[flat], first)
+        normal[address < 0] = 0.0  # contacts excluded from the solver
+        category = self.category[contact.geom]
+        code = np.minimum(category[:, 0], category[:, 1]) * len(CATEGORIES) + np.maximum(
+            category[:, 0], category[:, 1])
+        return np.bincount(code, weights=normal, minlength=len(CATEGORIES) ** 2)[pairs]
+
+    @staticmethod
+    def pair_codes(pairs) -> np.ndarray:
+        """The codes :meth:`contact_forces` takes for ``pairs`` of category names."""
+        n = len(CATEGORIES)
+        index = [sorted((CATEGORIES.index(a), CATEGORIES.index(b))) for a, b in pairs]
+        return np.array([a * n + b for a, b in index])

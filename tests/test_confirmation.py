@@ -1,95 +1,113 @@
-"""The confirmation search (robot.confirmation)."""
+"""The success-set search (robot.confirmation)."""
+
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-import robot.confirmation as confirmation
-from robot.confirmation import confirm_height, confirm_size, search, trial_pool
-from robot.estimate import estimate_grasp
-from robot.grasp import TrialResult
+from robot.confirmation import blind_scan, grid, success_set, trial_pool
+from robot.grasp import Box, Stand, trial
 from robot.icub import load_icub
 from robot.scripted import scripted_grasp
 
 WIDTH, CENTRE = 0.16, np.array([-0.28, 0.0, 0.65])
+STAND = Stand((-0.28, 0.0))
+
+
+def synthetic(*runs):
+    """A run_many whose jobs are (value,) and whose trials succeed inside ``runs`` (metres)."""
+    calls = []
+
+    def run_many(jobs):
+        calls.append(len(jobs))
+        return [SimpleNamespace(success=any(lo - 1e-9 <= v <= hi + 1e-9 for lo, hi in runs))
+                for (v,) in jobs]
+
+    return run_many, calls
+
+
+def value(v):
+    return (v,)
+
+
+def test_two_runs_are_both_found_at_full_resolution():
+    run_many, calls = synthetic((0.10, 0.14), (0.30, 0.345))
+    found = success_set(value, (0.05, 0.50), estimate=0.12, run_many=run_many)
+    assert found.runs == ((0.10, 0.14), (0.30, 0.345))
+    blind = blind_scan(value, (0.05, 0.50), run_many=synthetic((0.10, 0.14), (0.30, 0.345))[0])
+    assert blind.runs == found.runs and blind.trials == found.blind_trials == 91
+    assert found.trials == sum(calls) == len(found.results) < blind.trials / 2
+    np.testing.assert_allclose(found.values, [v for v in grid((0.05, 0.50))
+                                              if 0.0999 < v < 0.1401 or 0.2999 < v < 0.3451])
+    # The coarse scan is aligned on the grid value nearest the estimate.
+    assert found.seed == 0.12 and 0.12 in found.results
+
+
+def test_a_run_shorter_than_the_coarse_step_between_coarse_points_is_missed():
+    # Coarse points every 2 cm from the seed 0.20: 0.21-0.215 lies between 0.20 and 0.22.
+    run_many, _ = synthetic((0.10, 0.14), (0.21, 0.215))
+    found = success_set(value, (0.05, 0.50), estimate=0.20, run_many=run_many)
+    assert found.runs == ((0.10, 0.14),)
+    # With a finer coarse scan it is found.
+    run_many, _ = synthetic((0.10, 0.14), (0.21, 0.215))
+    finer = success_set(value, (0.05, 0.50), estimate=0.20, coarse=1, run_many=run_many)
+    assert finer.runs == ((0.10, 0.14), (0.21, 0.215)) and finer.trials == 91
+
+
+def test_no_success_and_success_everywhere():
+    nothing = success_set(value, (0.05, 0.20), 0.1, run_many=synthetic()[0])
+    assert nothing.runs == () and nothing.values.size == 0
+    everything = success_set(value, (0.05, 0.20), 0.1, run_many=synthetic((0.0, 1.0))[0])
+    assert everything.runs == ((0.05, 0.20),)
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"resolution": 0}, "resolution must be positive metres; got 0"),
+        ({"coarse": 0}, "coarse must be an integer >= 1 grid steps; got 0"),
+        ({"value_range": (0.3, 0.1)}, r"value_range must be finite \(lo, hi\) with lo < hi"),
+        ({"estimate": float("nan")}, "estimate must be finite metres; got nan"),
+    ],
+)
+def test_bad_search_input_is_named(kwargs, message):
+    args = {"value_range": (0.05, 0.2), "estimate": 0.1, **kwargs}
+    with pytest.raises(ValueError, match=message):
+        success_set(value, args.pop("value_range"), args.pop("estimate"),
+                    run_many=synthetic()[0], **args)
 
 
 @pytest.fixture(scope="module")
-def motion():
-    return scripted_grasp(load_icub(), WIDTH, CENTRE)
+def scripted_row():
+    """A blind scan of the scripted grasp's widths: real MuJoCo trials, one per grid value."""
+    motion = scripted_grasp(load_icub(), WIDTH, CENTRE)
+
+    def job_at(width):
+        return (*motion, Box.of_width(width), CENTRE, STAND)
+
+    return job_at, blind_scan(job_at, (0.135, 0.205))
 
 
-@pytest.fixture(scope="module")
-def estimate(motion):
-    return estimate_grasp(load_icub(), *motion)
+def test_success_set_equals_a_blind_scan_on_a_real_row(scripted_row):
+    job_at, blind = scripted_row
+    # Fails at both ends of the range.
+    assert blind.runs and blind.runs[0][0] > 0.135 and blind.runs[-1][1] < 0.205
+    tried = []
+
+    def recorded(jobs):  # the blind scan's trials, looked up: MuJoCo trials are deterministic
+        tried.extend(round(job[2].width, 9) for job in jobs)
+        return [blind.results[w] for w in tried[len(tried) - len(jobs):]]
+
+    found = success_set(job_at, (0.135, 0.205), estimate=WIDTH, run_many=recorded)
+    assert found.runs == blind.runs
+    assert found.trials == len(set(tried)) < blind.trials
 
 
-@pytest.fixture(scope="module")
-def sizes(motion, estimate):
-    return confirm_size(*motion, estimate, n_jobs=1)
-
-
-def fake(lo, hi):
-    """A trial that succeeds exactly for grid values in [lo, hi]."""
-    def trial(value):
-        ok = lo <= value <= hi
-        return TrialResult(ok, "lifted" if ok else "no contact", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    return trial
-
-
-@pytest.fixture
-def fake_trials(monkeypatch):
-    monkeypatch.setattr(confirmation, "_trial", lambda trial, value: trial(value))
-    return lambda lo, hi: (lambda value: (fake(lo, hi), value))
-
-
-def test_search_finds_the_interval_from_the_seed(fake_trials):
-    grid = np.arange(41)
-    results, found = search(fake_trials(10, 14), grid, seed_index=12)
-    assert found == (10, 14)
-    # Tried: the seed and its neighbours out to both failing edges, nothing else.
-    assert sorted(results) == list(range(9, 16))
-
-
-def test_search_walks_out_to_a_success_away_from_the_seed(fake_trials):
-    results, found = search(fake_trials(30, 31), np.arange(41), seed_index=20)
-    assert found == (30, 31)
-    assert len(results) < 41
-
-
-def test_search_without_success_tries_everything(fake_trials):
-    results, found = search(fake_trials(100, 200), np.arange(41), seed_index=20)
-    assert found is None and sorted(results) == list(range(41))
-
-
-def test_size_interval_holds_the_scripted_box(sizes, estimate):
-    lo, hi = sizes.interval
-    assert lo <= WIDTH <= hi
-    assert sizes.reported == pytest.approx((lo + hi) / 2)
-    assert sizes.estimate == estimate.box_size
-    values = sorted(sizes.results)
-    assert all(sizes.results[v].success for v in values if lo <= v <= hi)
-    assert not sizes.results[values[0]].success and not sizes.results[values[-1]].success
-    assert sizes.trials == len(sizes.results) < sizes.blind_trials
-    assert sizes.blind_trials == round((0.50 - 0.02) / 0.005) + 1
-
-
-def test_two_processes_give_the_same_search(motion, estimate, sizes):
-    with trial_pool(2) as pool:
-        parallel = confirm_size(*motion, estimate, pool=pool)
-    assert parallel.interval == sizes.interval and parallel.trials == sizes.trials
-    for value, result in sizes.results.items():
-        assert parallel.results[value].reason == result.reason
-        assert parallel.results[value].lift == result.lift
-
-
-def test_height_interval_holds_the_scripted_height(motion, estimate, sizes):
-    heights = confirm_height(*motion, estimate, width=sizes.reported, n_jobs=1,
-                             resolution=0.01)
-    lo, hi = heights.interval
-    assert lo <= CENTRE[2] <= hi
-    assert heights.trials < heights.blind_trials
-
-
-def test_bad_resolution_is_named(motion, estimate):
-    with pytest.raises(ValueError, match="resolution must be positive metres; got 0"):
-        confirm_size(*motion, estimate, resolution=0, n_jobs=1)
+def test_trials_in_a_process_pool_give_the_same_results(scripted_row):
+    job_at, blind = scripted_row
+    widths = [0.14, 0.16]
+    with trial_pool(1) as pool:
+        parallel = list(pool.map(trial, *zip(*[job_at(w) for w in widths], strict=True)))
+    for w, result in zip(widths, parallel, strict=True):
+        assert result.reason == blind.results[w].reason and result.lift == blind.results[w].lift \
+            or (np.isnan(result.lift) and np.isnan(blind.results[w].lift))

@@ -1,16 +1,30 @@
-"""Grasp trials in contact simulation (robot.grasp)."""
+"""Grasp trials in contact simulation (robot.grasp): the success test on scripted trials."""
+
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from robot.estimate import estimate_grasp
-from robot.grasp import Box, TrialSettings, run_trial
+from robot.grasp import (
+    REASONS,
+    Box,
+    Stand,
+    TrialSettings,
+    grip_index,
+    judge,
+    run_trial,
+    scene_for,
+    trial,
+)
 from robot.icub import load_icub
 from robot.kinematics import JointLimitError
 from robot.scene import Physics
 from robot.scripted import scripted_grasp
 
 CENTRE = np.array([-0.28, 0.0, 0.65])
+STAND = Stand((-0.28, 0.0))
+SETTINGS = TrialSettings()
 
 
 @pytest.fixture(scope="module")
@@ -28,48 +42,140 @@ def estimate(body, motion):
     return estimate_grasp(body, *motion)
 
 
+def placed(scene):
+    """The stand's and box's geometry and start pose as the compiled model holds them."""
+    m = scene.model
+    return np.r_[m.geom_size[scene.stand_geom], m.geom_pos[scene.stand_geom],
+                 m.geom_size[scene.box_geom], m.body_pos[scene.box_body]]
+
+
 @pytest.fixture(scope="module")
-def lifted(motion, estimate):
-    return run_trial(*motion, Box.of_width(estimate.box_size), estimate.box_centre)
+def lifted(motion):
+    result = run_trial(*motion, Box.of_width(0.16), CENTRE, stand=STAND)
+    return result, placed(scene_for())
 
 
-def test_box_sized_by_the_fk_estimate_is_lifted(lifted):
-    s = TrialSettings()
-    assert lifted.success and lifted.reason == "lifted"
-    assert lifted.lift >= s.min_lift
-    assert lifted.slip <= s.max_slip and lifted.tilt <= s.max_tilt
-    assert lifted.mean_force > 0 and lifted.max_force >= lifted.mean_force
-    # Held, not resting: at the end both arms push and the box is above its start.
-    assert (lifted.force[-1] > 0).all()
-    assert lifted.box_position[-1, 2] - CENTRE[2] == pytest.approx(lifted.lift)
+@pytest.fixture(scope="module")
+def tilted(body):
+    """A lift of 10 cm: the 4-DOF arms turn the hands, and the firmly held box, as they rise."""
+    result = run_trial(*scripted_grasp(body, 0.16, CENTRE, lift=0.10), Box.of_width(0.16),
+                       CENTRE, stand=STAND)
+    return result, placed(scene_for())
 
 
-def test_much_wider_box_is_knocked_off(motion, estimate):
+def rise(result):
+    return result.record.box_position[:, 2] - result.record.start[2]
+
+
+def palm_rise(result):
+    """How far the palm midpoint rose from the grip to the end, metres."""
+    palms = result.record.palms[:, :, 2].mean(axis=1)
+    return palms[-1] - palms[grip_index(result.record)]
+
+
+def test_scripted_grasp_is_lifted(lifted):
+    result, _ = lifted
+    s = SETTINGS
+    assert result.success and result.reason == "lifted"
+    assert result.lift >= s.min_lift and result.slip <= s.max_slip and result.tilt <= s.max_tilt
+    assert result.mean_force > 0 and result.max_force >= result.mean_force
+    assert not result.hand_stand and not result.arm_stand
+    record = result.record
+    assert record.stopped is None and record.times[-1] >= record.planned_end - 0.01
+    # Held by both palms, off the stand, at the end; the box rose with the palms.
+    assert record.pair("box", "left hand")[-1] > 0 and record.pair("box", "right hand")[-1] > 0
+    assert record.pair("box", "stand")[-1] == 0 and record.pair("box", "stand")[0] > 0
+    assert rise(result)[-1] >= result.lift
+    assert palm_rise(result) > 0.05
+
+
+def test_judge_re_decides_without_simulating(lifted):
+    result, _ = lifted
+    again = judge(result.record, SETTINGS)
+    assert (again.reason, again.lift, again.slip, again.tilt) == (
+        result.reason, result.lift, result.slip, result.tilt)
+    # The scripted lift tilts the box ~14 deg: half the tilt limit rejects it, the same record.
+    strict = judge(result.record, replace(SETTINGS, max_tilt=SETTINGS.max_tilt / 2))
+    assert strict.reason == "tilted" and strict.tilt == result.tilt
+    higher = judge(result.record, replace(SETTINGS, min_lift=result.lift + 0.001))
+    assert higher.reason == "not raised"
+    assert judge(result.record, replace(SETTINGS, min_hold=1.5)).success
+    with pytest.raises(ValueError, match="min_hold = 2.0 s on a record with a 1.5"):
+        judge(result.record, replace(SETTINGS, hold_time=2.0, min_hold=2.0))
+
+
+def test_box_tilted_beyond_the_limit_is_rejected(tilted):
+    result, _ = tilted
+    assert result.reason == "tilted" and not result.success
+    assert result.tilt > SETTINGS.max_tilt
+    # Otherwise a good grasp: raised and held without slipping.
+    assert result.lift >= SETTINGS.min_lift and result.slip <= SETTINGS.max_slip
+
+
+def test_box_sliding_down_the_palms_is_rejected(body):
+    # A light squeeze on a slippery box: the palms rise 6 cm, the box about 1 cm.
+    result = run_trial(*scripted_grasp(body, 0.16, CENTRE, squeeze=0.004),
+                       Box.of_width(0.16, friction=0.4, mass=0.3), CENTRE, stand=STAND)
+    assert result.reason == "slipped" and not result.success
+    assert result.slip > SETTINGS.max_slip
+    record = result.record
+    assert (record.pair("box", "left hand")[-1] > 0) and (record.pair("box", "right hand")[-1] > 0)
+    assert 0.002 < rise(result)[-1] < palm_rise(result) - SETTINGS.max_slip
+
+
+def test_box_held_between_the_forearms_is_rejected(body):
+    # A box behind the hands, between the forearms: lifted, but never touched by a palm.
+    motion = scripted_grasp(body, 0.16, CENTRE, lift=0.10)
+    centre = np.array([-0.15, 0.0, 0.625])
+    result = run_trial(*motion, Box((0.06, 0.15, 0.10)), centre,
+                       stand=Stand((-0.15, 0.0), top=(0.04, 0.04)))
+    assert result.reason == "not in the palms" and not result.success
+    record = result.record
+    assert rise(result)[-1] > SETTINGS.min_lift  # raised and held: the old test called it lifted
+    assert record.pair("box", "left arm")[-1] > 0 and record.pair("box", "right arm")[-1] > 0
+    assert record.pair("box", "left hand").max() == 0 == record.pair("box", "right hand").max()
+
+
+def test_scene_does_not_depend_on_the_motion(lifted, tilted):
+    (first, first_scene), (second, second_scene) = lifted, tilted
+    np.testing.assert_array_equal(first_scene, second_scene)
+    assert first.record.stand == second.record.stand == STAND
+    np.testing.assert_array_equal(first.record.start, second.record.start)
+    # The stand reaches from the floor to the box's bottom face, under the given position.
+    stand_half, stand_pos = first_scene[:3], first_scene[3:6]
+    np.testing.assert_allclose(stand_half, [0.03, 0.02, (CENTRE[2] - 0.05) / 2])
+    np.testing.assert_allclose(stand_pos, [*STAND.position, (CENTRE[2] - 0.05) / 2])
+
+
+def test_much_wider_box_is_knocked_off_and_the_trial_stops(motion, estimate):
     result = run_trial(*motion, Box.of_width(estimate.box_size + 0.10), estimate.box_centre)
     assert not result.success and result.reason == "knocked off"
-    assert result.lift < 0
+    record = result.record
+    assert record.stopped == "box on the floor"
+    assert record.times[-1] < record.trajectory_end  # stopped early
+    for loose in (replace(SETTINGS, min_lift=0.015, max_slip=0.015, max_tilt=0.4),):
+        assert not judge(record, loose).success
 
 
 def test_much_narrower_box_is_never_touched(motion, estimate):
     result = run_trial(*motion, Box.of_width(estimate.box_size - 0.06), estimate.box_centre)
     assert not result.success and result.reason == "no contact"
-    assert result.max_force == 0 and abs(result.lift) < 1e-3
+    assert result.max_force == 0 and abs(rise(result)).max() < 1e-3
 
 
-def test_same_trial_twice_gives_the_same_result(motion, estimate, lifted):
-    again = run_trial(*motion, Box.of_width(estimate.box_size), estimate.box_centre)
+def test_same_trial_twice_gives_the_same_result(motion, lifted):
+    again = run_trial(*motion, Box.of_width(0.16), CENTRE, stand=STAND)
+    first = lifted[0]
     for name in ("success", "reason", "lift", "slip", "tilt", "max_force", "mean_force"):
-        assert getattr(again, name) == getattr(lifted, name), name
-    np.testing.assert_array_equal(again.box_position, lifted.box_position)
-    np.testing.assert_array_equal(again.force, lifted.force)
+        assert getattr(again, name) == getattr(first, name), name
+    np.testing.assert_array_equal(again.record.box_position, first.record.box_position)
+    np.testing.assert_array_equal(again.record.force, first.record.force)
 
 
-def test_slippery_or_heavy_box_is_not_lifted(motion, estimate):
-    slippery = run_trial(*motion, Box.of_width(estimate.box_size, friction=0.05),
-                         estimate.box_centre)
-    heavy = run_trial(*motion, Box.of_width(estimate.box_size, mass=5.0), estimate.box_centre)
-    assert slippery.reason in ("slipped", "dropped")
-    assert heavy.reason in ("slipped", "dropped")
+def test_every_reason_is_defined():
+    assert "lifted" in REASONS and all(isinstance(v, str) and v for v in REASONS.values())
+    for reason in ("not in the palms", "slipped", "tilted", "hit the stand", "not raised"):
+        assert reason in REASONS
 
 
 def test_joint_beyond_its_limit_is_reported(body, motion, estimate):
@@ -82,9 +188,6 @@ def test_joint_beyond_its_limit_is_reported(body, motion, estimate):
     assert v.joint == "l_elbow" and v.time == times[100] and v.n_frames == 1
     assert v.amount == pytest.approx(np.deg2rad(5))
     assert "l_elbow exceeds its limit by 5.00 deg" in str(err.value)
-    clipped = run_trial(bad, times, Box.of_width(estimate.box_size), estimate.box_centre,
-                        settings=TrialSettings(clip=True))
-    assert clipped.violations == (v,)
 
 
 def test_unstable_simulation_is_a_failure_not_a_crash(motion, estimate, tmp_path, monkeypatch):
@@ -94,6 +197,7 @@ def test_unstable_simulation_is_a_failure_not_a_crash(motion, estimate, tmp_path
     result = run_trial(*motion, Box.of_width(estimate.box_size), estimate.box_centre,
                        settings=wild)
     assert not result.success and result.reason == "unstable"
+    assert result.record.stopped == "unstable"
     assert not (tmp_path / "MUJOCO_LOG.TXT").exists()  # MuJoCo's warning went to the trial
 
 
@@ -112,11 +216,42 @@ def test_bad_box_is_named(kwargs, message):
         Box(**kwargs)
 
 
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"top": (0.06, 0.0)}, "Stand.top must be 2 positive metres"),
+        ({"top": (0.06,)}, "Stand.top must be 2 positive metres"),
+        ({"position": (np.nan, 0.0)}, "Stand.position must be 2 finite metres"),
+    ],
+)
+def test_bad_stand_is_named(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        Stand(**kwargs)
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"max_slip": -0.01}, "TrialSettings.max_slip must be a positive finite number; got -0.01"),
+        ({"min_hold": float("nan")}, "TrialSettings.min_hold must be a positive"),
+        ({"record_every": 2.5}, "record_every must be an integer >= 1; got 2.5"),
+        ({"physics": "fast"}, "TrialSettings.physics must be a robot.scene.Physics"),
+    ],
+)
+def test_bad_settings_are_named(kwargs, message):
+    with pytest.raises((ValueError, TypeError), match=message):
+        TrialSettings(**kwargs)
+
+
 def test_bad_trial_input_is_named(motion):
     trajectory, times = motion
     box = Box.of_width(0.16)
     with pytest.raises(ValueError, match=r"\(T, 8\)"):
         run_trial(trajectory[:, :6], times, box, CENTRE)
+    with pytest.raises(ValueError, match="a trajectory needs at least 2 frames; got 0"):
+        run_trial(np.empty((0, 8)), np.empty(0), box, CENTRE)
+    with pytest.raises(ValueError, match="a trajectory needs at least 2 frames; got 1"):
+        run_trial(trajectory[:1], times[:1], box, CENTRE)
     nan = trajectory.copy()
     nan[4, 6] = np.nan
     with pytest.raises(ValueError, match="nan in column 'r_shoulder_yaw' at frame 4"):
@@ -129,3 +264,12 @@ def test_bad_trial_input_is_named(motion):
         run_trial(trajectory, times, box, [-0.28, np.nan, 0.65])
     with pytest.raises(TypeError, match="robot.grasp.Box"):
         run_trial(trajectory, times, (0.12, 0.16, 0.1), CENTRE)
+    with pytest.raises(ValueError, match="not above the stand's top"):
+        run_trial(trajectory, times, box, CENTRE, stand=Stand((-0.20, 0.0)))
+    with pytest.raises(ValueError, match="not narrower than the box"):
+        run_trial(trajectory, times, Box.of_width(0.04), CENTRE, stand=STAND)
+
+
+def test_trial_names_an_unplaceable_box_out_of_reach(motion):
+    result = trial(*motion, Box.of_width(0.16), [-1.0, 0.0, 0.65])
+    assert not result.success and result.reason == "out of reach" and result.record is None

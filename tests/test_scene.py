@@ -5,12 +5,13 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from robot.grasp import scene_for
+from robot.grasp import Box, TrialSettings, run_trial, scene_for
 from robot.icub import ROOT_HEIGHT, _model, load_icub
 from robot.kinematics import ARM_JOINTS, Body
 from robot.scene import (
     BOX_DEPTH,
     BOX_HEIGHT,
+    CATEGORIES,
     GraspScene,
     Physics,
     add_environment,
@@ -46,17 +47,18 @@ def test_pinocchio_and_mujoco_agree_on_the_palms(body, scene):
     np.testing.assert_allclose(got, expected, atol=1e-6, rtol=0)
 
 
-def test_place_box_matches_a_fresh_compile(scene):
+def test_place_matches_a_fresh_compile(scene):
     size, mass, centre = (BOX_DEPTH, 0.21, BOX_HEIGHT), 0.4, np.array([-0.3, 0.02, 0.7])
-    scene.place_box(size, mass, 0.7, centre)
+    top, position = (0.05, 0.03), (-0.29, 0.01)
+    scene.place(size, mass, 0.7, centre, top, position)
     spec = add_environment(robot_spec())
     spec.geom("box").size = np.array(size) / 2
     spec.geom("box").mass = mass
     spec.geom("box").friction[0] = 0.7
     spec.body("box").pos = centre
     stand_half = (centre[2] - size[2] / 2) / 2
-    spec.geom("stand").size = [Physics().stand_radius, stand_half, 0]
-    spec.geom("stand").pos = [centre[0], centre[1], stand_half]
+    spec.geom("stand").size = [top[0] / 2, top[1] / 2, stand_half]
+    spec.geom("stand").pos = [*position, stand_half]
     fresh = spec.compile()
     m = scene.model
     for name in ("geom_size", "geom_pos", "geom_rbound", "geom_aabb", "geom_friction",
@@ -73,11 +75,69 @@ def test_place_box_matches_a_fresh_compile(scene):
     np.testing.assert_allclose(runs[0], runs[1], atol=1e-12)
 
 
-def test_bad_physics_is_named():
-    with pytest.raises(ValueError, match="timestep"):
-        Physics(timestep=0)
-    with pytest.raises(ValueError, match="condim"):
-        Physics(condim=2)
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"timestep": 0}, "Physics.timestep must be a positive finite number; got 0"),
+        ({"condim": 2}, "Physics.condim must be 1, 3, 4 or 6; got 2"),
+        ({"integrator": "rk5"}, "Physics.integrator must be one of .*'implicitfast'.*; got 'rk5'"),
+        ({"cone": "round"}, "Physics.cone must be one of .*; got 'round'"),
+        ({"held_joints": "glue"}, "Physics.held_joints must be one of .*; got 'glue'"),
+        ({"arm_damping": -1.0}, "Physics.arm_damping must be a non-negative finite number; "
+                                "got -1.0"),
+        ({"stand_friction": -0.5}, "Physics.stand_friction must be a non-negative"),
+        ({"torsional_friction": float("nan")}, "Physics.torsional_friction must be"),
+        ({"noslip_iterations": -1}, "Physics.noslip_iterations must be a non-negative integer"),
+        ({"noslip_iterations": 2.5}, "Physics.noslip_iterations must be a non-negative integer"),
+        ({"kp": "60"}, "Physics.kp must be a positive finite number; got '60'"),
+        ({"gravity_compensation": 1}, "Physics.gravity_compensation must be True or False"),
+    ],
+)
+def test_bad_physics_is_named(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        Physics(**kwargs)
+
+
+def test_physics_variants_are_hashable_and_cached():
+    variants = [Physics(noslip_iterations=0), Physics(noslip_iterations=50),
+                Physics(cone="pyramidal"), Physics(timestep=0.001), Physics(arm_damping=1.0),
+                Physics(held_joints="servo")]
+    assert len({hash(v) for v in variants} | {hash(Physics())}) == len(variants) + 1
+    assert scene_for(Physics()) is scene_for(Physics())
+
+
+@pytest.mark.parametrize("cone", ["elliptic", "pyramidal"])
+def test_contact_forces_match_mujoco(body, cone):
+    scene = scene_for(Physics(cone=cone))
+    run_trial(*scripted_grasp(body, 0.16, [-0.28, 0.0, 0.65]), Box.of_width(0.16),
+              [-0.28, 0.0, 0.65], scene=scene, settings=TrialSettings(hold_time=0.2, min_hold=0.2))
+    m, d = scene.model, scene.data
+    assert d.ncon > 2  # held: hands on the box
+    n = len(CATEGORIES)
+    expected = np.zeros((n, n))
+    force = np.zeros(6)
+    for i in range(d.ncon):
+        mujoco.mj_contactForce(m, d, i, force)
+        a, b = sorted(scene.category[d.contact.geom[i]])
+        expected[a, b] += force[0]
+    codes = np.arange(n * n)
+    np.testing.assert_allclose(scene.contact_forces(codes).reshape(n, n), expected, atol=1e-9)
+    hands = GraspScene.pair_codes([("box", "left hand"), ("right hand", "box")])
+    assert (scene.contact_forces(hands) > 0).all()
+
+
+def test_servo_held_joints_hold_the_posture(scene):
+    servo = GraspScene(physics=Physics(held_joints="servo"))
+    assert servo.model.nu > 8 and servo.model.nv > scene.model.nv - 6
+    angles = np.deg2rad([-40, 30, 10, 60, -40, 30, 10, 60])
+    for s in (scene, servo):
+        s.place((BOX_DEPTH, 0.16, BOX_HEIGHT), 0.15, 1.0, np.array([-0.28, 0, 0.65]),
+                (0.06, 0.04), (-0.28, 0.0))
+        s.reset(angles)
+        for _ in range(100):
+            mujoco.mj_step(s.model, s.data)
+    np.testing.assert_allclose(servo.data.site_xpos[servo.palm_sites],
+                               scene.data.site_xpos[scene.palm_sites], atol=2e-3)
 
 
 def test_held_joints_are_welded_at_the_posture():
