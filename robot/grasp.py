@@ -81,7 +81,6 @@ FORCE_PAIRS = (
     ("stand", "left hand"), ("stand", "right hand"), ("stand", "left arm"),
     ("stand", "right arm"), ("stand", "body"),
 )
-_PAIR_CODES = GraspScene.pair_codes(FORCE_PAIRS)
 _COLUMN = {pair: k for k, pair in enumerate(FORCE_PAIRS)}
 _ROBOT = ("left hand", "right hand", "left arm", "right arm", "body")
 
@@ -198,7 +197,7 @@ class TrialSettings:
     min_hold: float = 1.0  #: seconds the box must be held raised at the end
     knock_distance: float = 0.02  #: metres below its start that count as fallen off
     max_box_speed: float = 5.0  #: metres per second; faster means the simulation blew up
-    record_every: int = 10  #: simulation steps between recorded samples (judging uses them)
+    record_every: int = 20  #: steps between recorded samples (40 ms), one control block
     clip: bool = False  #: clip joint angles beyond the limits instead of raising
 
     def __post_init__(self):
@@ -395,7 +394,8 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     velocities = np.diff(setpoints, axis=0) / (dt * every)  # intvelocity servos integrate these
 
     samples = []
-    forces = scene.contact_forces(_PAIR_CODES)
+    table = scene.pair_table(FORCE_PAIRS)
+    forces = scene.contact_forces(table, len(FORCE_PAIRS))
     penetrates = bool(forces[[_COLUMN["box", c] for c in _ROBOT]].any())
     stopped = None
     n_arm = len(trajectory.T)
@@ -413,7 +413,7 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
                 if warning.number or not speed @ speed <= limit:  # False for nan too
                     stopped = "unstable"
                     break
-                force = scene.contact_forces(_PAIR_CODES)
+                force = scene.contact_forces(table, len(FORCE_PAIRS))
                 samples.append((d.time - dt, d.xpos[box_body].copy(), d.xmat[box_body].copy(),
                                 d.site_xpos[palm_sites].copy(), force))
                 if observer is not None:

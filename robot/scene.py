@@ -273,6 +273,7 @@ class GraspScene:
         for name in ("box", "stand", "floor"):
             category[name2id(m, mujoco.mjtObj.mjOBJ_GEOM, name)] = CATEGORIES.index(name)
         self.category = category
+        self._tables = {}
 
     def _arm_geoms(self, shoulder):
         m = self.model
@@ -296,18 +297,19 @@ class GraspScene:
         g = self.box_geom
         m.geom_size[g] = half
         m.geom_rbound[g] = np.linalg.norm(half)
-        m.geom_aabb[g] = np.r_[0, 0, 0, half]
+        m.geom_aabb[g, :3], m.geom_aabb[g, 3:] = 0.0, half
         m.geom_friction[g, 0] = friction
         b = self.box_body
         m.body_mass[b] = mass
         m.body_inertia[b] = mass / 3 * (np.sum(half**2) - half**2)
-        stand_half = np.r_[np.asarray(stand_top, dtype=float) / 2, (centre[2] - half[2]) / 2]
+        stand_half = (stand_top[0] / 2, stand_top[1] / 2, (centre[2] - half[2]) / 2)
         s = self.stand_geom
         m.geom_size[s] = stand_half
         m.geom_pos[s] = *stand_position, stand_half[2]
         m.geom_rbound[s] = np.linalg.norm(stand_half)
-        m.geom_aabb[s] = np.r_[0, 0, 0, stand_half]
-        m.qpos0[self.box_qpos:self.box_qpos + 7] = np.r_[centre, 1, 0, 0, 0]
+        m.geom_aabb[s, :3], m.geom_aabb[s, 3:] = 0.0, stand_half
+        m.qpos0[self.box_qpos:self.box_qpos + 3] = centre
+        m.qpos0[self.box_qpos + 3:self.box_qpos + 7] = 1, 0, 0, 0
         m.body_pos[b] = centre
         mujoco.mj_setConst(m, self.data)
 
@@ -328,16 +330,30 @@ class GraspScene:
         mujoco.mj_kinematics(self.model, self.data)
         return self.data.site_xpos[self.palm_sites].copy()
 
-    def contact_forces(self, pairs) -> np.ndarray:
-        """Total normal force (N) between geom categories, one value per pair of ``pairs``.
+    def pair_table(self, pairs) -> np.ndarray:
+        """A ``(ngeom, ngeom)`` table for :meth:`contact_forces`: the index in ``pairs`` (pairs
+        of :data:`CATEGORIES` names, in either order) of each pair of geoms, else ``len(pairs)``."""
+        pairs = tuple(pairs)
+        if pairs not in self._tables:
+            self._tables[pairs] = self._pair_table(pairs)
+        return self._tables[pairs]
 
-        ``pairs`` is an int array of ``a * len(CATEGORIES) + b`` with ``a <= b``
-        (indices into :data:`CATEGORIES`, see :meth:`pair_codes`); forces from
-        the contacts of the last ``mj_forward`` or ``mj_step``.
+    def _pair_table(self, pairs):
+        n = len(CATEGORIES)
+        table = np.full((n, n), len(pairs))
+        for k, (a, b) in enumerate(pairs):
+            i, j = CATEGORIES.index(a), CATEGORIES.index(b)
+            table[i, j] = table[j, i] = k
+        return table[self.category[:, None], self.category[None, :]]
+
+    def contact_forces(self, table, n) -> np.ndarray:
+        """Total normal force (N) of each of the ``n`` pairs of a :meth:`pair_table`, ``(n,)``.
+
+        From the contacts and constraint forces of the last ``mj_forward`` or ``mj_step``.
         """
         d = self.data
         if d.ncon == 0:
-            return np.zeros(len(pairs))
+            return np.zeros(n)
         contact = d.contact
         address = contact.efc_address
         if self.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
@@ -349,14 +365,5 @@ class GraspScene:
             flat = np.repeat(address - first, rows) + np.arange(rows.sum())
             normal = np.add.reduceat(d.efc_force[flat], first)
         normal[address < 0] = 0.0  # contacts excluded from the solver
-        category = self.category[contact.geom]
-        code = np.minimum(category[:, 0], category[:, 1]) * len(CATEGORIES) + np.maximum(
-            category[:, 0], category[:, 1])
-        return np.bincount(code, weights=normal, minlength=len(CATEGORIES) ** 2)[pairs]
-
-    @staticmethod
-    def pair_codes(pairs) -> np.ndarray:
-        """The codes :meth:`contact_forces` takes for ``pairs`` of category names."""
-        n = len(CATEGORIES)
-        index = [sorted((CATEGORIES.index(a), CATEGORIES.index(b))) for a, b in pairs]
-        return np.array([a * n + b for a, b in index])
+        geom = contact.geom
+        return np.bincount(table[geom[:, 0], geom[:, 1]], weights=normal, minlength=n + 1)[:n]

@@ -120,10 +120,11 @@ def test_contact_forces_match_mujoco(body, cone):
         mujoco.mj_contactForce(m, d, i, force)
         a, b = sorted(scene.category[d.contact.geom[i]])
         expected[a, b] += force[0]
-    codes = np.arange(n * n)
-    np.testing.assert_allclose(scene.contact_forces(codes).reshape(n, n), expected, atol=1e-9)
-    hands = GraspScene.pair_codes([("box", "left hand"), ("right hand", "box")])
-    assert (scene.contact_forces(hands) > 0).all()
+    pairs = [(a, b) for i, a in enumerate(CATEGORIES) for b in CATEGORIES[i:]]
+    got = scene.contact_forces(scene.pair_table(pairs), len(pairs))
+    np.testing.assert_allclose(got, expected[np.triu_indices(n)], atol=1e-9)
+    hands = scene.pair_table([("box", "left hand"), ("right hand", "box")])
+    assert (scene.contact_forces(hands, 2) > 0).all()
 
 
 def test_servo_held_joints_hold_the_posture(scene):
