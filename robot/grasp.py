@@ -454,10 +454,13 @@ def grip_index(record: TrialRecord) -> int | None:
 def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialResult:
     """Decide a recorded trial's outcome with ``settings``' thresholds (module docstring).
 
-    Every threshold can be re-judged from the same record, for any value,
-    except ``min_hold`` beyond the simulated hold (raises: simulate longer);
-    a trial that stopped early (box on the floor, unstable) fails for every
-    threshold value.
+    ``min_lift``, ``max_slip``, ``max_tilt``, ``min_hold`` and ``knock_distance``
+    can be re-judged from the same record, for any value, except ``min_hold``
+    beyond the simulated hold (raises: simulate longer). A trial that stopped
+    early fails for every value: a box on the floor cannot be raised above its
+    start, and an unstable one has no physics to judge. ``physics``,
+    ``hold_time``, ``max_box_speed``, ``record_every`` and ``clip`` act in
+    :func:`simulate` and are ignored here.
     """
     s = settings or TrialSettings()
     hold_length = record.planned_end - record.trajectory_end

@@ -7,6 +7,7 @@ import pytest
 
 from robot.estimate import estimate_grasp
 from robot.grasp import (
+    FORCE_PAIRS,
     REASONS,
     Box,
     Stand,
@@ -157,10 +158,30 @@ def test_much_wider_box_is_knocked_off_and_the_trial_stops(motion, estimate):
         assert not judge(record, loose).success
 
 
-def test_much_narrower_box_is_never_touched(motion, estimate):
-    result = run_trial(*motion, Box.of_width(estimate.box_size - 0.06), estimate.box_centre)
-    assert not result.success and result.reason == "no contact"
-    assert result.max_force == 0 and abs(rise(result)).max() < 1e-3
+@pytest.fixture(scope="module")
+def untouched(motion, estimate):
+    return run_trial(*motion, Box.of_width(estimate.box_size - 0.06), estimate.box_centre)
+
+
+def test_much_narrower_box_is_never_touched(untouched):
+    assert not untouched.success and untouched.reason == "no contact"
+    assert untouched.max_force == 0 and abs(rise(untouched)).max() < 1e-3
+    assert not untouched.hand_stand and not untouched.arm_stand
+
+
+@pytest.mark.parametrize("part, flag", [("left hand", "hand_stand"), ("right arm", "arm_stand")])
+def test_a_robot_touching_the_stand_under_the_box_is_named(untouched, part, flag):
+    # The same record with the robot pressing on the stand for one sample while the box rests.
+    record = untouched.record
+    force = record.force.copy()
+    force[len(force) // 2, FORCE_PAIRS.index(("stand", part))] = 3.0
+    result = judge(replace(record, force=force))
+    assert result.reason == "hit the stand" and getattr(result, flag)
+    # Once the box has left the stand, touching the stand does not name the failure.
+    off = force.copy()
+    off[:, FORCE_PAIRS.index(("box", "stand"))] = 0.0
+    result = judge(replace(record, force=off))
+    assert result.reason == "no contact" and getattr(result, flag)
 
 
 def test_same_trial_twice_gives_the_same_result(motion, lifted):
