@@ -129,7 +129,8 @@ def test_contact_forces_match_mujoco(body, cone):
 
 def test_servo_held_joints_hold_the_posture(scene):
     servo = GraspScene(physics=Physics(held_joints="servo"))
-    assert servo.model.nu > 8 and servo.model.nv > scene.model.nv - 6
+    # Every joint but the 8 arm joints and the box's free joint has a servo.
+    assert servo.model.nu == 8 + servo.model.njnt - 9 > 8 == scene.model.nu
     angles = np.deg2rad([-40, 30, 10, 60, -40, 30, 10, 60])
     for s in (scene, servo):
         s.place((BOX_DEPTH, 0.16, BOX_HEIGHT), 0.15, 1.0, np.array([-0.28, 0, 0.65]),
