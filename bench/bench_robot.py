@@ -67,10 +67,12 @@ def main():
         scene.reset(trajectory[0])
         bare_times.append(min(timeit.repeat(bare, repeat=1, number=1)))
     wall, physics = min(trial_times), min(bare_times)
+    paired = np.median(np.array(trial_times) / np.array(bare_times))
     simulated = n_steps * scene.model.opt.timestep
     print(f"grasp trial: {n_steps} steps ({simulated:.1f} s simulated) in {wall:.3f} s, "
           f"{simulated / wall:.0f}x real time; bare mj_step loop {physics:.3f} s; "
-          f"ratio {wall / physics:.3f} (target <= 1.1; best of {REPEATS} each)")
+          f"ratio {wall / physics:.3f} best of {REPEATS} each, {paired:.3f} median of "
+          f"{REPEATS} back-to-back pairs (target <= 1.1)")
 
     estimate = estimate_grasp(body, trajectory, times)
 

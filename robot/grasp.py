@@ -398,24 +398,27 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     forces = scene.contact_forces(table, len(FORCE_PAIRS))
     penetrates = bool(forces[[_COLUMN["box", c] for c in _ROBOT]].any())
     stopped = None
-    n_arm = len(trajectory.T)
     floor = _COLUMN["box", "floor"]
-    warning = d.warning[mujoco.mjtWarning.mjWARN_BADQACC]
-    box_speed = slice(scene.box_dof, scene.box_dof + 3)
+    # MuJoCo resets a state that went non-finite and counts it in these warnings.
+    bad = [d.warning[w] for w in (mujoco.mjtWarning.mjWARN_BADQPOS,
+                                  mujoco.mjtWarning.mjWARN_BADQVEL,
+                                  mujoco.mjtWarning.mjWARN_BADQACC)]
+    box_speed = d.qvel[scene.box_dof:scene.box_dof + 3]
     limit = settings.max_box_speed ** 2
+    ctrl, xpos, xmat, site_xpos = d.ctrl[:len(trajectory.T)], d.xpos, d.xmat, d.site_xpos
     box_body, palm_sites = scene.box_body, scene.palm_sites
     if not penetrates:
         with _mujoco_warnings() as messages:
-            for k in range(n_blocks):
-                d.ctrl[:n_arm] = velocities[k]
+            for velocity in velocities:
+                ctrl[:] = velocity
                 mujoco.mj_step(m, d, every)
-                speed = d.qvel[box_speed]
-                if warning.number or not speed @ speed <= limit:  # False for nan too
+                if bad[0].number or bad[1].number or bad[2].number or not (
+                        box_speed @ box_speed <= limit):  # False for nan too
                     stopped = "unstable"
                     break
                 force = scene.contact_forces(table, len(FORCE_PAIRS))
-                samples.append((d.time - dt, d.xpos[box_body].copy(), d.xmat[box_body].copy(),
-                                d.site_xpos[palm_sites].copy(), force))
+                samples.append((d.time - dt, xpos[box_body].copy(), xmat[box_body].copy(),
+                                site_xpos[palm_sites], force))
                 if observer is not None:
                     observer(d.time, scene)
                 if force[floor] > 0:
