@@ -14,7 +14,7 @@ import timeit
 import mujoco
 import numpy as np
 
-from robot.confirmation import SIZE_RANGE, sensitivity, success_set
+from robot.confirmation import HEIGHT_RANGE, SIZE_RANGE, sensitivity, success_set
 from robot.estimate import estimate_grasp
 from robot.grasp import Box, Stand, TrialSettings, run_trial, scene_for
 from robot.icub import load_icub
@@ -76,17 +76,22 @@ def main():
 
     estimate = estimate_grasp(body, trajectory, times)
 
-    def job_at(width):
-        return trajectory, times, Box.of_width(width), CENTRE, STAND, settings
-
-    start = timeit.default_timer()
-    found = success_set(job_at, SIZE_RANGE, estimate.box_size)
-    seconds = timeit.default_timer() - start
-    runs = ", ".join(f"{lo * 100:.1f}-{hi * 100:.1f} cm" for lo, hi in found.runs) or "none"
-    print(f"success set of the scripted grasp over {SIZE_RANGE[0] * 100:.0f}-"
-          f"{SIZE_RANGE[1] * 100:.0f} cm: {runs}; {found.trials} trials against "
-          f"{found.blind_trials} blind ({found.blind_trials / found.trials:.1f}x fewer), "
-          f"{seconds:.1f} s in one process")
+    searches = {
+        "width": (SIZE_RANGE, estimate.box_size,
+                  lambda w: (trajectory, times, Box.of_width(w), CENTRE, STAND, settings)),
+        "height": (HEIGHT_RANGE, estimate.box_height,
+                   lambda h: (trajectory, times, Box.of_width(WIDTH), np.r_[CENTRE[:2], h],
+                              STAND, settings)),
+    }
+    for name, (value_range, seed, job_at) in searches.items():
+        start = timeit.default_timer()
+        found = success_set(job_at, value_range, seed)
+        seconds = timeit.default_timer() - start
+        runs = ", ".join(f"{lo * 100:.1f}-{hi * 100:.1f} cm" for lo, hi in found.runs)
+        print(f"success set of the scripted grasp, box {name} {value_range[0] * 100:.0f}-"
+              f"{value_range[1] * 100:.0f} cm: {runs or 'none'}; {found.trials} trials "
+              f"against {found.blind_trials} blind ({found.blind_trials / found.trials:.1f}x "
+              f"fewer), {seconds:.1f} s in one process")
 
     table = sensitivity(trajectory, times, WIDTH, CENTRE, MASSES, FRICTIONS, stand=STAND)
     print(f"outcome by box mass (rows, kg) and friction (columns), {WIDTH * 100:.0f} cm box:")

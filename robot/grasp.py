@@ -54,10 +54,10 @@ from robot.scene import BOX_DEPTH, BOX_HEIGHT, GraspScene, Physics
 #: Every outcome of a trial with its definition, in the order :func:`judge` tests
 #: them; only "lifted" is a success.
 REASONS = {
-    "unstable": "the simulation blew up: non-finite state, a MuJoCo bad-acceleration "
-                "warning, or a box faster than max_box_speed",
     "penetrates at start": "the robot overlaps the box in the first posture (the box does "
                            "not fit)",
+    "unstable": "the simulation blew up: a MuJoCo bad-state warning (non-finite or huge "
+                "position, velocity or acceleration) or a box faster than max_box_speed",
     "out of reach": "the box cannot be placed where the arms could reach it "
                     "(:func:`trial` only; run_trial raises)",
     "lifted": "the success test of the module docstring holds",

@@ -352,10 +352,14 @@ class GraspScene:
         From the contacts and constraint forces of the last ``mj_forward`` or ``mj_step``.
         """
         d = self.data
-        if d.ncon == 0:
+        if d.ncon == 0 or d.nefc == 0:
             return np.zeros(n)
         contact = d.contact
+        # Contacts without a constraint (e.g. between two parts welded to the world) have
+        # efc_address -1 and no force.
         address = contact.efc_address
+        valid = address >= 0
+        address = np.where(valid, address, 0)
         if self.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
             normal = d.efc_force[address]
         else:  # a pyramid's normal force is the sum of its edge forces
@@ -363,7 +367,7 @@ class GraspScene:
             rows = np.where(dim > 1, 2 * (dim - 1), 1)
             first = np.cumsum(rows) - rows
             flat = np.repeat(address - first, rows) + np.arange(rows.sum())
-            normal = np.add.reduceat(d.efc_force[flat], first)
-        normal[address < 0] = 0.0  # contacts excluded from the solver
+            normal = np.add.reduceat(d.efc_force[np.minimum(flat, d.nefc - 1)], first)
+        normal[~valid] = 0.0
         geom = contact.geom
         return np.bincount(table[geom[:, 0], geom[:, 1]], weights=normal, minlength=n + 1)[:n]

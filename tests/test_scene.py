@@ -154,3 +154,17 @@ def test_held_joints_are_welded_at_the_posture():
 def test_unknown_joint_in_the_posture_is_named():
     with pytest.raises(KeyError, match="l_knee_typo"):
         robot_spec(posture={"l_knee_typo": 0.1})
+
+
+def test_contacts_without_constraints_have_no_force(scene):
+    # A box resting exactly on a 1 m stand: MuJoCo lists the contacts at distance 0 but
+    # excludes them from the solver (efc_address -1, no constraint rows at all).
+    m, d = scene.model, scene.data
+    scene.place((BOX_DEPTH, 0.16, BOX_HEIGHT), 0.15, 1.0, np.array([-0.28, 0, 1.05]),
+                (0.06, 0.04), (-0.28, 0.0))
+    scene.reset(np.deg2rad([-40, 30, 10, 60, -40, 30, 10, 60]))
+    assert d.ncon > 0 and d.nefc == 0 and (d.contact.efc_address < 0).all()
+    table = scene.pair_table([("box", "stand"), ("left hand", "box")])
+    np.testing.assert_array_equal(scene.contact_forces(table, 2), [0.0, 0.0])
+    mujoco.mj_step(m, d, 10)  # a few steps later the box presses on the stand
+    assert scene.contact_forces(table, 2)[0] > 0
