@@ -9,6 +9,7 @@ success depends on box mass and friction.
 """
 
 import os
+import time
 import timeit
 
 import mujoco
@@ -60,19 +61,28 @@ def main():
     scene = scene_for()
     box = Box.of_width(WIDTH)
     bare, n_steps = bare_loop(scene, trajectory, times, settings)
-    trial_times, bare_times = [], []
+    wall_times = {"trial": [], "bare": []}
+    cpu_times = {"trial": [], "bare": []}
+
+    def trial():
+        run_trial(trajectory, times, box, CENTRE, stand=STAND)
+
     for _ in range(REPEATS):  # interleaved, so that both see the same load
-        trial_times.append(min(timeit.repeat(
-            lambda: run_trial(trajectory, times, box, CENTRE, stand=STAND), repeat=1, number=1)))
-        scene.reset(trajectory[0])
-        bare_times.append(min(timeit.repeat(bare, repeat=1, number=1)))
-    wall, physics = min(trial_times), min(bare_times)
-    paired = np.median(np.array(trial_times) / np.array(bare_times))
+        for name, run in (("trial", trial), ("bare", bare)):
+            scene.reset(trajectory[0])
+            wall, cpu = time.perf_counter(), time.process_time()
+            run()
+            wall_times[name].append(time.perf_counter() - wall)
+            cpu_times[name].append(time.process_time() - cpu)
     simulated = n_steps * scene.model.opt.timestep
+    wall = min(wall_times["trial"])
     print(f"grasp trial: {n_steps} steps ({simulated:.1f} s simulated) in {wall:.3f} s, "
-          f"{simulated / wall:.0f}x real time; bare mj_step loop {physics:.3f} s; "
-          f"ratio {wall / physics:.3f} best of {REPEATS} each, {paired:.3f} median of "
-          f"{REPEATS} back-to-back pairs (target <= 1.1)")
+          f"{simulated / wall:.0f}x real time; bare mj_step loop {min(wall_times['bare']):.3f} s")
+    for kind, measured in (("wall", wall_times), ("CPU", cpu_times)):
+        best = min(measured["trial"]) / min(measured["bare"])
+        paired = np.median(np.array(measured["trial"]) / np.array(measured["bare"]))
+        print(f"  trial / bare, {kind} time: {best:.3f} best of {REPEATS} each, {paired:.3f} "
+              f"median of back-to-back pairs (target <= 1.1)")
 
     estimate = estimate_grasp(body, trajectory, times)
 

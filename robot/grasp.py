@@ -275,7 +275,7 @@ def scene_for(physics: Physics | None = None, model_name: str = MODEL_NAME) -> G
     return _scene(physics or Physics(), model_name)
 
 
-@lru_cache(maxsize=4)
+@lru_cache(maxsize=8)  # the default physics and the robustness variants
 def _scene(physics, model_name):
     return GraspScene(model_name, physics)
 

@@ -358,8 +358,10 @@ class GraspScene:
         # Contacts without a constraint (e.g. between two parts welded to the world) have
         # efc_address -1 and no force.
         address = contact.efc_address
-        valid = address >= 0
-        address = np.where(valid, address, 0)
+        excluded = address.min() < 0
+        if excluded:
+            valid = address >= 0
+            address = np.where(valid, address, 0)
         if self.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
             normal = d.efc_force[address]
         else:  # a pyramid's normal force is the sum of its edge forces
@@ -368,6 +370,7 @@ class GraspScene:
             first = np.cumsum(rows) - rows
             flat = np.repeat(address - first, rows) + np.arange(rows.sum())
             normal = np.add.reduceat(d.efc_force[np.minimum(flat, d.nefc - 1)], first)
-        normal[~valid] = 0.0
+        if excluded:
+            normal[~valid] = 0.0
         geom = contact.geom
         return np.bincount(table[geom[:, 0], geom[:, 1]], weights=normal, minlength=n + 1)[:n]
