@@ -10,7 +10,7 @@ sample lengths (Eq. 12).
 import numpy as np
 
 from .generation import generate
-from .hmm import check_fitted
+from .hmm import check_fitted, check_positive_integer
 
 
 def expected_length(model):
@@ -26,8 +26,7 @@ def length_sd(model, n_samples):
     (variance 1/12 frame^2) is left out.
     """
     check_fitted(model)
-    if not (isinstance(n_samples, int | np.integer) and n_samples >= 1):
-        raise ValueError(f"n_samples must be a positive integer, got {n_samples!r}")
+    check_positive_integer("n_samples", n_samples)
     variance = np.sum(model.self_transition_ * np.asarray(model.durations_) ** 2)
     return float(np.sqrt(variance / n_samples))
 

@@ -24,8 +24,9 @@ def check_sequences(sequences, min_length=1):
     """Validate a list of ``(T_k, D)`` arrays and return them as float arrays.
 
     Raises ``ValueError`` naming the sequence index (and the frame and column of a
-    non-finite value) when a sequence is not 2-D, is shorter than ``min_length``
-    frames, has a different number of columns from the first, or holds NaN / inf.
+    non-finite value) when a sequence is not 2-D with at least one column, has no
+    frames or fewer than ``min_length`` (the model's number of states), has a
+    different number of columns from the first, or holds NaN / inf.
     """
     if isinstance(sequences, np.ndarray) and sequences.ndim == 2:
         raise ValueError(
@@ -37,14 +38,17 @@ def check_sequences(sequences, min_length=1):
         raise ValueError("sequences is empty: need at least one (T_k, D) array")
     n_features = None
     for k, seq in enumerate(sequences):
-        if seq.ndim != 2:
-            raise ValueError(f"sequence {k} must be 2-D (T_k, D), got shape {seq.shape}")
+        if seq.ndim != 2 or seq.shape[1] == 0:
+            raise ValueError(f"sequence {k} must be 2-D (T_k, D) with D >= 1, got shape "
+                             f"{seq.shape}")
         if n_features is None:
             n_features = seq.shape[1]
         if seq.shape[1] != n_features:
             raise ValueError(
                 f"sequence {k} has {seq.shape[1]} columns, sequence 0 has {n_features}"
             )
+        if seq.shape[0] == 0:
+            raise ValueError(f"sequence {k} has no frames")
         if seq.shape[0] < min_length:
             raise ValueError(
                 f"sequence {k} has {seq.shape[0]} frames, fewer than the {min_length} "

@@ -59,8 +59,8 @@ def _log_transitions(self_transition, n_states):
 
 def _as_log_b(log_b, name="log_b"):
     log_b = np.asarray(log_b, dtype=float)
-    if log_b.ndim != 2:
-        raise ValueError(f"{name} must be (T, N), got shape {log_b.shape}")
+    if log_b.ndim != 2 or log_b.shape[1] == 0:
+        raise ValueError(f"{name} must be (T, N) with N >= 1 states, got shape {log_b.shape}")
     return log_b
 
 
@@ -180,7 +180,8 @@ def viterbi(log_b, self_transition):
 
     Returns ``(log_prob, states)``: the path's log joint probability with the
     sequence (nats, exit included) and its ``(T,)`` int states, starting at 0 and
-    ending at N - 1. Raises ``ValueError`` when T < N.
+    ending at N - 1. Raises ``ValueError`` when the sequence has no admissible path
+    (T < N, or every path has zero probability), as :func:`forward_backward` does.
     """
     log_b, log_stay, log_move = _prepare(log_b, self_transition)
     log_b = log_b[:, 0]
@@ -197,6 +198,9 @@ def viterbi(log_b, self_transition):
         moved[1:] = delta[:-1] + log_move[:-1]
         moved_in[t] = moved > stayed
         delta = np.maximum(stayed, moved) + log_b[t]
+    if delta[-1] == -np.inf:
+        raise ValueError("the sequence has probability zero under this model: every "
+                         "admissible path passes a frame of zero emission probability")
     states = np.empty(n_frames, dtype=int)
     states[-1] = n_states - 1
     for t in range(n_frames - 1, 0, -1):

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from sklearn.model_selection import GroupKFold
 
-from .hmm import LeftToRightHMM, check_sequences
+from .hmm import LeftToRightHMM, check_positive_integer, check_sequences
 from .recognition import recognize
 
 
@@ -69,15 +69,20 @@ def select_n_states(sequences, groups, candidates, n_folds=5, random_state=0, n_
     ``n_jobs`` > 1 trains the candidates x folds models in that many worker
     processes; every fit is deterministic, so the scores equal the serial ones.
     """
-    candidates = np.asarray(candidates, dtype=int)
-    if candidates.ndim != 1 or candidates.size == 0:
+    if np.ndim(candidates) != 1 or np.size(candidates) == 0:
         raise ValueError(f"candidates must be a non-empty list of state counts, got {candidates}")
+    for n_states in candidates:
+        check_positive_integer("every candidate number of states", n_states)
+    candidates = np.asarray(candidates, dtype=int)
     sequences = check_sequences(sequences, min_length=int(candidates.max()))
     groups = np.asarray(groups)
     if groups.shape != (len(sequences),):
         raise ValueError(f"need one group per sequence ({len(sequences)}), got {groups.shape}")
-    if not (isinstance(n_jobs, int | np.integer) and n_jobs >= 1):
-        raise ValueError(f"n_jobs must be a positive integer, got {n_jobs!r}")
+    check_positive_integer("n_jobs", n_jobs)
+    check_positive_integer("n_folds", n_folds)
+    if n_folds < 2:
+        raise ValueError(f"n_folds must be at least 2 (a standard error needs two folds), "
+                         f"got {n_folds}")
     n_groups = len(np.unique(groups))
     if n_groups < n_folds:
         raise ValueError(f"n_folds={n_folds} needs at least as many groups, got {n_groups}")

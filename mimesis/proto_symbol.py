@@ -5,6 +5,7 @@ from scipy.optimize import least_squares
 from sklearn.manifold import MDS
 
 from .distance import distance_matrix, hmm_distance
+from .hmm import check_positive_integer
 from .interpolation import check_coefficients
 
 
@@ -59,8 +60,7 @@ class ProtoSymbolSpace:
         if len(set(self.labels)) != len(self.labels):
             raise ValueError(f"labels must be distinct, got {self.labels}")
         self.n_components = len(self.models) - 1 if n_components is None else n_components
-        if not (isinstance(self.n_components, int | np.integer) and self.n_components >= 1):
-            raise ValueError(f"n_components must be a positive integer, got {n_components!r}")
+        check_positive_integer("n_components", self.n_components)
         if self.n_components > len(self.models) - 1:
             raise ValueError(
                 f"n_components = {self.n_components} exceeds M - 1 = {len(self.models) - 1}: "

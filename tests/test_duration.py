@@ -30,6 +30,8 @@ def test_generated_lengths_scatter_as_the_formula_says():
 def test_bad_input_is_named():
     with pytest.raises(ValueError, match="n_samples must be a positive integer, got 0"):
         length_sd(MODEL, 0)
+    with pytest.raises(ValueError, match="n_samples must be a positive integer, got True"):
+        length_sd(MODEL, True)
     with pytest.raises(NotFittedError):
         expected_length(LeftToRightHMM(n_states=3))
 

@@ -131,6 +131,13 @@ def test_mismatched_columns_are_named():
         known_model().score(np.zeros((10, 3)))
 
 
+def test_empty_sequences_and_columns_are_named():
+    with pytest.raises(ValueError, match="sequence 0 has no frames"):
+        known_model().score(np.zeros((0, 2)))
+    with pytest.raises(ValueError, match=r"sequence 1 must be 2-D \(T_k, D\) with D >= 1"):
+        LeftToRightHMM(n_states=2).fit([np.zeros((5, 1)), np.zeros((5, 0))])
+
+
 def test_empty_sequence_list():
     with pytest.raises(ValueError, match="sequences is empty"):
         LeftToRightHMM().fit([])

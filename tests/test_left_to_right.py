@@ -136,3 +136,7 @@ def test_bad_input_is_named():
         forward_backward(log_b, a)
     with pytest.raises(ValueError, match="probability zero"):
         forward_backward(np.full((6, 3), -np.inf), a)
+    with pytest.raises(ValueError, match="probability zero"):  # not a path that skips state 0
+        viterbi(np.full((6, 3), -np.inf), a)
+    with pytest.raises(ValueError, match=r"must be \(T, N\) with N >= 1 states"):
+        log_likelihood(np.zeros((5, 0)), [])

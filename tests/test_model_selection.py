@@ -67,6 +67,13 @@ def test_bad_input():
         select_n_states(sequences, groups, candidates=[])
     with pytest.raises(ValueError, match="sequence 0 has .* frames, fewer than the 500 states"):
         select_n_states(sequences, groups, candidates=[2, 500])
+    with pytest.raises(ValueError, match="every candidate number of states must be a positive "
+                                         "integer, got 2.5"):
+        select_n_states(sequences, groups, candidates=[2, 2.5])
+    with pytest.raises(ValueError, match="n_folds must be at least 2 .*, got 1"):
+        select_n_states(sequences, groups, candidates=[2], n_folds=1)
+    with pytest.raises(ValueError, match="n_folds must be a positive integer, got True"):
+        select_n_states(sequences, groups, candidates=[2], n_folds=True)
 
 
 def selection(mean, sem, candidates=(2, 4)):
