@@ -20,7 +20,7 @@ from scipy import signal
 ORDER = 2
 
 
-def lowpass(x, cutoff_hz, sample_rate_hz=30.0):
+def lowpass(x, cutoff_hz, sample_rate_hz):
     """Low-pass filter each column of a ``(T, D)`` signal; returns a new ``(T, D)`` array.
 
     Parameters
@@ -30,7 +30,7 @@ def lowpass(x, cutoff_hz, sample_rate_hz=30.0):
     cutoff_hz : float
         The -3 dB frequency, Hz; must lie strictly between 0 and Nyquist.
     sample_rate_hz : float
-        Sampling rate, Hz (Kinect: 30).
+        Sampling rate, Hz (the recording's: no default, the model knows no sensor).
     """
     x = np.asarray(x, dtype=float)
     one_d = x.ndim == 1

@@ -53,8 +53,6 @@ def _span(values, decimals):
     return lo if lo == hi else f"{lo}-{hi}"
 
 
-
-
 def state_durations(models, lengths):
     """Each model's expected state durations stacked into one bar, beside its data's lengths.
 
@@ -149,14 +147,6 @@ def proto_symbol_space(space, mixtures=None):
     return fig
 
 
-
-
-
-
-
-
-
-
 def interpolation_panels(models, names, coefficients, joint, joint_name):
     """Eq. 6, 10 and 11 at work between two proto symbols: a figure of three panels.
 
@@ -185,8 +175,6 @@ def interpolation_panels(models, names, coefficients, joint, joint_name):
                 ylabel="mixed / linearly mixed variance", title="Eq. 11: c^2 rule")
     fig.tight_layout()
     return fig
-
-
 
 
 def sampled_motions(model, n_samples, random_state):
@@ -246,8 +234,6 @@ def generated_against_demonstrations(demonstrations, generated, joints, joint_na
                 ax.set_xlabel("time (s)")
     fig.tight_layout()
     return fig
-
-
 
 
 def length_spread(coefficients, lengths, expected, sample_rate_hz, name):

@@ -37,31 +37,31 @@ def test_second_order_rolloff(cutoff):
 
 def test_starts_in_steady_state():
     x = np.full((50, 3), [0.3, -1.2, 2.0])
-    np.testing.assert_allclose(lowpass(x, 1.0), x, atol=1e-12)
+    np.testing.assert_allclose(lowpass(x, 1.0, FS), x, atol=1e-12)
 
 
 def test_one_dimensional_signal_keeps_its_shape():
     x = np.linspace(0, 1, 40)
-    y = lowpass(x, 5.0)
+    y = lowpass(x, 5.0, FS)
     assert y.shape == x.shape
-    np.testing.assert_allclose(y, lowpass(x[:, None], 5.0)[:, 0])
+    np.testing.assert_allclose(y, lowpass(x[:, None], 5.0, FS)[:, 0])
 
 
 @pytest.mark.parametrize("cutoff", [0.0, -1.0, 15.0, 20.0, np.nan])
 def test_rejects_cutoffs_outside_zero_to_nyquist(cutoff):
     with pytest.raises(ValueError, match="cutoff_hz"):
-        lowpass(np.zeros((10, 2)), cutoff)
+        lowpass(np.zeros((10, 2)), cutoff, FS)
 
 
 def test_rejects_non_finite_samples_naming_them():
     x = np.zeros((10, 2))
     x[4, 1] = np.nan
     with pytest.raises(ValueError, match="sample 4, column 1"):
-        lowpass(x, 5.0)
+        lowpass(x, 5.0, FS)
 
 
 def test_rejects_bad_shapes_and_rates():
     with pytest.raises(ValueError, match="shape"):
-        lowpass(np.zeros((2, 2, 2)), 5.0)
+        lowpass(np.zeros((2, 2, 2)), 5.0, FS)
     with pytest.raises(ValueError, match="sample_rate_hz"):
         lowpass(np.zeros((10, 2)), 5.0, sample_rate_hz=0.0)
