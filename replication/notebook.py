@@ -13,6 +13,8 @@ that changes nothing changes no byte)::
 
 from __future__ import annotations
 
+import ast
+import builtins
 import sys
 from collections.abc import Mapping, Sequence
 from numbers import Integral, Real
@@ -37,6 +39,43 @@ def require(namespace: Mapping[str, object], *names: str) -> None:
             f"{', '.join(missing)} not defined: run the notebook's cells in order from the "
             "top (Kernel > Restart & Run All)"
         )
+
+
+def _names(source: str) -> tuple[set[str], set[str], set[str], set[str]]:
+    """``(stored, loaded, imported, required)`` names of one code cell (magics skipped)."""
+    code = "\n".join(line for line in source.splitlines()
+                     if not line.lstrip().startswith(("%", "!")))
+    stored, loaded, imported, required = set(), set(), set(), set()
+    for node in ast.walk(ast.parse(code)):
+        if isinstance(node, ast.Name):
+            (loaded if isinstance(node.ctx, ast.Load) else stored).add(node.id)
+        elif isinstance(node, ast.FunctionDef | ast.ClassDef):
+            stored.add(node.name)
+        elif isinstance(node, ast.arg):
+            stored.add(node.arg)
+        elif isinstance(node, ast.Import | ast.ImportFrom):
+            imported.update((a.asname or a.name).split(".")[0] for a in node.names)
+        elif isinstance(node, ast.Call) and getattr(node.func, "id", None) == "require":
+            required.update(a.value for a in node.args[1:] if isinstance(a, ast.Constant))
+    return stored, loaded, imported, required
+
+
+def unguarded_names(sources: Sequence[str]) -> list[tuple[int, list[str]]]:
+    """The code cells that use an earlier cell's variable without ``require``-ing it.
+
+    ``sources`` are a notebook's code cells in order. Returns ``(cell index, names)``
+    for each cell that reads a name assigned only in earlier cells (imports and
+    builtins aside) and does not name it in a ``require`` call.
+    """
+    earlier, imports, found = set(), set(), []
+    for index, source in enumerate(sources):
+        stored, loaded, imported, required = _names(source)
+        imports |= imported
+        missing = ((loaded - stored - imports - set(dir(builtins))) & earlier) - required
+        if missing:
+            found.append((index, sorted(missing)))
+        earlier |= stored
+    return found
 
 
 def set_style() -> None:

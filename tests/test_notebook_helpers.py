@@ -1,16 +1,48 @@
 """The notebook helpers: the order guard and the Markdown tables."""
 
+from pathlib import Path
+
 import nbformat
 import numpy as np
 import pytest
 
-from replication.notebook import NotebookOrderError, execute_in_place, markdown_table, require
+from replication.notebook import (
+    NotebookOrderError,
+    execute_in_place,
+    markdown_table,
+    require,
+    unguarded_names,
+)
+
+NOTEBOOKS = sorted(Path(__file__).resolve().parents[1].glob("notebooks/[0-9]*.ipynb"))
 
 
 def test_require_names_what_is_missing():
     require({"a": 1, "b": 2}, "a", "b")
     with pytest.raises(NotebookOrderError, match=r"^c, d not defined: run the notebook"):
         require({"a": 1}, "a", "c", "d")
+
+
+def test_unguarded_names_finds_an_earlier_cells_variable_used_without_require():
+    cells = ["%matplotlib inline\nimport numpy as np\nx = np.ones(3)\ndef f(a):\n    return a",
+             "require(globals(), 'x', 'f')\ny = f(x) + np.pi + len(x)",
+             "z = [k for k in y]\nprint(x, z)",
+             "x = 2\nprint(x, y)"]
+    assert unguarded_names(cells) == [(2, ["x", "y"]), (3, ["y"])]
+
+
+# Chapters 6-8 are rewritten on branch h10b (issue 11); drop the mark once that is merged.
+CHAPTERS_IN_PROGRESS = {"06_box_sizes.ipynb", "07_box_heights.ipynb", "08_results.ipynb"}
+
+
+@pytest.mark.parametrize("path", [
+    pytest.param(p, marks=pytest.mark.xfail(p.name in CHAPTERS_IN_PROGRESS, strict=True,
+                                            reason="unguarded names left for branch h10b"))
+    for p in NOTEBOOKS], ids=lambda p: p.name)
+def test_every_cell_requires_the_variables_of_earlier_cells(path):
+    sources = [c.source for c in nbformat.read(path, as_version=4).cells
+               if c.cell_type == "code"]
+    assert unguarded_names(sources) == []
 
 
 def test_markdown_table_rounds_and_keeps_integers():
