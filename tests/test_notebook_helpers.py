@@ -31,14 +31,7 @@ def test_unguarded_names_finds_an_earlier_cells_variable_used_without_require():
     assert unguarded_names(cells) == [(2, ["x", "y"]), (3, ["y"])]
 
 
-# Chapters 6-8 are rewritten on branch h10b (issue 11); drop the mark once that is merged.
-CHAPTERS_IN_PROGRESS = {"06_box_sizes.ipynb", "07_box_heights.ipynb", "08_results.ipynb"}
-
-
-@pytest.mark.parametrize("path", [
-    pytest.param(p, marks=pytest.mark.xfail(p.name in CHAPTERS_IN_PROGRESS, strict=True,
-                                            reason="unguarded names left for branch h10b"))
-    for p in NOTEBOOKS], ids=lambda p: p.name)
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
 def test_every_cell_requires_the_variables_of_earlier_cells(path):
     sources = [c.source for c in nbformat.read(path, as_version=4).cells
                if c.cell_type == "code"]
