@@ -259,6 +259,12 @@ def joint_limits(scenes, joint_names, path=SCENES_FILE):
     missing = [j for j in joint_names if j not in limits]
     if missing:
         raise DemonstrationError(f"{path}: no joint limits for {missing}")
+    for j in joint_names:
+        pair = limits[j]
+        if not (isinstance(pair, list) and len(pair) == 2
+                and all(isinstance(v, int | float) and not isinstance(v, bool) for v in pair)):
+            raise DemonstrationError(f"{path}: joint {j!r} has limits {pair!r}, expected "
+                                     "[lower, upper] in radians")
     lower, upper = np.array([limits[j] for j in joint_names], dtype=float).T
     if not (lower < upper).all():
         j = int(np.argmax(~(lower < upper)))

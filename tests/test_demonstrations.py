@@ -327,6 +327,16 @@ def test_missing_joint_limits_are_named(data_copy):
         load_primitive("small_box", data_copy)
 
 
+@pytest.mark.parametrize("limits", [[-1.0, 0.0, 1.0], "wide", [0.0, None]])
+def test_malformed_joint_limits_are_named(data_copy, limits):
+    scenes = json.loads((data_copy / "scenes.json").read_text())
+    scenes["joint_limits_rad"]["r_elbow"] = limits
+    (data_copy / "scenes.json").write_text(json.dumps(scenes))
+    with pytest.raises(DemonstrationError,
+                       match=r"scenes\.json: joint 'r_elbow' has limits .*, expected \[lower, "):
+        load_primitive("small_box", data_copy)
+
+
 def test_a_recording_without_manifest_entry_is_named(data_copy):
     shutil.copy(data_copy / "small_box_rep1_raw.csv", data_copy / "stray_take.csv")
     with pytest.raises(DemonstrationError, match=r"without a manifest entry: \['stray_take.csv'\]"):
