@@ -1,0 +1,99 @@
+"""The synthetic whole-body performer: reproducible, within the iCub's limits, bad files named."""
+
+import numpy as np
+import pytest
+
+from robot import whole_body as wb
+
+
+@pytest.fixture(scope="module")
+def regenerated(tmp_path_factory):
+    out = tmp_path_factory.mktemp("whole_body")
+    wb.generate(out)
+    return out
+
+
+@pytest.fixture(scope="module")
+def limits():
+    return wb.joint_limits()
+
+
+def test_committed_files_equal_what_the_generator_makes(regenerated):
+    committed = sorted(p.name for p in wb.DATA_DIR.iterdir() if p.suffix == ".csv")
+    assert sorted(p.name for p in regenerated.iterdir()) == committed
+    for name in committed:
+        assert (regenerated / name).read_bytes() == (wb.DATA_DIR / name).read_bytes(), name
+
+
+def test_manifest_and_files(limits):
+    rows = wb.load_manifest()
+    assert len(rows) == len(wb.ALL_BEHAVIOURS) * wb.N_REPETITIONS
+    assert len({r["seed"] for r in rows}) == len(rows)
+    assert {r["behaviour"] for r in rows if r["role"] == "known"} == set(wb.KNOWN)
+    data = wb.load_all()
+    for behaviour, sequences in data.items():
+        lengths = [len(s) for s in sequences]
+        # About 2 s at 50 Hz: nominal duration x U(0.85, 1.15) x U(0.9, 1.1) per segment.
+        nominal = wb.key_poses(behaviour)[1].sum() * wb.SAMPLE_RATE_HZ
+        assert 0.85 * 0.9 * nominal - 1 <= min(lengths)
+        assert max(lengths) <= 1.15 * 1.1 * nominal + 2
+        assert 1.4 <= nominal / wb.SAMPLE_RATE_HZ <= 2.6, behaviour
+        for s in sequences:
+            assert s.shape[1] == 20
+            assert (s >= limits[0]).all() and (s <= limits[1]).all()
+        # repetitions differ (variation), but not by more than the behaviour's own range
+        assert not np.allclose(sequences[0][:50], sequences[1][:50], atol=np.deg2rad(1))
+
+
+def test_joint_layout_and_knee_sign():
+    assert len(wb.WHOLE_BODY_JOINTS) == 20
+    assert sum(j.startswith(("l_shoulder", "l_elbow")) for j in wb.WHOLE_BODY_JOINTS) == 4
+    assert sum(j[2:] in wb.LEG for j in wb.WHOLE_BODY_JOINTS if j[0] == "r") == 6
+    step = wb.load_behaviour("step")[0]
+    knee = step[:, wb.WHOLE_BODY_JOINTS.index("l_knee")]
+    # negative knee = flexion; stepping lifts the knee far beyond the 40 deg of Sec. 5.3
+    assert np.rad2deg(knee.min()) < -75 and np.rad2deg(knee.max()) < 4.0
+
+
+def test_noise_is_what_the_readme_says():
+    performance = wb.perform("walk", 3)
+    recorded = wb.load_behaviour("walk")[2]
+    residual = np.rad2deg(np.diff(recorded - performance.angles, axis=0))
+    # white noise of 1 deg: frame-to-frame differences have std sqrt(2) deg (+ the walk)
+    assert residual.std() == pytest.approx(np.sqrt(2 * 1.0 + 0.05**2), rel=0.1)
+
+
+def _write(path, header, rows):
+    lines = [",".join(header)] + [",".join(f"{v:.6f}" for v in row) for row in rows]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_bad_recordings_are_named(tmp_path, limits):
+    times, angles = wb.read_recording(wb.DATA_DIR / "swing_rep01.csv")
+    header = ("time",) + wb.WHOLE_BODY_JOINTS
+    good = np.column_stack([times, angles])
+    bad = tmp_path / "bad.csv"
+    _write(bad, header[:-2], good[:, :-2])
+    with pytest.raises(wb.RecordingError, match="header has 18 joint columns"):
+        wb.read_recording(bad)
+    degrees = good.copy()
+    degrees[:, 1:] = np.rad2deg(degrees[:, 1:])
+    _write(bad, header, degrees)
+    with pytest.raises(wb.RecordingError, match="looks like degrees"):
+        wb.read_recording(bad)
+    nan = good.copy()
+    nan[7, 4] = np.nan
+    _write(bad, header, nan)
+    with pytest.raises(wb.RecordingError, match="'l_elbow', line 9: 'nan' is not finite"):
+        wb.read_recording(bad)
+    _write(bad, header, good[:40])
+    with pytest.raises(wb.RecordingError, match="40 frames, the manifest lists 106"):
+        wb.read_recording(bad, frames=106)
+    text = (wb.DATA_DIR / "swing_rep01.csv").read_text()
+    bad.write_text(text[: len(text) // 2])  # cut mid-line
+    with pytest.raises(wb.RecordingError, match="fields, expected 21"):
+        wb.read_recording(bad)
+    with pytest.raises(ValueError, match="unknown behaviour 'jump'"):
+        wb.load_behaviour("jump")
+    with pytest.raises(ValueError, match="repetition must be an integer in 1..10; got 11"):
+        wb.perform("walk", 11)
