@@ -1,10 +1,14 @@
-"""Recognition of a motion by its proto symbols (Inamura Sec. 3.2)."""
+"""Recognition of a motion by its proto symbols (Inamura Sec. 3.2, Eq. 5-6).
+
+Works with any model that has ``score(sequence) -> log-likelihood``: a
+:class:`~mimesis.hmm.LeftToRightHMM` on joint angles, or a
+:class:`~mimesis.discrete.ProtoSymbol` that quantises them first.
+"""
 
 from dataclasses import dataclass
 
 import numpy as np
-
-from .hmm import check_fitted
+from sklearn.exceptions import NotFittedError
 
 
 @dataclass(frozen=True)
@@ -28,17 +32,32 @@ class Recognition:
     margin: float
 
 
+def _check_scorer(label, model):
+    if not callable(getattr(model, "score", None)):
+        raise TypeError(f"model {label!r} ({type(model).__name__}) has no score(sequence) method")
+    if not hasattr(model, "fit"):
+        return  # not an estimator: nothing to check
+    fitted = getattr(model, "__sklearn_is_fitted__", None)
+    fitted = fitted() if fitted else any(v.endswith("_") and not v.startswith("__")
+                                         for v in vars(model))
+    if not fitted:
+        raise NotFittedError(f"model {label!r}: this {type(model).__name__} is not fitted yet")
+
+
 def recognize(sequence, models):
-    """Recognise a ``(T, D)`` sequence among ``models`` (a dict label -> fitted HMM).
+    """Recognise a sequence among ``models`` (a dict label -> fitted model with ``score``).
 
     At least two models are required: R compares the best with the second best,
     and with one model there is nothing to tell it from.
     """
+    if not isinstance(models, dict):
+        raise TypeError(f"models must be a dict label -> model, got {type(models).__name__}")
     if len(models) < 2:
-        raise ValueError(f"recognize needs at least 2 models to compute R, got {len(models)}")
-    for model in models.values():
-        check_fitted(model)
-    scores = {label: model.score(sequence) for label, model in models.items()}
+        raise ValueError(f"recognize needs at least 2 models to compute R, got {len(models)}: "
+                         f"{list(models)}")
+    for label, model in models.items():
+        _check_scorer(label, model)
+    scores = {label: float(model.score(sequence)) for label, model in models.items()}
     values = np.array(list(scores.values()))
     order = np.argsort(values)[::-1]
     labels = list(scores)

@@ -34,3 +34,25 @@ def test_bad_input():
         recognize(seq, {"reach": known["reach"], "new": LeftToRightHMM(n_states=5)})
     with pytest.raises(AttributeError):
         recognize(seq, known).label = "other"  # the result is frozen
+
+
+class _Scorer:
+    """Any object with score() will do: a fixed log-likelihood per model."""
+
+    def __init__(self, value):
+        self.value = value
+
+    def score(self, sequence):
+        return self.value - len(sequence)
+
+
+def test_any_model_with_score_and_named_errors():
+    result = recognize(np.zeros((4, 2)), {"a": _Scorer(-1.0), "b": _Scorer(-7.5)})
+    assert result.label == "a" and result.margin == pytest.approx(6.5)
+    assert result.log_likelihoods == {"a": -5.0, "b": -11.5}
+    with pytest.raises(ValueError, match=r"got 1: \['only'\]"):
+        recognize(np.zeros((4, 2)), {"only": _Scorer(0.0)})
+    with pytest.raises(TypeError, match="model 'b' \\(str\\) has no score"):
+        recognize(np.zeros((4, 2)), {"a": _Scorer(0.0), "b": "not a model"})
+    with pytest.raises(TypeError, match="models must be a dict"):
+        recognize(np.zeros((4, 2)), [_Scorer(0.0), _Scorer(1.0)])

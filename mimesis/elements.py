@@ -1,0 +1,295 @@
+"""Motion elements: the Gaussian components of left-to-right mixture CHMMs (Inamura Sec. 4.1).
+
+Inamura et al. model each state's output density as a mixture of m Gaussians
+(Eq. 7) and take every component {mu, Sigma} as a motion element (Eq. 8), so a
+continuous HMM trained by Baum-Welch (B_C, Eq. 11) yields the elements; a
+motion is then written as the sequence of its most likely elements (Eq. 4).
+
+* :class:`MixtureCHMM`: one left-to-right CHMM with m diagonal Gaussians per
+  state, entered in the first state and left from the last (HTK's exit), trained
+  by Baum-Welch on the recursions of :mod:`mimesis.left_to_right`. hmmlearn's
+  ``GMMHMM`` has no exit state, so the E-step is not hmmlearn's; SciPy's
+  ``kmeans2`` (SciPy) starts the mixtures.
+* :class:`MotionElements`: one MixtureCHMM per behaviour; the codebook is all
+  their components, tagged ``(behaviour, state, mix)``; :meth:`~MotionElements.quantize`
+  is Eq. 4 and :meth:`~MotionElements.decode` maps labels back to element means.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.cluster.vq import kmeans2
+
+from .hmm import check_sequences
+from .left_to_right import forward_backward_many, log_likelihood
+
+
+def diagonal_log_density(X, means, variances):
+    """log N(x_t; mu_i, diag(var_i)) for every frame and component: ``(T, M)`` (nats).
+
+    ``X`` is ``(T, D)``, ``means`` and ``variances`` ``(M, D)`` (variances > 0).
+    """
+    precision = 1.0 / variances
+    quadratic = ((X**2) @ precision.T - 2.0 * X @ (means * precision).T
+                 + np.sum(means**2 * precision, axis=1))
+    return -0.5 * (quadratic + np.sum(np.log(2.0 * np.pi * variances), axis=1))
+
+
+def _logsumexp(x, axis):
+    """log sum exp over ``axis`` (kept), finite inputs assumed; faster than scipy's here."""
+    top = x.max(axis=axis, keepdims=True)
+    return np.log(np.exp(x - top).sum(axis=axis, keepdims=True)) + top
+
+
+def self_transitions(posteriors):
+    """a_ii = expected stays / (stays + leaves), summed over sequences (Baum-Welch M-step)."""
+    stay = sum(p.stay for p in posteriors)
+    leave = sum(p.leave for p in posteriors)
+    return stay / (stay + leave)
+
+
+def baum_welch(log_emissions, m_step, self_transition, n_iter, tol):
+    """EM of a left-to-right model with an exit, for any emission model.
+
+    ``log_emissions()`` returns the list of ``(T_k, N)`` log emissions under the
+    current emission parameters; ``m_step(posteriors)`` re-estimates them from
+    the :class:`~mimesis.left_to_right.Posteriors` of every sequence. The
+    self-transitions are re-estimated here; the start (state 0), the banded
+    shape and the exit are structural and never change. Stops when the total
+    log-likelihood gains less than ``tol`` nats. Returns ``(self_transition,
+    history, converged)``, ``history`` the log-likelihood before each M-step.
+    """
+    history = []
+    for _ in range(n_iter):
+        posteriors = forward_backward_many(log_emissions(), self_transition)
+        history.append(sum(p.log_likelihood for p in posteriors))
+        if len(history) > 1 and history[-1] - history[-2] < tol:
+            return self_transition, history, True
+        m_step(posteriors)
+        self_transition = self_transitions(posteriors)
+    return self_transition, history, False
+
+
+def _check_params(estimator):
+    for name in ("n_states", "n_iter"):
+        value = getattr(estimator, name)
+        if not (isinstance(value, int | np.integer) and value >= 1):
+            raise ValueError(f"{name} must be a positive integer, got {value!r}")
+
+
+class MixtureCHMM:
+    """Left-to-right continuous HMM with ``n_mix`` diagonal Gaussians per state (Eq. 7).
+
+    Parameters
+    ----------
+    n_states : int
+        Emitting states N.
+    n_mix : int
+        Gaussians per state m.
+    variance_floor : float
+        Lower bound of every variance (squared data units; 1e-4 rad^2 = (0.57 deg)^2),
+        applied at the start and after every M-step.
+    n_iter, tol : int, float
+        At most ``n_iter`` EM iterations; stop when the log-likelihood gains < ``tol`` nats.
+    random_state : int or None
+        Seed of the k-means start.
+
+    Attributes
+    ----------
+    means_, variances_ : ndarray (N, m, D)
+    weights_ : ndarray (N, m)
+        Mixture coefficients c_ij, rows sum to 1.
+    self_transition_ : ndarray (N,)
+        a_ii; 1 - a_ii moves to the next state, and from the last state leaves.
+    n_iter_, converged_, history_
+
+    Notes
+    -----
+    Start: every sequence split evenly into N segments; the frames of segment i,
+    pooled over sequences, clustered by k-means (k-means++ start, seeded) into m groups whose means,
+    variances and shares start state i's mixture; a_ii = 1 - N / mean(T_k), at
+    least 0.5. A component that no frame supports keeps its previous mean and
+    variance and a weight of 1e-10 of the state's.
+    """
+
+    def __init__(self, n_states=8, n_mix=3, variance_floor=1e-4, n_iter=50, tol=1e-2,
+                 random_state=0):
+        self.n_states = n_states
+        self.n_mix = n_mix
+        self.variance_floor = variance_floor
+        self.n_iter = n_iter
+        self.tol = tol
+        self.random_state = random_state
+
+    def _initialise(self, sequences):
+        n, m = self.n_states, self.n_mix
+        pooled = [np.concatenate(part) for part in
+                  zip(*(np.array_split(s, n) for s in sequences), strict=True)]
+        D = sequences[0].shape[1]
+        means, variances, weights = np.empty((n, m, D)), np.empty((n, m, D)), np.empty((n, m))
+        rng = np.random.default_rng(self.random_state)
+        for i, frames in enumerate(pooled):
+            if len(frames) < m:
+                raise ValueError(f"state {i} starts with {len(frames)} frames, fewer than the "
+                                 f"{m} Gaussians of its mixture")
+            _, labels = kmeans2(frames, m, iter=20, minit="++", missing="raise", seed=rng)
+            for j in range(m):
+                mine = frames[labels == j]
+                means[i, j] = mine.mean(axis=0)
+                variances[i, j] = mine.var(axis=0)
+                weights[i, j] = len(mine) / len(frames)
+        self.means_, self.weights_ = means, weights
+        self.variances_ = np.maximum(variances, self.variance_floor)
+        mean_length = np.mean([len(s) for s in sequences])
+        return np.full(n, max(1.0 - n / mean_length, 0.5))
+
+    def _log_components(self, X):
+        """log c_ij N_ij(x_t): ``(T, N, m)``."""
+        n, m, D = self.means_.shape
+        dens = diagonal_log_density(X, self.means_.reshape(-1, D), self.variances_.reshape(-1, D))
+        return dens.reshape(len(X), n, m) + np.log(self.weights_)
+
+    def log_emission(self, X):
+        """log b_i(x_t) (Eq. 7) of a ``(T, D)`` sequence: ``(T, N)``."""
+        return _logsumexp(self._log_components(X), axis=2)[..., 0]
+
+    def fit(self, sequences):
+        """Baum-Welch on a list of ``(T_k, D)`` arrays, each at least N frames."""
+        _check_params(self)
+        if not (isinstance(self.n_mix, int | np.integer) and self.n_mix >= 1):
+            raise ValueError(f"n_mix must be a positive integer, got {self.n_mix!r}")
+        if not self.variance_floor > 0:
+            raise ValueError(f"variance_floor must be > 0, got {self.variance_floor!r}")
+        sequences = check_sequences(sequences, min_length=self.n_states)
+        stay = self._initialise(sequences)
+        components = []
+
+        def log_emissions():
+            components[:] = [self._log_components(X) for X in sequences]
+            return [_logsumexp(c, axis=2)[..., 0] for c in components]
+
+        def m_step(posteriors):
+            shape = self.means_.shape
+            occupancy, first, second = np.zeros(shape[:2]), np.zeros(shape), np.zeros(shape)
+            for X, c, p in zip(sequences, components, posteriors, strict=True):
+                r = p.gamma[:, :, None] * np.exp(c - _logsumexp(c, axis=2))
+                occupancy += r.sum(axis=0)
+                first += np.einsum("tnm,td->nmd", r, X)
+                second += np.einsum("tnm,td->nmd", r, X**2)
+            held = occupancy > 1e-10
+            safe = np.where(held, occupancy, 1.0)[..., None]
+            means = first / safe
+            variances = np.maximum(second / safe - means**2, self.variance_floor)
+            self.means_ = np.where(held[..., None], means, self.means_)
+            self.variances_ = np.where(held[..., None], variances, self.variances_)
+            weights = np.maximum(occupancy, 1e-10 * occupancy.sum(axis=1, keepdims=True))
+            self.weights_ = weights / weights.sum(axis=1, keepdims=True)
+
+        stay, self.history_, self.converged_ = baum_welch(log_emissions, m_step, stay,
+                                                          self.n_iter, self.tol)
+        self.self_transition_ = stay
+        self.n_iter_ = len(self.history_)
+        return self
+
+    def score(self, sequence):
+        """log P(O) (nats) of one ``(T, D)`` sequence, forward with the exit."""
+        (sequence,) = check_sequences([sequence])
+        if sequence.shape[1] != self.means_.shape[2]:
+            raise ValueError(f"sequence has {sequence.shape[1]} columns, the model "
+                             f"{self.means_.shape[2]}")
+        return log_likelihood(self.log_emission(sequence), self.self_transition_)
+
+
+class MotionElements:
+    """The motion elements u_i = {mu_i, Sigma_i} of every behaviour (Eq. 8, 11) and Eq. 4.
+
+    Parameters
+    ----------
+    n_states, n_mix, variance_floor, n_iter, tol, random_state
+        Those of the :class:`MixtureCHMM` trained per behaviour.
+
+    Attributes
+    ----------
+    models_ : dict
+        Behaviour -> its fitted :class:`MixtureCHMM`.
+    means_, variances_ : ndarray (M, D)
+        The elements, M = behaviours x N x m, in behaviour, state, mix order.
+    tags_ : list of tuple
+        ``(behaviour, state, mix)`` of each element.
+    """
+
+    def __init__(self, n_states=8, n_mix=3, variance_floor=1e-4, random_state=0, *,
+                 n_iter=50, tol=1e-2):
+        self.n_states = n_states
+        self.n_mix = n_mix
+        self.variance_floor = variance_floor
+        self.random_state = random_state
+        self.n_iter = n_iter
+        self.tol = tol
+
+    def fit(self, sequences_by_behaviour):
+        """Train one MixtureCHMM per behaviour: ``{behaviour: [(T_k, D) arrays]}``."""
+        if not isinstance(sequences_by_behaviour, dict) or not sequences_by_behaviour:
+            raise ValueError("sequences_by_behaviour must be a non-empty dict behaviour -> "
+                             f"list of (T, D) arrays, got {type(sequences_by_behaviour).__name__}")
+        dims = {b: np.shape(s[0])[-1] if len(s) else None
+                for b, s in sequences_by_behaviour.items()}
+        if len(set(dims.values())) != 1:
+            raise ValueError(f"behaviours have different numbers of columns: {dims}")
+        self.models_ = {
+            b: MixtureCHMM(self.n_states, self.n_mix, self.variance_floor, self.n_iter, self.tol,
+                           self.random_state).fit(seqs)
+            for b, seqs in sequences_by_behaviour.items()}
+        D = next(iter(dims.values()))
+        self.means_ = np.concatenate([m.means_.reshape(-1, D) for m in self.models_.values()])
+        self.variances_ = np.concatenate([m.variances_.reshape(-1, D)
+                                          for m in self.models_.values()])
+        self.tags_ = [(b, i, j) for b in self.models_ for i in range(self.n_states)
+                      for j in range(self.n_mix)]
+        return self
+
+    def _check_fitted(self):
+        if not hasattr(self, "means_"):
+            from sklearn.exceptions import NotFittedError
+
+            raise NotFittedError("these MotionElements are not fitted yet: call fit()")
+
+    @property
+    def n_elements_(self):
+        """Number of elements M."""
+        self._check_fitted()
+        return len(self.means_)
+
+    def quantize(self, sequence):
+        """Eq. 4: the most likely element of every frame, ``(T,)`` int in [0, M).
+
+        The argmax of the Gaussian density alone (no mixture weight), n = D dimensions.
+        """
+        self._check_fitted()
+        (sequence,) = check_sequences([sequence])
+        if sequence.shape[1] != self.means_.shape[1]:
+            raise ValueError(f"sequence has {sequence.shape[1]} columns, the motion elements "
+                             f"{self.means_.shape[1]}")
+        return np.argmax(diagonal_log_density(sequence, self.means_, self.variances_), axis=1)
+
+    def decode(self, labels):
+        """The element means of a label sequence: ``(T, D)``, for generation."""
+        self._check_fitted()
+        return self.means_[check_labels(labels, self.n_elements_)]
+
+
+def check_labels(labels, n_symbols, name="labels"):
+    """Return ``labels`` as a 1-D int array, or raise naming a label outside [0, n_symbols)."""
+    array = np.asarray(labels)
+    if array.ndim != 1 or not len(array):
+        raise ValueError(f"{name} must be a non-empty 1-D sequence, got shape {array.shape}")
+    if not np.issubdtype(array.dtype, np.integer):
+        if not (np.issubdtype(array.dtype, np.floating) and np.all(array == np.round(array))):
+            raise ValueError(f"{name} must be integers, got {array.dtype} values such as "
+                             f"{array[0]!r}")
+        array = array.astype(int)
+    bad = np.flatnonzero((array < 0) | (array >= n_symbols))
+    if bad.size:
+        raise ValueError(f"{name}[{bad[0]}] = {array[bad[0]]} is outside the alphabet "
+                         f"0..{n_symbols - 1}")
+    return array.astype(int)

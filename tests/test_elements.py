@@ -1,0 +1,99 @@
+"""Motion elements: the mixture CHMM (Eq. 7-8) and the quantiser (Eq. 4)."""
+
+import itertools
+
+import numpy as np
+import pytest
+from scipy.special import logsumexp
+from scipy.stats import multivariate_normal
+from sklearn.exceptions import NotFittedError
+
+from mimesis.elements import MixtureCHMM, MotionElements, diagonal_log_density
+
+
+def toy_behaviours(seed=0, n=6, length=30):
+    """Two behaviours in 3-D: ramps in opposite directions, noisy."""
+    rng = np.random.default_rng(seed)
+    ramp = np.linspace(0.0, 1.0, length)[:, None] * np.array([1.0, -0.5, 0.2])
+    return {
+        "up": [ramp + rng.normal(0, 0.03, ramp.shape) for _ in range(n)],
+        "down": [ramp[::-1] * 0.8 + 0.3 + rng.normal(0, 0.03, ramp.shape) for _ in range(n)],
+    }
+
+
+@pytest.fixture(scope="module")
+def elements():
+    return MotionElements(n_states=4, n_mix=2, random_state=0).fit(toy_behaviours())
+
+
+def test_codebook_is_every_component_tagged(elements):
+    assert elements.n_elements_ == 2 * 4 * 2
+    assert elements.tags_[0] == ("up", 0, 0) and elements.tags_[-1] == ("down", 3, 1)
+    model = elements.models_["down"]
+    np.testing.assert_array_equal(elements.means_[8:], model.means_.reshape(-1, 3))
+    np.testing.assert_allclose(model.weights_.sum(axis=1), 1.0)
+    assert (elements.variances_ >= 1e-4).all()
+
+
+def test_quantiser_is_the_brute_force_argmax_of_scipy_densities(elements):
+    theta = toy_behaviours(seed=5)["up"][0]
+    dens = np.array([[multivariate_normal(m, np.diag(v)).logpdf(x)
+                      for m, v in zip(elements.means_, elements.variances_, strict=True)]
+                     for x in theta])
+    np.testing.assert_allclose(diagonal_log_density(theta, elements.means_, elements.variances_),
+                               dens, rtol=1e-10)
+    np.testing.assert_array_equal(elements.quantize(theta), dens.argmax(axis=1))
+    # frames of "up" are mostly labelled with elements of "up"
+    tags = [elements.tags_[i][0] for i in elements.quantize(theta)]
+    assert tags.count("up") >= 0.8 * len(tags)
+    np.testing.assert_array_equal(elements.decode([0, 5]), elements.means_[[0, 5]])
+
+
+def test_mixture_score_is_the_brute_force_sum_over_paths_with_the_exit():
+    seqs = toy_behaviours(length=8)["up"]
+    model = MixtureCHMM(n_states=3, n_mix=2, random_state=1).fit(seqs)
+    x = seqs[0][:5]
+    # b_i(x_t) = sum_j c_ij N(x_t; mu_ij, Sigma_ij), by scipy
+    log_b = np.array([[logsumexp([np.log(model.weights_[i, j]) + multivariate_normal(
+        model.means_[i, j], np.diag(model.variances_[i, j])).logpdf(o) for j in range(2)])
+        for i in range(3)] for o in x])
+    a = model.self_transition_
+    total = []
+    for q in itertools.product(range(3), repeat=len(x)):
+        q = np.array(q)
+        if q[0] != 0 or q[-1] != 2 or not set(np.diff(q)) <= {0, 1}:
+            continue
+        stays = np.diff(q) == 0
+        total.append(log_b[np.arange(len(x)), q].sum() + np.log(a[q[:-1][stays]]).sum()
+                     + np.log(1 - a[q[:-1][~stays]]).sum() + np.log(1 - a[-1]))
+    assert model.score(x) == pytest.approx(logsumexp(total), rel=1e-10)
+
+
+def test_em_never_decreases_the_likelihood():
+    model = MixtureCHMM(n_states=4, n_mix=3, random_state=0).fit(toy_behaviours()["down"])
+    assert np.all(np.diff(model.history_) > -1e-8)
+    assert model.n_iter_ == len(model.history_) >= 2
+    assert ((0 <= model.self_transition_) & (model.self_transition_ < 1)).all()
+
+
+def test_seeded_and_deterministic():
+    a = MotionElements(n_states=4, n_mix=2, random_state=3).fit(toy_behaviours())
+    b = MotionElements(n_states=4, n_mix=2, random_state=3).fit(toy_behaviours())
+    np.testing.assert_array_equal(a.means_, b.means_)
+
+
+def test_bad_input_is_named(elements):
+    with pytest.raises(ValueError, match="sequence has 5 columns, the motion elements 3"):
+        elements.quantize(np.zeros((10, 5)))
+    with pytest.raises(ValueError, match=r"labels\[1\] = 16 is outside the alphabet 0..15"):
+        elements.decode([0, 16])
+    with pytest.raises(ValueError, match="non-finite value nan at frame 2"):
+        bad = np.zeros((10, 3))
+        bad[2, 1] = np.nan
+        elements.quantize(bad)
+    with pytest.raises(NotFittedError):
+        MotionElements().quantize(np.zeros((10, 3)))
+    with pytest.raises(ValueError, match="different numbers of columns"):
+        MotionElements(n_states=2).fit({"a": [np.zeros((10, 3))], "b": [np.zeros((10, 4))]})
+    with pytest.raises(ValueError, match="fewer than the 4 states"):
+        MixtureCHMM(n_states=4).fit([np.zeros((3, 2))])
