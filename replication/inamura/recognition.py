@@ -1,0 +1,130 @@
+"""Sec. 5.1 and Table 1: recognition of whole-body behaviours by likelihood, leave-one-out.
+
+Fold r holds out repetition r of every behaviour. The motion elements are
+learned from the other repetitions of every *observed* behaviour (the six known
+ones and the unknown one: a humanoid forms elements from all it perceives) or,
+as a variant, of the six known ones only; the six proto-symbols (DHMMs) from the
+other repetitions of the six known behaviours. The held-out repetitions, the
+unknown one included, are then scored under every proto-symbol. For
+comparison the same folds are scored with the continuous
+:class:`~mimesis.LeftToRightHMM` of the Huang chapters on the joint angles.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from joblib import Parallel, delayed
+
+from mimesis import LeftToRightHMM, recognize
+from mimesis.discrete import fit_proto_symbols
+from mimesis.elements import MotionElements
+from robot.whole_body import KNOWN, UNKNOWN
+
+#: Our choices (the paper gives none): elements from 8-state, 3-mixture CHMMs (the
+#: reference code's defaults: 10 HTK states, 2 of them non-emitting), 10-node DHMMs
+#: and 10-state continuous HMMs (the Huang chapters' cross-validated choice).
+ELEMENT_PARAMS = {"n_states": 8, "n_mix": 3, "variance_floor": 1e-4, "random_state": 0}
+N_NODES = 10
+N_CONTINUOUS_STATES = 10
+INPUTS = KNOWN + (UNKNOWN,)
+CODEBOOKS = {"observed": KNOWN + (UNKNOWN,), "known": KNOWN}
+
+
+@dataclass(frozen=True)
+class Fold:
+    """The scores of one leave-one-out fold."""
+
+    holdout: int  #: the held-out repetition (1-based)
+    inputs: tuple
+    proto_symbols: tuple
+    log_likelihoods: np.ndarray  #: (n_inputs, n_proto_symbols), nats
+    labels: tuple  #: recognised proto-symbol per input (Eq. 6)
+    R: np.ndarray  #: (n_inputs,), Eq. 5, nats
+
+
+def split(data, holdout):
+    """``(train, test)``: every repetition but ``holdout`` (1-based), and that one."""
+    n = min(len(v) for v in data.values())
+    if not 1 <= holdout <= n:
+        raise ValueError(f"holdout must be a repetition in 1..{n}, got {holdout!r}")
+    train = {b: [s for k, s in enumerate(seqs, 1) if k != holdout] for b, seqs in data.items()}
+    return train, {b: seqs[holdout - 1] for b, seqs in data.items()}
+
+
+def proto_symbols(train, codebook="observed", n_nodes=N_NODES, element_params=None):
+    """The motion elements and the six proto-symbols of a training set."""
+    if codebook not in CODEBOOKS:
+        raise ValueError(f"codebook must be one of {list(CODEBOOKS)}, got {codebook!r}")
+    elements = MotionElements(**(element_params or ELEMENT_PARAMS)).fit(
+        {b: train[b] for b in CODEBOOKS[codebook]})
+    return elements, fit_proto_symbols(elements, {b: train[b] for b in KNOWN}, n_nodes)
+
+
+def continuous_models(train, n_states=N_CONTINUOUS_STATES):
+    """One continuous left-to-right HMM per known behaviour (the Huang chapters' model)."""
+    return {b: LeftToRightHMM(n_states=n_states).fit(train[b]) for b in KNOWN}
+
+
+def score_fold(models, test, holdout, inputs=INPUTS):
+    """Recognise each held-out input among ``models``: a :class:`Fold`."""
+    results = [recognize(test[b], models) for b in inputs]
+    return Fold(holdout, tuple(inputs), tuple(models),
+                np.array([[r.log_likelihoods[m] for m in models] for r in results]),
+                tuple(r.label for r in results), np.array([r.margin for r in results]))
+
+
+def fold(data, holdout, model="discrete", codebook="observed"):
+    """Train without repetition ``holdout`` and score it: a :class:`Fold`.
+
+    ``model`` is ``"discrete"`` (proto-symbols over motion elements) or
+    ``"continuous"`` (LeftToRightHMM on the joint angles; ``codebook`` unused).
+    """
+    if model not in ("discrete", "continuous"):
+        raise ValueError(f"model must be 'discrete' or 'continuous', got {model!r}")
+    train, test = split(data, holdout)
+    models = (proto_symbols(train, codebook)[1] if model == "discrete"
+              else continuous_models(train))
+    return score_fold(models, test, holdout)
+
+
+def leave_one_out(data, model="discrete", codebook="observed", holdouts=None, n_jobs=1):
+    """:func:`fold` for every repetition (or ``holdouts``), in ``n_jobs`` processes.
+
+    Every fold is deterministic, so the result does not depend on ``n_jobs``.
+    """
+    holdouts = range(1, min(len(v) for v in data.values()) + 1) if holdouts is None else holdouts
+    return Parallel(n_jobs=n_jobs)(delayed(fold)(data, h, model, codebook) for h in holdouts)
+
+
+def accuracy(folds):
+    """Fraction of known inputs recognised as themselves, over all folds."""
+    hits = [label == b for f in folds for b, label in zip(f.inputs, f.labels, strict=True)
+            if b in KNOWN]
+    return float(np.mean(hits))
+
+
+def known_and_unknown_R(folds):
+    """``(known, unknown)``: arrays of R over all folds for known inputs and the unknown one."""
+    known = np.array([r for f in folds for b, r in zip(f.inputs, f.R, strict=True) if b in KNOWN])
+    unknown = np.array([r for f in folds for b, r in zip(f.inputs, f.R, strict=True)
+                        if b == UNKNOWN])
+    return known, unknown
+
+
+def threshold(folds):
+    """The acceptance threshold on R: half the smallest R of a correctly recognised known input.
+
+    The rule (the design aid's, written before any result; the paper only says
+    "about -1000") uses the known inputs alone: an input is
+    accepted when R >= the threshold, so every known input of these folds is
+    accepted with a factor-2 margin; whether the unknown one is rejected is then
+    a result, not a fit.
+    """
+    known = np.array([r for f in folds for b, label, r in zip(f.inputs, f.labels, f.R,
+                                                                 strict=True)
+                      if b in KNOWN and label == b])
+    if not known.size:
+        raise ValueError("no known input was recognised: no threshold can be set")
+    return float(known.min() / 2.0)

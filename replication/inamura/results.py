@@ -1,0 +1,64 @@
+"""The rows of ``data/results/inamura/``: Table 1 (one fold and every fold) and Fig. 8.
+
+``python -m replication.inamura [--out DIR]`` recomputes and writes them:
+
+* ``table1.csv``: the fold that holds out the last repetition, discrete
+  proto-symbols, elements from every observed behaviour: columns ``input``, one
+  per proto-symbol (log-likelihood, nats), ``R``, then the recognised ``label``
+  and the paper's R (``paper_R``) for comparison;
+* ``table1_folds.csv``: every fold of every variant (``model``, ``codebook``,
+  ``holdout``), the same columns;
+* ``nodes.csv``: ``nodes, seed, e_theta`` (radians) of Sec. 5.4.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from replication.inamura.nodes import node_errors, swing_elements
+from replication.inamura.paper import paper_table1
+from replication.inamura.recognition import leave_one_out
+from replication.results import write_csv
+from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all
+
+RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results" / "inamura"
+#: The variants of Table 1: (model, codebook).
+VARIANTS = (("discrete", "observed"), ("discrete", "known"), ("continuous", "none"))
+
+
+def fold_rows(fold, paper=None, **extra):
+    """One dict per input of a :class:`~replication.inamura.recognition.Fold`."""
+    rows = []
+    for k, name in enumerate(fold.inputs):
+        row = {**extra, "input": name}
+        row.update({m: round(float(v), 3) for m, v in zip(fold.proto_symbols,
+                                                           fold.log_likelihoods[k], strict=True)})
+        row.update({"R": round(float(fold.R[k]), 3), "label": fold.labels[k]})
+        if paper is not None:
+            row["paper_R"] = float(paper.R[paper.inputs.index(name)])
+        rows.append(row)
+    return rows
+
+
+def compute(data=None, n_jobs=1):
+    """``{file name: rows}`` of every result file."""
+    data = load_all(KNOWN + (UNKNOWN,)) if data is None else data
+    paper = paper_table1()
+    folds = {v: leave_one_out(data, v[0], v[1] if v[1] != "none" else "observed", n_jobs=n_jobs)
+             for v in VARIANTS}
+    last = folds[VARIANTS[0]][-1]
+    assert last.holdout == N_REPETITIONS
+    every = [row for (model, codebook), fs in folds.items() for f in fs
+             for row in fold_rows(f, model=model, codebook=codebook, holdout=f.holdout)]
+    return {"table1.csv": fold_rows(last, paper), "table1_folds.csv": every,
+            "nodes.csv": node_errors(data, swing_elements(data))}
+
+
+def write(out_dir=RESULTS_DIR, n_jobs=1):
+    """Compute every result and write it under ``out_dir``; returns the paths.
+
+    All rows are computed before the first file is written, so a failure leaves
+    the previous files as they were.
+    """
+    tables = compute(n_jobs=n_jobs)
+    return [write_csv(Path(out_dir) / name, rows) for name, rows in tables.items()]

@@ -1,0 +1,81 @@
+"""The Inamura experiments: Table 1 as printed, leave-one-out recognition, E_theta, results."""
+
+import csv
+
+import numpy as np
+import pytest
+
+from mimesis.discrete import ProtoSymbol, generate_by_averaging, generation_error, mean_motion
+from replication.inamura import nodes, recognition
+from replication.inamura.paper import paper_table1
+from replication.inamura.results import RESULTS_DIR, fold_rows
+from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all
+
+
+@pytest.fixture(scope="module")
+def data():
+    return load_all(KNOWN + (UNKNOWN,))
+
+
+@pytest.fixture(scope="module")
+def last_fold(data):
+    return recognition.fold(data, N_REPETITIONS)
+
+
+def _committed(name):
+    with open(RESULTS_DIR / name, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_paper_table1_as_printed():
+    table = paper_table1()
+    assert table.inputs == KNOWN + (UNKNOWN,)
+    assert table.log_likelihoods.shape == (7, 6)
+    np.testing.assert_allclose(table.recomputed_R(), table.R, atol=1.0)
+    # the diagonal is each known row's best
+    assert (table.log_likelihoods[:6].argmax(axis=1) == np.arange(6)).all()
+
+
+def test_held_out_recognition_is_right_and_the_unknown_is_far_below(last_fold):
+    known = [k for k, b in enumerate(last_fold.inputs) if b in KNOWN]
+    assert [last_fold.labels[k] for k in known] == list(KNOWN)
+    unknown = last_fold.inputs.index(UNKNOWN)
+    assert last_fold.R[unknown] * 10 < last_fold.R[known].min()
+    # the unknown row is flat: every proto-symbol explains it about equally badly
+    row = last_fold.log_likelihoods[unknown]
+    assert (row.max() - row.min()) / abs(row.mean()) < 0.15
+    assert last_fold.R[unknown] < recognition.threshold([last_fold]) < last_fold.R[known].min()
+
+
+def test_table1_csv_is_what_the_pipeline_computes(last_fold):
+    committed = _committed("table1.csv")
+    fresh = fold_rows(last_fold, paper_table1())
+    assert [r["input"] for r in committed] == [r["input"] for r in fresh]
+    for old, new in zip(committed, fresh, strict=True):
+        for key, value in new.items():
+            assert old[key] == str(value), (new["input"], key)
+
+
+def test_e_theta_zero_against_itself_positive_against_another(data):
+    elements = nodes.swing_elements(data)
+    motion = nodes.generated(elements, data["swing"], 25, seed=0)
+    assert generation_error(motion, motion) == 0.0
+    own = generation_error(mean_motion(data["swing"]), motion)
+    other = generation_error(mean_motion(data["walk"]), motion)
+    assert 0.0 < own < other
+    # the committed Fig. 8 rows: the same computation
+    committed = {(int(r["nodes"]), int(r["seed"])): float(r["e_theta"])
+                 for r in _committed("nodes.csv")}
+    assert committed[(25, 0)] == pytest.approx(own, abs=1e-6)
+    assert sorted({n for n, _ in committed}) == list(nodes.NODES)
+    again = generate_by_averaging(ProtoSymbol.fit(elements, data["swing"], 25), 30, 0)
+    np.testing.assert_array_equal(again, motion)
+
+
+def test_bad_input(data):
+    with pytest.raises(ValueError, match="holdout must be a repetition in 1..10, got 11"):
+        recognition.split(data, 11)
+    with pytest.raises(ValueError, match="codebook must be one of"):
+        recognition.proto_symbols(data, codebook="everything")
+    with pytest.raises(ValueError, match="model must be 'discrete' or 'continuous'"):
+        recognition.fold(data, 1, model="neural")
