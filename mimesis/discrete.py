@@ -21,7 +21,7 @@ from sklearn.exceptions import NotFittedError
 
 from .elements import _check_params, baum_welch, check_labels
 from .generation import time_normalise
-from .hmm import check_sequences
+from .hmm import check_positive_integer, check_sequences
 from .left_to_right import log_likelihood, viterbi
 
 
@@ -77,8 +77,7 @@ class LeftToRightDHMM:
 
     def _validate(self):
         _check_params(self)
-        if not (isinstance(self.n_symbols, int | np.integer) and self.n_symbols >= 1):
-            raise ValueError(f"n_symbols must be a positive integer, got {self.n_symbols!r}")
+        check_positive_integer("n_symbols", self.n_symbols)
         if not 0 < self.emission_floor < 1.0 / self.n_symbols:
             raise ValueError(f"emission_floor must lie in (0, 1/n_symbols), got "
                              f"{self.emission_floor!r}")
@@ -188,8 +187,7 @@ class LeftToRightDHMM:
     def sample(self, n_sequences=1, random_state=None):
         """Label sequences ``[(T_k,) int]``: each state a geometric number of frames, then exit."""
         self._check_fitted()
-        if not (isinstance(n_sequences, int | np.integer) and n_sequences >= 1):
-            raise ValueError(f"n_sequences must be a positive integer, got {n_sequences!r}")
+        check_positive_integer("n_sequences", n_sequences)
         rng = np.random.default_rng(self.random_state if random_state is None else random_state)
         stays = rng.geometric(1.0 - self.self_transition_, size=(n_sequences, self.n_states))
         cumulative = np.cumsum(self.emission_, axis=1)
@@ -245,8 +243,7 @@ def generate_by_averaging(proto_symbol, n_samples=30, random_state=None):
     decoded to the element means; all are resampled to T_u, the rounded mean
     sampled length (:func:`mimesis.generation.time_normalise`), and averaged.
     """
-    if not (isinstance(n_samples, int | np.integer) and n_samples >= 1):
-        raise ValueError(f"n_samples must be a positive integer, got {n_samples!r}")
+    check_positive_integer("n_samples", n_samples)
     labels = proto_symbol.dhmm.sample(n_samples, random_state)
     lengths = np.array([len(s) for s in labels])
     D = proto_symbol.elements.means_.shape[1]

@@ -7,7 +7,8 @@ motion is then written as the sequence of its most likely elements (Eq. 4).
 
 * :class:`MixtureCHMM`: one left-to-right CHMM with m diagonal Gaussians per
   state, entered in the first state and left from the last (HTK's exit), trained
-  by Baum-Welch on the recursions of :mod:`mimesis.left_to_right`. hmmlearn's
+  by Baum-Welch on the recursions of :mod:`mimesis.left_to_right` (emission
+  log-densities from hmmlearn). hmmlearn's
   ``GMMHMM`` has no exit state, so the E-step is not hmmlearn's; SciPy's
   ``kmeans2`` (SciPy) starts the mixtures.
 * :class:`MotionElements`: one MixtureCHMM per behaviour; the codebook is all
@@ -18,21 +19,20 @@ motion is then written as the sequence of its most likely elements (Eq. 4).
 from __future__ import annotations
 
 import numpy as np
+from hmmlearn.stats import log_multivariate_normal_density
 from scipy.cluster.vq import kmeans2
 
-from .hmm import check_sequences
+from .hmm import check_positive_integer, check_sequences
 from .left_to_right import forward_backward_many, log_likelihood
 
 
 def diagonal_log_density(X, means, variances):
     """log N(x_t; mu_i, diag(var_i)) for every frame and component: ``(T, M)`` (nats).
 
-    ``X`` is ``(T, D)``, ``means`` and ``variances`` ``(M, D)`` (variances > 0).
+    ``X`` is ``(T, D)``, ``means`` and ``variances`` ``(M, D)`` (variances > 0);
+    hmmlearn's density.
     """
-    precision = 1.0 / variances
-    quadratic = ((X**2) @ precision.T - 2.0 * X @ (means * precision).T
-                 + np.sum(means**2 * precision, axis=1))
-    return -0.5 * (quadratic + np.sum(np.log(2.0 * np.pi * variances), axis=1))
+    return log_multivariate_normal_density(X, means, variances, "diag")
 
 
 def _logsumexp(x, axis):
@@ -72,9 +72,7 @@ def baum_welch(log_emissions, m_step, self_transition, n_iter, tol):
 
 def _check_params(estimator):
     for name in ("n_states", "n_iter"):
-        value = getattr(estimator, name)
-        if not (isinstance(value, int | np.integer) and value >= 1):
-            raise ValueError(f"{name} must be a positive integer, got {value!r}")
+        check_positive_integer(name, getattr(estimator, name))
 
 
 class MixtureCHMM:
@@ -156,8 +154,7 @@ class MixtureCHMM:
     def fit(self, sequences):
         """Baum-Welch on a list of ``(T_k, D)`` arrays, each at least N frames."""
         _check_params(self)
-        if not (isinstance(self.n_mix, int | np.integer) and self.n_mix >= 1):
-            raise ValueError(f"n_mix must be a positive integer, got {self.n_mix!r}")
+        check_positive_integer("n_mix", self.n_mix)
         if not self.variance_floor > 0:
             raise ValueError(f"variance_floor must be > 0, got {self.variance_floor!r}")
         sequences = check_sequences(sequences, min_length=self.n_states)

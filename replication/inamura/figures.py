@@ -1,0 +1,103 @@
+"""Figures of the Inamura chapters (matplotlib): data, Table 1, Fig. 8 and Fig. 9 analogues."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from robot.whole_body import SAMPLE_RATE_HZ, WHOLE_BODY_JOINTS
+
+
+def behaviour_joints(data, joints=("r_shoulder_yaw", "l_hip_pitch", "l_knee", "r_knee")):
+    """Every repetition of every behaviour for a few joints (deg against s): one panel each."""
+    fig, axes = plt.subplots(len(joints), len(data), figsize=(2.2 * len(data), 1.6 * len(joints)),
+                             sharex=True, sharey="row", squeeze=False)
+    for col, (behaviour, sequences) in enumerate(data.items()):
+        for row, joint in enumerate(joints):
+            ax = axes[row, col]
+            j = WHOLE_BODY_JOINTS.index(joint)
+            for s in sequences:
+                ax.plot(np.arange(len(s)) / SAMPLE_RATE_HZ, np.rad2deg(s[:, j]), lw=0.7)
+            if row == 0:
+                ax.set_title(behaviour, fontsize=9)
+            if col == 0:
+                ax.set_ylabel(f"{joint}\n(deg)", fontsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def labels_by_behaviour(elements, sequences):
+    """The elements each behaviour's frames are quantised to, coloured by their owner.
+
+    ``sequences`` maps behaviour -> one ``(T, D)`` motion; one row of labels per behaviour.
+    """
+    owners = list(elements.models_)
+    fig, ax = plt.subplots(figsize=(8, 0.45 * len(sequences) + 1.0))
+    for row, theta in enumerate(sequences.values()):
+        labels = elements.quantize(theta)
+        owner = np.array([owners.index(elements.tags_[k][0]) for k in labels])
+        ax.scatter(np.arange(len(labels)) / SAMPLE_RATE_HZ, np.full(len(labels), row),
+                   c=[f"C{o}" for o in owner], s=12, marker="s")
+    ax.set(yticks=range(len(sequences)), yticklabels=list(sequences), xlabel="time (s)",
+           ylim=(len(sequences) - 0.5, -0.5))
+    handles = [plt.Line2D([], [], color=f"C{k}", marker="s", ls="", label=o)
+               for k, o in enumerate(owners)]
+    ax.legend(handles=handles, title="element of", fontsize=7, title_fontsize=7,
+              bbox_to_anchor=(1.01, 1.0), loc="upper left")
+    ax.grid(False)
+    fig.tight_layout()
+    return fig
+
+
+def r_values(ours, paper, inputs, threshold=None):
+    """R per input, ours beside the paper's, log scale (Table 1's last column)."""
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    x = np.arange(len(inputs))
+    ax.bar(x - 0.2, ours, 0.4, label="ours (nats)")
+    ax.bar(x + 0.2, paper, 0.4, label="paper", color="0.6")
+    if threshold is not None:
+        ax.axhline(threshold, color="C3", ls="--", lw=1, label="our threshold")
+    ax.set(xticks=x, xticklabels=inputs, yscale="log", ylabel="R = best - second (nats)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def nodes_curve(rows, cross_validated=None):
+    """Fig. 8 analogue: E_theta (rad) against the number of nodes, each seed and the mean."""
+    nodes = np.array([r["nodes"] for r in rows])
+    errors = np.array([r["e_theta"] for r in rows])
+    grid = np.unique(nodes)
+    mean = np.array([errors[nodes == n].mean() for n in grid])
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    ax.scatter(nodes, errors, s=8, color="0.6", label="one sampling seed")
+    ax.plot(grid, mean, color="C0", marker="o", ms=3, label="mean over seeds")
+    if cross_validated is not None:
+        ax.axvline(cross_validated, color="C2", ls=":", label="cross-validated CHMM states")
+    ax.set(xlabel="number of nodes N", ylabel=r"$E_\theta$ (rad)", ylim=(0, None))
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def generated_joint(reference, motions, joint="r_shoulder_yaw"):
+    """Fig. 9 analogue: one joint of the generated motions (solid) and the original (dashed).
+
+    ``motions`` maps a number of nodes to a ``(T_u, 20)`` generated motion; all are
+    drawn against normalised time 0..1 so that their lengths do not matter.
+    """
+    j = WHOLE_BODY_JOINTS.index(joint)
+    fig, axes = plt.subplots(1, len(motions), figsize=(3.0 * len(motions), 2.8), sharey=True,
+                             squeeze=False)
+    for ax, (n, motion) in zip(axes[0], motions.items(), strict=True):
+        ax.plot(np.linspace(0, 1, len(reference)), np.rad2deg(reference[:, j]), "k--", lw=1,
+                label="original (mean)")
+        ax.plot(np.linspace(0, 1, len(motion)), np.rad2deg(motion[:, j]), color="C3",
+                label="generated")
+        ax.set(title=f"{n} nodes", xlabel="normalised time")
+    axes[0, 0].set_ylabel(f"{joint} (deg)")
+    axes[0, 0].legend(fontsize=7)
+    fig.tight_layout()
+    return fig
