@@ -9,3 +9,5 @@ chapters:
   - file: notebooks/06_box_sizes
   - file: notebooks/07_box_heights
   - file: notebooks/08_results
+  - file: notebooks/09_inamura_recognition
+  - file: notebooks/10_inamura_nodes

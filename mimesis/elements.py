@@ -159,20 +159,22 @@ class MixtureCHMM:
             raise ValueError(f"variance_floor must be > 0, got {self.variance_floor!r}")
         sequences = check_sequences(sequences, min_length=self.n_states)
         stay = self._initialise(sequences)
-        components = []
+        frames = np.concatenate(sequences)
+        splits = np.cumsum([len(s) for s in sequences])[:-1]
+        components = []  # log c_ij N_ij(x_t) of every frame, (sum T_k, N, m)
 
         def log_emissions():
-            components[:] = [self._log_components(X) for X in sequences]
-            return [_logsumexp(c, axis=2)[..., 0] for c in components]
+            components[:] = [self._log_components(frames)]
+            return np.split(_logsumexp(components[0], axis=2)[..., 0], splits)
 
         def m_step(posteriors):
-            shape = self.means_.shape
-            occupancy, first, second = np.zeros(shape[:2]), np.zeros(shape), np.zeros(shape)
-            for X, c, p in zip(sequences, components, posteriors, strict=True):
-                r = p.gamma[:, :, None] * np.exp(c - _logsumexp(c, axis=2))
-                occupancy += r.sum(axis=0)
-                first += np.einsum("tnm,td->nmd", r, X)
-                second += np.einsum("tnm,td->nmd", r, X**2)
+            c = components[0]
+            gamma = np.concatenate([p.gamma for p in posteriors])
+            r = gamma[:, :, None] * np.exp(c - _logsumexp(c, axis=2))
+            occupancy = r.sum(axis=0)
+            flat = r.reshape(len(r), -1).T
+            first = (flat @ frames).reshape(self.means_.shape)
+            second = (flat @ frames**2).reshape(self.means_.shape)
             held = occupancy > 1e-10
             safe = np.where(held, occupancy, 1.0)[..., None]
             means = first / safe
