@@ -97,3 +97,19 @@ def test_bad_recordings_are_named(tmp_path, limits):
         wb.load_behaviour("jump")
     with pytest.raises(ValueError, match="repetition must be an integer in 1..10; got 11"):
         wb.perform("walk", 11)
+
+
+def test_skeleton_stands_on_the_floor_and_key_frames_figure():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    body = wb.load_performer()
+    rest = wb.rest_pose()
+    upright = wb.skeleton(body, rest)
+    assert upright[..., 2].min() == pytest.approx(0.0, abs=1e-12)
+    assert 1.4 < upright[..., 2].max() < 1.6  # the neck joint of a 1.75 m person standing
+    crawling = wb.skeleton(body, wb.key_poses("crawl")[0][0], np.deg2rad(90))
+    assert crawling[..., 2].max() < 0.9  # on hands and knees
+    fig = wb.key_frames_figure(("swing", "crawl"), n_keys=3, body=body)
+    assert len(fig.axes) == 6
+    assert fig.axes[0].get_title().startswith("swing, t = ")
