@@ -5,6 +5,7 @@ training the six proto-symbols (motion elements of the seven observed behaviours
 then six DHMMs) under 10 s.
 """
 
+import time
 import timeit
 
 from mimesis import recognize
@@ -28,8 +29,10 @@ def main():
           f"{end - middle:.2f} s, total {end - start:.2f} s (target < 10 s)")
     motion = test["walk"]
     best = min(timeit.repeat(lambda: recognize(motion, symbols), repeat=5, number=20)) / 20
+    cpu = min(timeit.repeat(lambda: recognize(motion, symbols), repeat=5, number=20,
+                            timer=time.process_time)) / 20
     print(f"recognition: one {len(motion)}-frame 20-DOF motion against six proto-symbols "
-          f"{best * 1e3:.2f} ms (target < 5 ms)")
+          f"{best * 1e3:.2f} ms wall, {cpu * 1e3:.2f} ms CPU (target < 5 ms)")
 
 
 if __name__ == "__main__":

@@ -245,6 +245,7 @@ class MotionElements:
                                           for m in self.models_.values()])
         self.tags_ = [(b, i, j) for b in self.models_ for i in range(self.n_states)
                       for j in range(self.n_mix)]
+        self._last_quantized = None
         return self
 
     def _check_fitted(self):
@@ -263,13 +264,21 @@ class MotionElements:
         """Eq. 4: the most likely element of every frame, ``(T,)`` int in [0, M).
 
         The argmax of the Gaussian density alone (no mixture weight), n = D dimensions.
+        The labels of the last sequence are remembered (compared byte for byte), so
+        that scoring one motion under several proto-symbols quantises it once.
         """
         self._check_fitted()
         (sequence,) = check_sequences([sequence])
         if sequence.shape[1] != self.means_.shape[1]:
             raise ValueError(f"sequence has {sequence.shape[1]} columns, the motion elements "
                              f"{self.means_.shape[1]}")
-        return np.argmax(diagonal_log_density(sequence, self.means_, self.variances_), axis=1)
+        key = (sequence.shape, sequence.tobytes())
+        last = getattr(self, "_last_quantized", None)
+        if last is None or last[0] != key:
+            labels = np.argmax(diagonal_log_density(sequence, self.means_, self.variances_),
+                               axis=1)
+            last = self._last_quantized = (key, labels)
+        return last[1].copy()
 
     def decode(self, labels):
         """The element means of a label sequence: ``(T, D)``, for generation."""

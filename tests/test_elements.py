@@ -97,3 +97,15 @@ def test_bad_input_is_named(elements):
         MotionElements(n_states=2).fit({"a": [np.zeros((10, 3))], "b": [np.zeros((10, 4))]})
     with pytest.raises(ValueError, match="fewer than the 4 states"):
         MixtureCHMM(n_states=4).fit([np.zeros((3, 2))])
+
+
+def test_quantize_remembers_only_the_same_bytes(elements):
+    theta = toy_behaviours(seed=6)["down"][0]
+    first = elements.quantize(theta)
+    first[:] = -1  # the caller's copy, not the memo
+    again = elements.quantize(theta.copy())
+    assert (again >= 0).all()
+    shifted = theta.copy()
+    shifted[3] += 10.0  # a changed frame is quantised afresh
+    expected = diagonal_log_density(shifted, elements.means_, elements.variances_).argmax(axis=1)
+    np.testing.assert_array_equal(elements.quantize(shifted), expected)
