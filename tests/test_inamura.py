@@ -56,6 +56,16 @@ def test_table1_csv_is_what_the_pipeline_computes(last_fold):
             assert old[key] == str(value), (new["input"], key)
 
 
+def test_continuous_rows_of_the_folds_file_are_what_the_pipeline_computes(data):
+    fresh = fold_rows(recognition.fold(data, N_REPETITIONS, model="continuous"))
+    committed = [r for r in _committed("table1_folds.csv")
+                 if r["model"] == "continuous" and r["holdout"] == str(N_REPETITIONS)]
+    assert len(committed) == len(fresh) == 7
+    for old, new in zip(committed, fresh, strict=True):
+        for key, value in new.items():
+            assert old[key] == str(value), (new["input"], key)
+
+
 def test_e_theta_zero_against_itself_positive_against_another(data):
     elements = nodes.swing_elements(data)
     motion = nodes.generated(elements, data["swing"], 25, seed=0)
