@@ -89,3 +89,12 @@ def test_bad_input(data):
         recognition.proto_symbols(data, codebook="everything")
     with pytest.raises(ValueError, match="model must be 'discrete' or 'continuous'"):
         recognition.fold(data, 1, model="neural")
+
+
+def test_the_texts_reading_crawling_unknown(data):
+    train, test = recognition.split(data, N_REPETITIONS)
+    _, symbols = recognition.proto_symbols(train, known=recognition.TEXT_KNOWN)
+    fold = recognition.score_fold(symbols, test, N_REPETITIONS, inputs=KNOWN)
+    assert list(fold.proto_symbols) == list(KNOWN[:5])
+    assert list(fold.labels[:5]) == list(KNOWN[:5])
+    assert fold.R[5] * 10 < fold.R[:5].min()  # crawling, now unknown, is far below

@@ -30,6 +30,8 @@ N_NODES = 10
 N_CONTINUOUS_STATES = 10
 INPUTS = KNOWN + (UNKNOWN,)
 CODEBOOKS = {"observed": KNOWN + (UNKNOWN,), "known": KNOWN}
+#: The paper's text (Sec. 5.1) treats (a)-(e) as known and crawling as unknown.
+TEXT_KNOWN = KNOWN[:5]
 
 
 @dataclass(frozen=True)
@@ -53,13 +55,18 @@ def split(data, holdout):
     return train, {b: seqs[holdout - 1] for b, seqs in data.items()}
 
 
-def proto_symbols(train, codebook="observed", n_nodes=N_NODES, element_params=None):
-    """The motion elements and the six proto-symbols of a training set."""
+def proto_symbols(train, codebook="observed", n_nodes=N_NODES, element_params=None,
+                  known=KNOWN):
+    """The motion elements and the proto-symbols of ``known`` (default the six) of a training set.
+
+    ``known=TEXT_KNOWN`` gives the reading of the paper's text: five proto-symbols,
+    crawling unknown.
+    """
     if codebook not in CODEBOOKS:
         raise ValueError(f"codebook must be one of {list(CODEBOOKS)}, got {codebook!r}")
     elements = MotionElements(**(element_params or ELEMENT_PARAMS)).fit(
         {b: train[b] for b in CODEBOOKS[codebook]})
-    return elements, fit_proto_symbols(elements, {b: train[b] for b in KNOWN}, n_nodes)
+    return elements, fit_proto_symbols(elements, {b: train[b] for b in known}, n_nodes)
 
 
 def continuous_models(train, n_states=N_CONTINUOUS_STATES):
