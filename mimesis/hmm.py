@@ -15,9 +15,10 @@ from sklearn.utils.validation import check_is_fitted
 
 from .left_to_right import forward_backward_many, log_likelihood, viterbi
 
-MAX_SAMPLED_FRAMES = 1_000_000
-"""Longest sequence :func:`sample_paths` draws (about 2.8 h at 100 Hz): a state with a_ii
-close to 1 would otherwise ask for an output array of tens of GiB."""
+MAX_SAMPLED_FRAMES = 5_000_000
+"""Most frames :func:`sample_paths` draws at once, counting every sequence padded to the
+longest (n_sequences x T_max; 800 MB of float64 outputs at D = 20): a state with a_ii close
+to 1 would otherwise ask for an output array of tens of GiB."""
 
 
 def check_sequences(sequences, min_length=1):
@@ -338,8 +339,8 @@ def sample_paths(model, n_sequences, rng):
     probability 1 - a_ii (at least one frame); each frame's output is drawn from
     its state's Gaussian. Returns ``outputs`` of shape ``(n_sequences, T_max, D)``
     (zero after each sequence's end) and ``lengths`` of shape ``(n_sequences,)``.
-    Raises ``ValueError`` naming the longest-lived state when a sampled sequence
-    is longer than :data:`MAX_SAMPLED_FRAMES`.
+    Raises ``ValueError`` naming the longest-lived state when the padded draw,
+    ``n_sequences * T_max`` frames, is more than :data:`MAX_SAMPLED_FRAMES`.
     """
     check_fitted(model)
     check_positive_integer("n_sequences", n_sequences)
@@ -347,16 +348,18 @@ def sample_paths(model, n_sequences, rng):
     stay = rng.geometric(1.0 - model.self_transition_, size=(n_sequences, n_states))
     lengths = stay.sum(axis=1)
     t_max = lengths.max()
-    if t_max > MAX_SAMPLED_FRAMES:
+    if n_sequences * t_max > MAX_SAMPLED_FRAMES:
         i = int(np.argmax(model.durations_))
         raise ValueError(
-            f"a sampled sequence has {t_max} frames, more than MAX_SAMPLED_FRAMES = "
+            f"{n_sequences} sampled sequences padded to {t_max} frames are "
+            f"{n_sequences * t_max} frames, more than MAX_SAMPLED_FRAMES = "
             f"{MAX_SAMPLED_FRAMES}: state {i} has a_ii = {float(model.self_transition_[i])!r}, an "
             f"expected duration of {model.durations_[i]:.3g} frames"
         )
-    ends = np.cumsum(stay, axis=1)
-    frames = np.arange(t_max)
-    states = (frames[None, :, None] >= ends[:, None, :]).sum(axis=2)
+    # each sequence's states, padded with the last state after its end
+    pad = np.column_stack([stay, t_max - lengths])
+    states = np.repeat(np.tile(np.r_[np.arange(n_states), n_states], n_sequences),
+                       pad.ravel()).reshape(n_sequences, t_max)
     valid = states < n_states
     states = np.minimum(states, n_states - 1)
     noise = rng.standard_normal((n_sequences, t_max, model.n_features_))

@@ -4,6 +4,7 @@ from sklearn.exceptions import NotFittedError
 
 from mimesis import LeftToRightHMM, generate, interpolate
 from mimesis.generation import time_normalise
+from mimesis.hmm import MAX_SAMPLED_FRAMES
 
 
 def ramp_model(stay=0.8, n_states=6):
@@ -72,6 +73,16 @@ def test_a_state_that_is_almost_never_left_is_named_not_allocated():
     stay = np.full(6, 0.8)
     stay[-1] = 1 - 1e-9
     model = LeftToRightHMM.from_parameters(ramp_model().means_, np.full((6, 2), 1e-4), stay)
-    with pytest.raises(ValueError, match=r"more than MAX_SAMPLED_FRAMES = 1000000: state 5 has "
+    with pytest.raises(ValueError, match=r"more than MAX_SAMPLED_FRAMES = 5000000: state 5 has "
                                          r"a_ii = 0.999999999, an expected duration of 1e\+09"):
         generate(model, random_state=6)
+
+
+def test_the_frame_cap_counts_every_padded_sequence():
+    """a_NN = 1 - 2e-6: one sequence of ~5e5 frames fits, thirty padded to the longest do not."""
+    stay = np.full(6, 0.8)
+    stay[-1] = 1 - 2e-6
+    model = LeftToRightHMM.from_parameters(ramp_model().means_, np.full((6, 2), 1e-4), stay)
+    assert len(model.sample(1, random_state=6)[0]) < MAX_SAMPLED_FRAMES
+    with pytest.raises(ValueError, match=r"30 sampled sequences padded to \d+ frames"):
+        generate(model, n_samples=30, random_state=6)
