@@ -1,0 +1,324 @@
+"""One results cache and one way to run sweeps, for the book, ``make reproduce`` and the tests.
+
+:func:`cached` keeps a function's results on disk (``joblib.Memory`` in
+:data:`CACHE_DIR`), keyed by a hash of everything that decides them: the
+arguments, the function's module, the modules it declares in ``depends``
+(with every project module they import, transitively), the data files it
+declares, and ``requirements.txt`` (the pinned library versions). Editing
+``robot/grasp.py`` therefore invalidates exactly the functions that depend on
+it; the others keep their results.
+
+:func:`parallel_map` runs a list of jobs over both cores (joblib's ``loky``
+processes), or on a Dask cluster when a scheduler address is set
+(:func:`use_scheduler`, the environment variable ``MIMESIS_SCHEDULER``, the
+command line's ``--scheduler``). The cache is read and written by the calling
+process only, so workers need no shared disk; results come back in job order
+and are the same whatever the backend. One progress bar per sweep goes to the
+terminal (stderr); none appears when stderr is not a terminal (notebooks, CI
+logs).
+"""
+
+from __future__ import annotations
+
+import ast
+import functools
+import hashlib
+import importlib.util
+import inspect
+import os
+import sys
+import sysconfig
+from pathlib import Path
+
+import joblib
+from tqdm import tqdm
+
+ROOT = Path(__file__).resolve().parents[1]
+#: Where results are kept; ``make clean`` empties it. Override with ``MIMESIS_CACHE``.
+CACHE_DIR = Path(os.environ.get("MIMESIS_CACHE", ROOT / ".cache"))
+#: Processes of the default (loky) backend: the machine has two cores.
+N_JOBS = 2
+#: Files whose content is part of every key: the pinned library versions.
+ENVIRONMENT_FILES = (ROOT / "requirements.txt",)
+#: Seconds to wait for a Dask scheduler before giving up.
+CONNECT_TIMEOUT = 10
+
+_scheduler: str | None = os.environ.get("MIMESIS_SCHEDULER") or None
+_clients: dict = {}
+_file_hashes: dict = {}
+
+
+# --------------------------------------------------------------------------- keys
+
+
+def _library_dirs():
+    paths = sysconfig.get_paths()
+    return {Path(paths[k]).resolve() for k in ("stdlib", "platstdlib", "purelib", "platlib")}
+
+
+def _module_files(name: str) -> list[Path]:
+    """The source files of module (or package) ``name``; a clear error if there is none."""
+    try:
+        spec = importlib.util.find_spec(name)
+    except (ImportError, ValueError) as error:
+        raise ValueError(f"cached(depends=...): cannot find module {name!r}: {error}") from None
+    if spec is None or spec.origin is None or not spec.origin.endswith(".py"):
+        raise ValueError(f"cached(depends=...): {name!r} is not a Python source module")
+    if spec.submodule_search_locations:  # a package: every module in it
+        return sorted(p for d in spec.submodule_search_locations for p in Path(d).rglob("*.py"))
+    return [Path(spec.origin)]
+
+
+def _imported(path: Path, package: str) -> set[str]:
+    """Names of the modules ``path`` imports (absolute; ``from a import b`` yields a and a.b)."""
+    names = set()
+    for node in ast.walk(ast.parse(path.read_bytes(), str(path))):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parts = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join([*parts, base] if base else parts)
+            names.add(base)
+            names.update(f"{base}.{alias.name}" for alias in node.names)
+    return names
+
+
+def project_sources(modules) -> list[Path]:
+    """The source files of ``modules`` and of every non-library module they import, transitively.
+
+    Library modules (standard library, site-packages) are left out: their
+    versions are keyed through ``requirements.txt``.
+    """
+    libraries = _library_dirs()
+    seen: dict[str, list[Path]] = {}
+    pending = list(modules)
+    while pending:
+        name = pending.pop()
+        if name in seen or not name:
+            continue
+        if name in modules:
+            files = _module_files(name)
+        else:
+            try:
+                spec = importlib.util.find_spec(name)
+            except (ImportError, ValueError):
+                spec = None
+            if spec is None or not (spec.origin or "").endswith(".py"):
+                seen[name] = []
+                continue
+            origin = Path(spec.origin).resolve()
+            if any(origin.is_relative_to(d) for d in libraries):
+                seen[name] = []
+                continue
+            files = [origin]
+        seen[name] = files
+        for path in files:
+            package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+            pending.extend(n for n in _imported(path, package) if n not in seen)
+    return sorted({p.resolve() for files in seen.values() for p in files})
+
+
+def _hash_file(path: Path) -> str:
+    stat = path.stat()
+    key = (str(path), stat.st_mtime_ns, stat.st_size)
+    if key not in _file_hashes:
+        _file_hashes[key] = hashlib.sha256(path.read_bytes()).hexdigest()
+    return _file_hashes[key]
+
+
+def _data_files(path) -> list[Path]:
+    path = Path(path)
+    path = path if path.is_absolute() else ROOT / path
+    if path.is_dir():
+        return sorted(p for p in path.rglob("*") if p.is_file())
+    if not path.is_file():
+        raise FileNotFoundError(f"cached(data=...): {path} does not exist")
+    return [path]
+
+
+def code_key(function, depends=(), data=()) -> str:
+    """The hash of everything but the arguments that decides ``function``'s results.
+
+    ``depends`` names modules (or packages); ``data`` holds files or folders
+    (relative to the repository or absolute), hashed by content.
+    """
+    files = {Path(inspect.getsourcefile(function)).resolve(), *project_sources(tuple(depends)),
+             *ENVIRONMENT_FILES}
+    digest = hashlib.sha256(inspect.getsource(function).encode())
+    for path in sorted(files):
+        digest.update(f"{path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}"
+                      f"={_hash_file(path)}\n".encode())
+    for entry in data:
+        for path in _data_files(entry):
+            digest.update(f"{path.name}={_hash_file(path)}\n".encode())
+    return digest.hexdigest()
+
+
+# -------------------------------------------------------------------------- cache
+
+
+def _store(function):
+    """The joblib-memoized entry of ``function`` in the current :data:`CACHE_DIR`.
+
+    Its key is (code key, arguments); the ``compute`` thunk is not hashed and
+    runs only on a miss, so the same entry serves direct calls and sweeps.
+    """
+    def entry(code, args, kwargs, compute):
+        return compute()
+
+    entry.__module__ = function.__module__
+    entry.__name__ = function.__name__
+    entry.__qualname__ = function.__qualname__
+    return joblib.Memory(CACHE_DIR, verbose=0).cache(entry, ignore=["compute"])
+
+
+def _normalise(signature, args, kwargs):
+    bound = signature.bind(*args, **kwargs)
+    bound.apply_defaults()
+    return bound.args, bound.kwargs
+
+
+def cached(*, depends: tuple[str, ...] = (), data=(), data_args: tuple[str, ...] = ()):
+    """Decorator: keep the function's results in :data:`CACHE_DIR` (see the module docstring).
+
+    ``depends``: modules or packages whose source (and the project modules they
+    import) the results depend on, e.g. ``("robot.grasp",)``; the function's own
+    module is always included. ``data``: files or folders read, hashed by
+    content. ``data_args``: names of arguments that hold a path to data read
+    (hashed by content when not ``None``). The wrapped function keeps its
+    signature; ``function.uncached`` is the original.
+    """
+    depends = tuple(depends)
+
+    def decorate(function):
+        signature = inspect.signature(function)
+        for name in data_args:
+            if name not in signature.parameters:
+                raise ValueError(f"cached(data_args=...): {function.__qualname__} has no "
+                                 f"argument {name!r}")
+
+        @functools.wraps(function)
+        def wrapper(*args, **kwargs):
+            args, kwargs = _normalise(signature, args, kwargs)
+            bound = signature.bind(*args, **kwargs).arguments
+            extra = [bound[n] for n in data_args if bound.get(n) is not None]
+            key = code_key(function, depends, (*data, *extra))
+            return _store(function)(key, args, kwargs, lambda: function(*args, **kwargs))
+
+        wrapper.uncached = function
+        wrapper.depends = depends
+        wrapper.data = tuple(data)
+        wrapper.data_args = tuple(data_args)
+        return wrapper
+
+    return decorate
+
+
+# ------------------------------------------------------------------------ backends
+
+
+def use_scheduler(address: str | None) -> None:
+    """Run :func:`parallel_map` on the Dask scheduler at ``address`` (``None``: local loky).
+
+    ``address`` looks like ``tcp://10.0.0.5:8786``; it is checked on first use.
+    """
+    global _scheduler
+    if address is not None and not isinstance(address, str):
+        raise TypeError(f"a scheduler address is a string like 'tcp://host:8786'; "
+                        f"got {address!r}")
+    while _clients:
+        _clients.popitem()[1].close()
+    _scheduler = address or None
+
+
+def scheduler() -> str | None:
+    """The Dask scheduler address in use, or ``None`` (loky on this machine)."""
+    return _scheduler
+
+
+def _client(address: str):
+    if address not in _clients:
+        from distributed import Client
+
+        if "://" not in address:
+            raise ValueError(f"Dask scheduler address {address!r} has no protocol; "
+                             "expected e.g. 'tcp://host:8786'")
+        try:
+            _clients[address] = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
+        except (OSError, TimeoutError, ValueError) as error:
+            raise ConnectionError(
+                f"cannot reach the Dask scheduler at {address!r} (set by --scheduler, "
+                f"MIMESIS_SCHEDULER or use_scheduler): {error}") from None
+    return _clients[address]
+
+
+def _progress(total, desc):
+    return tqdm(total=total, desc=desc, leave=False, file=sys.stderr,
+                disable=total == 0 or not sys.stderr.isatty())
+
+
+def _run(function, jobs, bar):
+    """``[function(*job) for job in jobs]`` on the configured backend, in job order."""
+    if not jobs:
+        return []
+    if _scheduler is not None:
+        client = _client(_scheduler)
+        context = joblib.parallel_config(backend="dask", client=client)
+        n_jobs = -1
+    elif N_JOBS == 1 or len(jobs) == 1:
+        context, n_jobs = joblib.parallel_config(backend="sequential"), 1
+    else:
+        context, n_jobs = joblib.parallel_config(backend="loky"), N_JOBS
+    results = []
+    with context:
+        for result in joblib.Parallel(n_jobs=n_jobs, return_as="generator")(
+                joblib.delayed(function)(*job) for job in jobs):
+            results.append(result)
+            bar.update()
+    return results
+
+
+def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()) -> list:
+    """``[function(*job) for job in jobs]`` over both cores or a Dask cluster; job order kept.
+
+    ``function`` must be a top-level (picklable) function and each job a tuple
+    of its positional arguments. With ``cache_depends`` (a tuple of module
+    names, as for :func:`cached`; ``()`` for the function's own module only)
+    each job's result is kept in the cache and only missing jobs run;
+    ``cache_data`` lists data files read, as ``cached(data=...)``. ``desc``
+    names the sweep's progress bar. A :func:`cached` function is cached per job
+    under its own ``depends`` and ``data``.
+    """
+    jobs = [tuple(job) for job in jobs]
+    if hasattr(function, "uncached"):  # a @cached function: its declared dependencies
+        cache_depends = function.depends if cache_depends is None else cache_depends
+        cache_data = cache_data or function.data
+        if function.data_args:
+            raise ValueError(f"parallel_map cannot key {function.__qualname__}'s data_args "
+                             f"{function.data_args}; pass the data as cache_data")
+        function = function.uncached
+    bar = _progress(len(jobs), desc)
+    try:
+        if cache_depends is None:
+            return _run(function, jobs, bar)
+        store = _store(function)
+        key = code_key(function, tuple(cache_depends), tuple(cache_data))
+        signature = inspect.signature(function)
+        calls = [_normalise(signature, job, {}) for job in jobs]
+        results = [None] * len(jobs)
+        missing = []
+        for i, (args, kwargs) in enumerate(calls):
+            if store.check_call_in_cache(key, args, kwargs, None):
+                results[i] = store(key, args, kwargs, None)
+                bar.update()
+            else:
+                missing.append(i)
+        computed = _run(function, [jobs[i] for i in missing], bar)
+        for i, result in zip(missing, computed, strict=True):
+            args, kwargs = calls[i]
+            results[i] = store(key, args, kwargs, lambda result=result: result)
+        return results
+    finally:
+        bar.close()

@@ -1,0 +1,131 @@
+"""The results cache and the sweep runner (replication.compute)."""
+
+import importlib
+import sys
+
+import numpy as np
+import pytest
+
+from replication import compute
+from replication.compute import cached, parallel_map, use_scheduler
+
+CALLS = []
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    """An empty cache of this test's own, and no scheduler."""
+    monkeypatch.setattr(compute, "CACHE_DIR", tmp_path / "cache")
+    CALLS.clear()
+    yield tmp_path / "cache"
+    use_scheduler(None)
+
+
+@pytest.fixture
+def modules(tmp_path, monkeypatch):
+    """Write importable modules into a folder on sys.path; returns write(name, source)."""
+    folder = tmp_path / "modules"
+    folder.mkdir()
+    monkeypatch.syspath_prepend(str(folder))
+
+    def write(name, source):
+        (folder / f"{name}.py").write_text(source)
+        importlib.invalidate_caches()
+        sys.modules.pop(name, None)
+
+    return write
+
+
+def power(base, exponent=2):
+    CALLS.append((base, exponent))
+    return {"value": base ** exponent, "array": np.full(3, float(base))}
+
+
+def test_module_edit_recomputes_only_what_depends_on_it(cache, modules):
+    modules("h9dep_a", "import h9dep_c\nA = 1\n")
+    modules("h9dep_b", "B = 1\n")
+    modules("h9dep_c", "C = 1\n")
+    depends_on_a = cached(depends=("h9dep_a",))(power)
+    depends_on_b = cached(depends=("h9dep_b",))(power)
+
+    first = depends_on_a(3)
+    depends_on_b(3)
+    assert CALLS == [(3, 2), (3, 2)]
+    again = depends_on_a(3, exponent=2)  # same call, spelled differently: a hit
+    assert CALLS == [(3, 2), (3, 2)]
+    assert again.keys() == first.keys() and again["value"] == 9
+    np.testing.assert_array_equal(again["array"], first["array"])
+
+    modules("h9dep_b", "B = 2  # edited\n")
+    depends_on_a(3)
+    assert len(CALLS) == 2, "an unrelated module's edit must not invalidate"
+    depends_on_b(3)
+    assert len(CALLS) == 3
+
+    modules("h9dep_c", "C = 22  # imported by h9dep_a\n")
+    depends_on_a(3)
+    assert len(CALLS) == 4, "an edit of a module that a dependency imports must invalidate"
+
+    depends_on_a(4)
+    assert CALLS[-1] == (4, 2)
+
+
+def test_data_file_edit_recomputes(cache, tmp_path):
+    table = tmp_path / "table.csv"
+    table.write_text("a,b\n1,2\n")
+    reads = cached(data=(table,))(power)
+    reads(2)
+    reads(2)
+    assert len(CALLS) == 1
+    table.write_text("a,b\n1,3\n")
+    reads(2)
+    assert len(CALLS) == 2
+
+
+def test_unknown_dependency_is_named(cache):
+    with pytest.raises(ValueError, match="h9_no_such_module"):
+        cached(depends=("h9_no_such_module",))(power)(2)
+
+
+def test_parallel_map_is_the_same_on_every_backend(cache, monkeypatch):
+    from distributed import LocalCluster
+
+    jobs = [(b, e) for b in range(-3, 4) for e in (1, 2, 3)]
+    expected = [power(*job) for job in jobs]
+    CALLS.clear()
+    monkeypatch.setattr(compute, "N_JOBS", 1)
+    serial = parallel_map(power, jobs, desc="serial")
+    monkeypatch.setattr(compute, "N_JOBS", 2)
+    loky = parallel_map(power, jobs, desc="loky")
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster:
+        use_scheduler(cluster.scheduler_address)
+        dask = parallel_map(power, jobs, desc="dask")
+        use_scheduler(None)
+    for results in (serial, loky, dask):
+        assert [r["value"] for r in results] == [r["value"] for r in expected]
+        for got, want in zip(results, expected, strict=True):
+            np.testing.assert_array_equal(got["array"], want["array"])
+
+
+def test_parallel_map_caches_each_job_for_direct_calls(cache, capsys):
+    jobs = [(2, 3), (5, 1)]
+    assert [r["value"] for r in parallel_map(power, jobs, desc="sweep", cache_depends=())] == [8, 5]
+    assert CALLS == []  # computed in the worker processes
+    direct = cached()(power)
+    assert direct(2, 3)["value"] == 8 and direct(5, 1)["value"] == 5
+    assert CALLS == [], "the sweep's results must be the direct call's cache entries"
+    assert [r["value"] for r in parallel_map(direct, [(2, 3), (3, 2)], desc="sweep")] == [8, 9]
+    assert capsys.readouterr().err == "", "no progress bar when stderr is not a terminal"
+
+
+def test_bad_scheduler_address_is_a_clear_error(cache, monkeypatch):
+    monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
+    use_scheduler("tcp://127.0.0.1:9")
+    with pytest.raises(ConnectionError, match=r"tcp://127\.0\.0\.1:9"):
+        parallel_map(power, [(1, 1), (2, 2)], desc="unreachable")
+    use_scheduler("127.0.0.1:8786")
+    with pytest.raises(ValueError, match="no protocol"):
+        parallel_map(power, [(1, 1), (2, 2)], desc="no protocol")
+    with pytest.raises(TypeError, match="8786"):
+        use_scheduler(8786)
