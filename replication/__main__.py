@@ -1,8 +1,10 @@
-"""Command line: ``python -m replication reproduce [--out DIR] [--no-renders]``."""
+"""Command line: ``python -m replication reproduce [--out DIR] [--no-renders] [--scheduler URL]``.
+"""
 
 import argparse
 
-from replication.reproduce import RESULTS_DIR, reproduce
+from replication.compute import connect, use_scheduler
+from replication.reproduce import RESULTS_DIR, check_out_dir, reproduce
 
 
 def main(argv=None):
@@ -11,8 +13,21 @@ def main(argv=None):
     run = commands.add_parser("reproduce", help="regenerate Tables I-IV and Figures 6, 7, 9, 10")
     run.add_argument("--out", default=RESULTS_DIR, help=f"output directory (default {RESULTS_DIR})")
     run.add_argument("--no-renders", action="store_true", help="skip the MuJoCo renders")
+    run.add_argument("--scheduler", metavar="URL",
+                     help="run the sweeps on the Dask scheduler at URL (e.g. tcp://host:8786; "
+                          "default: env MIMESIS_SCHEDULER, else both local cores)")
     args = parser.parse_args(argv)
-    for path in reproduce(args.out, renders=not args.no_renders):
+    try:  # both checked before any computing
+        out = check_out_dir(args.out)
+    except ValueError as error:
+        parser.error(f"--out: {error}")
+    try:
+        if args.scheduler:
+            use_scheduler(args.scheduler)
+        connect()
+    except (ConnectionError, ValueError) as error:
+        parser.error(f"--scheduler: {error}")
+    for path in reproduce(out, renders=not args.no_renders):
         print(path)
 
 

@@ -130,7 +130,7 @@ def _hash_file(path: Path) -> str:
 
 def _data_files(path) -> list[Path]:
     path = Path(path)
-    path = path if path.is_absolute() else ROOT / path
+    path = (path if path.is_absolute() else ROOT / path).resolve()
     if path.is_dir():
         return sorted(p for p in path.rglob("*") if p.is_file())
     if not path.is_file():
@@ -147,12 +147,10 @@ def code_key(function, depends=(), data=()) -> str:
     files = {Path(inspect.getsourcefile(function)).resolve(), *project_sources(tuple(depends)),
              *ENVIRONMENT_FILES}
     digest = hashlib.sha256(inspect.getsource(function).encode())
-    for path in sorted(files):
-        digest.update(f"{path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}"
-                      f"={_hash_file(path)}\n".encode())
-    for entry in data:
-        for path in _data_files(entry):
-            digest.update(f"{path.name}={_hash_file(path)}\n".encode())
+    paths = [*sorted(files), *(p for entry in data for p in _data_files(entry))]
+    for path in paths:  # named relative to the repository: keys do not depend on the clone's place
+        name = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+        digest.update(f"{name}={_hash_file(path)}\n".encode())
     return digest.hexdigest()
 
 
@@ -238,6 +236,15 @@ def scheduler() -> str | None:
     return _scheduler
 
 
+def connect():
+    """The Dask client of the configured scheduler, connected now; ``None`` if none is set.
+
+    A ``ConnectionError`` naming the address if it cannot be reached, a
+    ``ValueError`` if it is malformed.
+    """
+    return None if _scheduler is None else _client(_scheduler)
+
+
 def _client(address: str):
     if address not in _clients:
         from distributed import Client
@@ -280,7 +287,8 @@ def _run(function, jobs, bar):
     return results
 
 
-def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()) -> list:
+def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=(),
+                 progress=True) -> list:
     """``[function(*job) for job in jobs]`` over both cores or a Dask cluster; job order kept.
 
     ``function`` must be a top-level (picklable) function and each job a tuple
@@ -288,8 +296,8 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
     names, as for :func:`cached`; ``()`` for the function's own module only)
     each job's result is kept in the cache and only missing jobs run;
     ``cache_data`` lists data files read, as ``cached(data=...)``. ``desc``
-    names the sweep's progress bar. A :func:`cached` function is cached per job
-    under its own ``depends`` and ``data``.
+    names the sweep's progress bar (``progress=False``: none). A :func:`cached`
+    function is cached per job under its own ``depends`` and ``data``.
     """
     jobs = [tuple(job) for job in jobs]
     if hasattr(function, "uncached"):  # a @cached function: its declared dependencies
@@ -299,7 +307,7 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
             raise ValueError(f"parallel_map cannot key {function.__qualname__}'s data_args "
                              f"{function.data_args}; pass the data as cache_data")
         function = function.uncached
-    bar = _progress(len(jobs), desc)
+    bar = _progress(len(jobs) if progress else 0, desc)
     try:
         if cache_depends is None:
             return _run(function, jobs, bar)
@@ -322,3 +330,23 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
         return results
     finally:
         bar.close()
+
+
+class SweepExecutor:
+    """An executor (``map``, ``shutdown``) whose ``map`` is :func:`parallel_map`.
+
+    For code that takes an executor (``pool=``): every ``map`` call is one
+    sweep, cached per job under ``cache_depends`` as in :func:`parallel_map`;
+    no progress bar of its own (the caller's shows).
+    """
+
+    def __init__(self, *, desc: str, cache_depends=None, cache_data=()):
+        self.desc, self.cache_depends, self.cache_data = desc, cache_depends, cache_data
+
+    def map(self, function, *iterables):
+        jobs = list(zip(*iterables, strict=True))
+        return iter(parallel_map(function, jobs, desc=self.desc, cache_depends=self.cache_depends,
+                                 cache_data=self.cache_data, progress=False))
+
+    def shutdown(self, wait=True, *, cancel_futures=False):
+        """Nothing to release: the loky workers are joblib's, reused across sweeps."""

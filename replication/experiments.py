@@ -21,9 +21,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from mimesis import EffectModel, LeftToRightHMM, generate, interpolate
-from mimesis.demonstrations import PRIMITIVES, load_primitive
+from mimesis.demonstrations import DATA_DIR, PRIMITIVES, load_primitive
+from replication.compute import SweepExecutor, cached
 from replication.paper import paper_table
-from robot.confirmation import Confirmation, confirm_height, confirm_size, trial_pool
+from robot.confirmation import Confirmation, confirm_height, confirm_size
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import Box, TrialResult, TrialSettings, run_trial
 from robot.icub import load_icub
@@ -47,6 +48,14 @@ TRAINING_COEFFICIENTS = (0.0, 0.2, 0.5, 0.8, 1.0)
 #: go there, so the set-points are clipped, and :attr:`Motion.violations` and each
 #: trial's ``violations`` report where and by how much.
 TRIAL_SETTINGS = TrialSettings(clip=True)
+#: Modules a MuJoCo trial's outcome depends on, besides the trial function's own
+#: (with the project modules they import): the key of every cached trial.
+TRIAL_DEPENDS = ("robot.grasp", "robot.scene")
+
+
+def trial_executor() -> SweepExecutor:
+    """The ``pool`` of every confirmation search: trials over both cores (or Dask), each cached."""
+    return SweepExecutor(desc="MuJoCo trials", cache_depends=TRIAL_DEPENDS)
 
 
 @dataclass(frozen=True)
@@ -121,6 +130,7 @@ class ScenarioResult:
     testing: tuple[TestingRow, ...]
 
 
+@cached(depends=("mimesis",), data=(DATA_DIR,), data_args=("data_dir",))
 def train_models(primitives=PRIMITIVES, n_states=N_STATES, data_dir=None):
     """One proto symbol per primitive, fitted on its 15 filtered demonstrations."""
     return {
@@ -246,8 +256,8 @@ def run_testing(scenario: Scenario, models, effect: EffectModel, body: Body, poo
 def run_scenario(name, models=None, body=None, pool=None, progress=False) -> ScenarioResult:
     """Train, learn and test one scenario (``"size"`` or ``"height"``) end to end.
 
-    ``models`` default to :func:`train_models`; ``body`` to the iCub; ``pool`` to a
-    fresh two-process pool of MuJoCo workers.
+    ``models`` default to :func:`train_models`; ``body`` to the iCub; ``pool`` to
+    :func:`trial_executor` (cached trials over both cores).
     """
     if name not in SCENARIOS:
         raise ValueError(f"unknown scenario {name!r}; choose one of {sorted(SCENARIOS)}")
@@ -255,7 +265,7 @@ def run_scenario(name, models=None, body=None, pool=None, progress=False) -> Sce
     models = models if models is not None else train_models(scenario.primitives)
     body = body if body is not None else load_icub()
     own_pool = pool is None
-    pool = trial_pool() if own_pool else pool
+    pool = trial_executor() if own_pool else pool
     try:
         training = run_training(scenario, models, body, pool, progress)
         effect = fit_effect(training)

@@ -129,3 +129,32 @@ def test_bad_scheduler_address_is_a_clear_error(cache, monkeypatch):
         parallel_map(power, [(1, 1), (2, 2)], desc="no protocol")
     with pytest.raises(TypeError, match="8786"):
         use_scheduler(8786)
+
+
+def test_an_edit_of_grasp_py_invalidates_the_trials_and_not_the_training(monkeypatch):
+    from replication import experiments
+    from robot.confirmation import _trial
+
+    def keys():
+        return (compute.code_key(_trial, experiments.TRIAL_DEPENDS),
+                compute.code_key(experiments.train_models.uncached,
+                                 experiments.train_models.depends, experiments.train_models.data))
+
+    before = keys()
+    real = compute._hash_file
+
+    def edited(path):  # as if one line of robot/grasp.py had changed
+        return real(path) + ("edited" if path.name == "grasp.py" else "")
+
+    monkeypatch.setattr(compute, "_hash_file", edited)
+    after = keys()
+    assert after[0] != before[0], "the MuJoCo trials must rerun"
+    assert after[1] == before[1], "the trained models must be kept"
+
+
+def test_sweep_executor_maps_like_map(cache):
+    pool = compute.SweepExecutor(desc="executor", cache_depends=())
+    bases, exponents = [1, 2, 3], [3, 2, 1]
+    assert ([r["value"] for r in pool.map(power, bases, exponents)]
+            == [b ** e for b, e in zip(bases, exponents, strict=True)])
+    pool.shutdown()

@@ -1,11 +1,20 @@
-"""The committed data/results/ tables are what `python -m replication reproduce` computes now."""
+"""`python -m replication reproduce`: the committed data/results/ tables; results written whole."""
 
 import filecmp
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
+from replication import reproduce as rp
 from replication.__main__ import main
-from replication.reproduce import RESULTS_DIR, reproduce
+from replication.compute import use_scheduler
+from replication.reproduce import RESULTS_DIR, reproduce, write_results
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_committed_tables_regenerate(tmp_path):
@@ -22,3 +31,118 @@ def test_command_line_names_its_commands(capsys):
         main(["--help"])
     assert stop.value.code == 0
     assert "reproduce" in capsys.readouterr().out
+
+
+@pytest.fixture
+def previous(tmp_path):
+    """A results folder holding a previous set; returns (folder, {name: bytes})."""
+    out = tmp_path / "results"
+    out.mkdir()
+    files = {"table1.csv": b"a,b\n1,2\n", "fig6.png": bytes(range(256)) * 40,
+             "README.md": b"not part of the set\n"}
+    for name, content in files.items():
+        (out / name).write_bytes(content)
+    return out, files
+
+
+def assert_unchanged(out, files):
+    assert sorted(p.name for p in out.iterdir()) == sorted(files)
+    for name, content in files.items():
+        assert (out / name).read_bytes() == content, f"{name} changed"
+    assert not [p for p in out.parent.iterdir() if p.name.startswith(".")], "staging left behind"
+
+
+def test_out_is_checked_before_any_computing(tmp_path, monkeypatch, capsys):
+    def computing(**_):
+        raise AssertionError("computed before checking --out")
+
+    monkeypatch.setattr(rp, "results_set", computing)
+    a_file = tmp_path / "a_file"
+    a_file.write_text("x")
+    for out, cause in ((a_file, "is not a folder"), (a_file / "below", "cannot be created")):
+        with pytest.raises(SystemExit) as stop:
+            main(["reproduce", "--out", str(out)])
+        assert stop.value.code == 2
+        error = capsys.readouterr().err
+        assert str(out) in error and cause in error
+    assert not list(tmp_path.glob(".*")), "the check must leave nothing behind"
+
+
+def test_bad_scheduler_stops_before_computing(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(rp, "results_set", lambda **_: pytest.fail("computed"))
+    try:
+        with pytest.raises(SystemExit) as stop:
+            main(["reproduce", "--out", str(tmp_path), "--scheduler", "nowhere:8786"])
+    finally:
+        use_scheduler(None)
+    assert stop.value.code == 2 and "nowhere:8786" in capsys.readouterr().err
+
+
+def test_a_new_set_replaces_the_old_and_keeps_other_files(previous):
+    out, files = previous
+    written = write_results(out, {"table1.csv": lambda p: p.write_bytes(b"new\n"),
+                                  "table2.csv": lambda p: p.write_bytes(b"two\n")})
+    assert written == [out / "table1.csv", out / "table2.csv"]
+    assert (out / "table1.csv").read_bytes() == b"new\n"
+    assert (out / "table2.csv").read_bytes() == b"two\n"
+    assert (out / "fig6.png").read_bytes() == files["fig6.png"]
+    assert (out / "README.md").read_bytes() == files["README.md"]
+
+
+def test_a_failing_writer_leaves_the_previous_set(previous):
+    out, files = previous
+
+    def fails(path):
+        path.write_bytes(b"half")
+        raise OSError(28, "No space left on device")
+
+    with pytest.raises(OSError, match="No space"):
+        write_results(out, {"table1.csv": lambda p: p.write_bytes(b"new\n"), "fig6.png": fails})
+    assert_unchanged(out, files)
+
+
+def reproduce_in_subprocess(out, set_up, writers):
+    """``python -m replication reproduce --out OUT`` in a subprocess whose heavy computation
+    is replaced by ``writers`` (source of a dict name -> writer); ``set_up`` (source) runs
+    after the imports."""
+    script = "\n".join([
+        "import os, resource, signal",
+        "from replication import reproduce",
+        f"reproduce.results_set = lambda **_: {writers}",
+        "from replication.__main__ import main",
+        set_up,
+        f"main(['reproduce', '--out', {str(out)!r}])",
+    ])
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_a_full_disk_leaves_the_previous_set(previous):
+    out, files = previous
+    run = reproduce_in_subprocess(
+        out,
+        "resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096)); "
+        "signal.signal(signal.SIGXFSZ, signal.SIG_IGN)",
+        '{"table1.csv": lambda p: p.write_bytes(b"new\\n"), '
+        '"fig6.png": lambda p: p.write_bytes(bytes(10_000))}',
+    )
+    assert run.returncode != 0 and "File too large" in run.stderr, run.stderr
+    assert_unchanged(out, files)
+
+
+@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL])
+def test_an_interrupted_run_leaves_the_previous_set(previous, how):
+    out, files = previous
+    run = reproduce_in_subprocess(
+        out, "",
+        '{"table1.csv": lambda p: p.write_bytes(b"new\\n"), '
+        f'"fig6.png": lambda p: (p.write_bytes(b"half"), os.kill(os.getpid(), {int(how)}))}}',
+    )
+    assert run.returncode != 0
+    if how == signal.SIGKILL:  # no clean-up possible: the staging folder stays, hidden
+        for staging in out.parent.glob(".results.new-*"):
+            for path in staging.iterdir():
+                path.unlink()
+            staging.rmdir()
+    assert_unchanged(out, files)
