@@ -1,13 +1,21 @@
 # Two entry points, each doing all the set-up on a fresh machine with Python 3.11:
-#   make book   build the book (HTML in book/_build/html)
-#   make test   run the whole test suite (ruff, the book, pytest with the browser check,
-#               nbval strict over the stored notebooks)
+#   make book   build the book (HTML in book/_build/html); needs no browser
+#   make test   the whole test suite (ruff, the book, pytest with the browser check, nbval
+#               strict over the stored notebooks); installs Chromium first if it is missing
+# Both read and fill the results cache (.cache/, or $MIMESIS_CACHE); `make clean` empties it.
+# SCHEDULER=tcp://host:8786 runs the sweeps on that Dask scheduler instead of the local cores.
 PYTHON ?= python3.11
 VENV   := .venv
 BIN    := $(VENV)/bin
 READY  := $(VENV)/.installed
+JOBS   ?= 2
+CACHE  := $(or $(MIMESIS_CACHE),.cache)
+SCHEDULER ?=
+ifneq ($(SCHEDULER),)
+export MIMESIS_SCHEDULER := $(SCHEDULER)
+endif
 
-.PHONY: book test bench reproduce clean
+.PHONY: book test browser bench reproduce clean
 
 $(READY): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -16,24 +24,50 @@ $(READY): requirements.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $@
 
-# Every notebook executed; Sphinx warnings are errors. The browser check needs the book.
+# Every notebook executed; Sphinx warnings are errors. Heavy results come from the cache.
 book: $(READY)
 	$(BIN)/jupyter-book build --all -W -n --keep-going book
 	@echo "The book: $(CURDIR)/book/_build/html/notebooks/01_introduction.html"
 
-test: $(READY)
+# The browser check (tests/test_book.py) needs Chromium: installed with apt-get when missing,
+# as root or with passwordless sudo; otherwise stop, naming the command to run.
+browser:
+	@for name in chromium chromium-browser google-chrome; do \
+	    command -v $$name >/dev/null && exit 0; \
+	done; \
+	if ! command -v apt-get >/dev/null; then \
+	    echo "make test: Chromium is missing (the browser check needs it) and there is no" \
+	         "apt-get here: install Chromium with your system's package manager," \
+	         "then re-run make test." >&2; exit 1; \
+	fi; \
+	if [ "$$(id -u)" -eq 0 ]; then sudo=; \
+	elif command -v sudo >/dev/null && sudo -n true 2>/dev/null; then sudo=sudo; \
+	else \
+	    echo "make test: Chromium is missing (the browser check needs it). Install it with" \
+	         "'sudo apt-get install -y chromium', then re-run make test." >&2; exit 1; \
+	fi; \
+	echo "make test: installing Chromium: apt-get install -y chromium"; \
+	$$sudo apt-get update -qq && \
+	DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq chromium >/dev/null || { \
+	    echo "make test: 'apt-get install -y chromium' failed; install Chromium by hand," \
+	         "then re-run make test." >&2; exit 1; }
+
+# pytest on both cores: a test file stays on one worker (module fixtures, screenshots);
+# nbval keeps each notebook's cells together on one worker (--dist loadscope).
+test: $(READY) browser
 	$(BIN)/ruff check .
 	$(MAKE) --no-print-directory book
-	$(BIN)/python -m pytest
-	$(BIN)/python -m pytest --nbval --nbval-current-env \
+	$(BIN)/python -m pytest -n $(JOBS) --dist loadfile
+	$(BIN)/python -m pytest -n $(JOBS) --dist loadscope --nbval --nbval-current-env \
 		--nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
 
 # Tables I-IV and Figures 6, 7, 9, 10 as CSV and PNG in data/results/, without the book.
 reproduce: $(READY)
-	$(BIN)/python -m replication reproduce
+	$(BIN)/python -m replication reproduce $(if $(SCHEDULER),--scheduler $(SCHEDULER))
 
 bench: $(READY)
 	$(BIN)/python -m bench
 
+# The built book and the results cache.
 clean:
-	rm -rf book/_build
+	rm -rf book/_build $(CACHE)
