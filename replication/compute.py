@@ -21,13 +21,16 @@ logs).
 from __future__ import annotations
 
 import ast
+import contextlib
 import functools
 import hashlib
 import importlib.util
 import inspect
+import logging
 import os
 import sys
 import sysconfig
+import warnings
 from pathlib import Path
 
 import joblib
@@ -42,6 +45,10 @@ N_JOBS = 2
 ENVIRONMENT_FILES = (ROOT / "requirements.txt",)
 #: Seconds to wait for a Dask scheduler before giving up.
 CONNECT_TIMEOUT = 10
+
+#: joblib's bookkeeping messages (a function's cache cleared, slow argument persistence)
+#: would land in notebook outputs, which nbval compares: kept out of them.
+logging.getLogger("joblib").setLevel(logging.ERROR)
 
 _scheduler: str | None = os.environ.get("MIMESIS_SCHEDULER") or None
 _clients: dict = {}
@@ -172,6 +179,15 @@ def _store(function):
     return joblib.Memory(CACHE_DIR, verbose=0).cache(entry, ignore=["compute"])
 
 
+@contextlib.contextmanager
+def _quiet():
+    """No joblib warnings about its own bookkeeping (the function's own warnings pass)."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", category=joblib.memory.JobLibCollisionWarning)
+        warnings.filterwarnings("ignore", message="Persisting input arguments")
+        yield
+
+
 def _normalise(signature, args, kwargs):
     bound = signature.bind(*args, **kwargs)
     bound.apply_defaults()
@@ -203,7 +219,8 @@ def cached(*, depends: tuple[str, ...] = (), data=(), data_args: tuple[str, ...]
             bound = signature.bind(*args, **kwargs).arguments
             extra = [bound[n] for n in data_args if bound.get(n) is not None]
             key = code_key(function, depends, (*data, *extra))
-            return _store(function)(key, args, kwargs, lambda: function(*args, **kwargs))
+            with _quiet():
+                return _store(function)(key, args, kwargs, lambda: function(*args, **kwargs))
 
         wrapper.uncached = function
         wrapper.depends = depends
@@ -317,16 +334,18 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
         calls = [_normalise(signature, job, {}) for job in jobs]
         results = [None] * len(jobs)
         missing = []
-        for i, (args, kwargs) in enumerate(calls):
-            if store.check_call_in_cache(key, args, kwargs, None):
-                results[i] = store(key, args, kwargs, None)
-                bar.update()
-            else:
-                missing.append(i)
+        with _quiet():
+            for i, (args, kwargs) in enumerate(calls):
+                if store.check_call_in_cache(key, args, kwargs, None):
+                    results[i] = store(key, args, kwargs, None)
+                    bar.update()
+                else:
+                    missing.append(i)
         computed = _run(function, [jobs[i] for i in missing], bar)
-        for i, result in zip(missing, computed, strict=True):
-            args, kwargs = calls[i]
-            results[i] = store(key, args, kwargs, lambda result=result: result)
+        with _quiet():
+            for i, result in zip(missing, computed, strict=True):
+                args, kwargs = calls[i]
+                results[i] = store(key, args, kwargs, lambda result=result: result)
         return results
     finally:
         bar.close()
