@@ -76,8 +76,14 @@ def _module_files(name: str) -> list[Path]:
     return [Path(spec.origin)]
 
 
-def _imported(path: Path, package: str) -> set[str]:
+def _imported(path: Path, package: str) -> frozenset[str]:
     """Names of the modules ``path`` imports (absolute; ``from a import b`` yields a and a.b)."""
+    stat = path.stat()
+    return _parse_imports(path, stat.st_mtime_ns, stat.st_size, package)
+
+
+@functools.lru_cache(maxsize=1024)
+def _parse_imports(path: Path, mtime_ns: int, size: int, package: str) -> frozenset[str]:
     names = set()
     for node in ast.walk(ast.parse(path.read_bytes(), str(path))):
         if isinstance(node, ast.Import):
@@ -89,7 +95,7 @@ def _imported(path: Path, package: str) -> set[str]:
                 base = ".".join([*parts, base] if base else parts)
             names.add(base)
             names.update(f"{base}.{alias.name}" for alias in node.names)
-    return names
+    return frozenset(names)
 
 
 def project_sources(modules) -> list[Path]:
