@@ -2,6 +2,7 @@
 """
 
 import argparse
+import sys
 
 from replication.compute import connect, use_scheduler
 from replication.reproduce import RESULTS_DIR, check_out_dir, reproduce
@@ -27,7 +28,7 @@ def main(argv=None):
         connect()
     except (ConnectionError, ValueError) as error:
         parser.error(f"--scheduler: {error}")
-    for path in reproduce(out, renders=not args.no_renders):
+    for path in reproduce(out, renders=not args.no_renders, progress=sys.stderr.isatty()):
         print(path)
 
 
