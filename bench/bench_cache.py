@@ -47,7 +47,7 @@ def cache_entries(cache: Path) -> dict[str, int]:
     """Stored results per cached function (joblib keeps one folder per call)."""
     counts = {}
     for metadata in cache.rglob("metadata.json"):
-        function = metadata.parent.parent.relative_to(cache / "joblib").as_posix()
+        function = metadata.parent.parent.relative_to(cache).as_posix()
         counts[function] = counts.get(function, 0) + 1
     return counts
 
