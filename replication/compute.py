@@ -254,11 +254,6 @@ def use_scheduler(address: str | None) -> None:
     _scheduler = address or None
 
 
-def scheduler() -> str | None:
-    """The Dask scheduler address in use, or ``None`` (loky on this machine)."""
-    return _scheduler
-
-
 def connect():
     """The Dask client of the configured scheduler, connected now; ``None`` if none is set.
 
