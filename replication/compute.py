@@ -309,8 +309,9 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
                  progress=True) -> list:
     """``[function(*job) for job in jobs]`` over both cores or a Dask cluster; job order kept.
 
-    ``function`` must be a top-level (picklable) function and each job a tuple
-    of its positional arguments. With ``cache_depends`` (a tuple of module
+    ``function`` must be a top-level (picklable) function, or a
+    :func:`functools.partial` of one, and each job a tuple of its positional
+    arguments. With ``cache_depends`` (a tuple of module
     names, as for :func:`cached`; ``()`` for the function's own module only)
     each job's result is kept in the cache and only missing jobs run;
     ``cache_data`` lists data files read, as ``cached(data=...)``. ``desc``
@@ -329,10 +330,13 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
     try:
         if cache_depends is None:
             return _run(function, jobs, bar)
-        store = _store(function)
-        key = code_key(function, tuple(cache_depends), tuple(cache_data))
-        signature = inspect.signature(function)
-        calls = [_normalise(signature, job, {}) for job in jobs]
+        base, bound, keywords = function, (), {}
+        if isinstance(function, functools.partial):  # keyed as a call of the function itself
+            base, bound, keywords = function.func, function.args, function.keywords
+        store = _store(base)
+        key = code_key(base, tuple(cache_depends), tuple(cache_data))
+        signature = inspect.signature(base)
+        calls = [_normalise(signature, (*bound, *job), keywords) for job in jobs]
         results = [None] * len(jobs)
         missing = []
         with _quiet():

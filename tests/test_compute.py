@@ -158,3 +158,13 @@ def test_sweep_executor_maps_like_map(cache):
     assert ([r["value"] for r in pool.map(power, bases, exponents)]
             == [b ** e for b, e in zip(bases, exponents, strict=True)])
     pool.shutdown()
+
+
+def test_a_partial_shares_the_entries_of_its_function(cache):
+    from functools import partial
+
+    cubed = partial(power, exponent=3)
+    assert [r["value"] for r in parallel_map(cubed, [(2,), (3,)], desc="partial",
+                                             cache_depends=())] == [8, 27]
+    assert cached()(power)(3, 3)["value"] == 27
+    assert CALLS == [], "power(3, exponent=3) must come from the sweep's entry"
