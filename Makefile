@@ -24,8 +24,12 @@ $(READY): requirements.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $@
 
-# Every notebook executed; Sphinx warnings are errors. Heavy results come from the cache.
+# Every notebook executed, or its outputs reused when neither its cells nor the library, data
+# and pins changed (see book/_config.yml); Sphinx warnings are errors. Heavy results come
+# from the results cache.
+NBCACHE := book/_build/.jupyter_cache
 book: $(READY)
+	$(BIN)/python -m replication.compute guard-notebook-cache $(NBCACHE)
 	$(BIN)/jupyter-book build --all -W -n --keep-going book
 	@echo "The book: $(CURDIR)/book/_build/html/notebooks/01_introduction.html"
 

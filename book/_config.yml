@@ -5,7 +5,13 @@ copyright: "2026"
 only_build_toc_files: true
 
 execute:
-  execute_notebooks: force   # every notebook runs on every build
+  # A notebook runs when its cells changed (jupyter-cache) or when anything else its outputs
+  # depend on changed: `make book` first empties this cache if the library, data/ or
+  # requirements.txt changed (python -m replication.compute guard-notebook-cache). Heavy
+  # results come from the results cache (.cache/) either way. Paths are relative to the
+  # repository root, where make runs.
+  execute_notebooks: cache
+  cache: book/_build/.jupyter_cache
   timeout: 1800              # seconds a cell may take
   allow_errors: false
 

@@ -28,6 +28,7 @@ import importlib.util
 import inspect
 import logging
 import os
+import shutil
 import sys
 import sysconfig
 import warnings
@@ -165,6 +166,47 @@ def code_key(function, depends=(), data=()) -> str:
         name = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
         digest.update(f"{name}={_hash_file(path)}\n".encode())
     return digest.hexdigest()
+
+
+#: What every notebook's outputs may depend on besides its own cells: the library, the
+#: data and the pinned environment (see :func:`guard_notebook_cache`).
+BOOK_SOURCES = ("mimesis", "robot", "replication", "data", "requirements.txt", "pyproject.toml")
+
+
+def sources_stamp(root=ROOT, sources=BOOK_SOURCES) -> str:
+    """A hash of every file under ``sources`` (paths relative to ``root``), by content."""
+    root = Path(root)
+    digest = hashlib.sha256()
+    for entry in sources:
+        path = root / entry
+        files = sorted(path.rglob("*")) if path.is_dir() else [path]
+        for file in files:
+            name = file.relative_to(root)
+            if file.is_file() and not any(p.startswith(".") or p == "__pycache__"
+                                          for p in name.parts):
+                digest.update(f"{name.as_posix()}={_hash_file(file)}\n".encode())
+    return digest.hexdigest()
+
+
+def guard_notebook_cache(folder, root=ROOT) -> bool:
+    """Empty the book's notebook cache (jupyter-cache in ``folder``) if the sources changed.
+
+    jupyter-cache keys a notebook by its own cells only; a notebook's outputs
+    also depend on the library, the data and the environment. The stamp of
+    those (:func:`sources_stamp`) is kept beside the cache; when it differs,
+    the cache is removed so that every notebook is executed again (reading
+    unchanged heavy results from this module's cache). Returns whether it was
+    emptied.
+    """
+    folder = Path(folder)
+    stamp = folder.with_name(folder.name + ".sources")
+    current = sources_stamp(root)
+    if stamp.is_file() and stamp.read_text() == current and folder.exists():
+        return False
+    shutil.rmtree(folder, ignore_errors=True)
+    stamp.parent.mkdir(parents=True, exist_ok=True)
+    stamp.write_text(current)
+    return True
 
 
 # -------------------------------------------------------------------------- cache
@@ -374,3 +416,10 @@ class SweepExecutor:
 
     def shutdown(self, wait=True, *, cancel_futures=False):
         """Nothing to release: the loky workers are joblib's, reused across sweeps."""
+
+
+if __name__ == "__main__":  # python -m replication.compute guard-notebook-cache FOLDER
+    if len(sys.argv) != 3 or sys.argv[1] != "guard-notebook-cache":
+        sys.exit("usage: python -m replication.compute guard-notebook-cache FOLDER")
+    if guard_notebook_cache(sys.argv[2]):
+        print(f"{sys.argv[2]}: sources changed (or no cache yet): every notebook runs")

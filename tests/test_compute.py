@@ -168,3 +168,28 @@ def test_a_partial_shares_the_entries_of_its_function(cache):
                                              cache_depends=())] == [8, 27]
     assert cached()(power)(3, 3)["value"] == 27
     assert CALLS == [], "power(3, exponent=3) must come from the sweep's entry"
+
+
+def test_the_notebook_cache_is_emptied_when_the_sources_change(tmp_path):
+    (tmp_path / "robot").mkdir()
+    (tmp_path / "robot" / "grasp.py").write_text("x = 1\n")
+    (tmp_path / "requirements.txt").write_text("numpy==2.4.6\n")
+    notebooks = tmp_path / "_build" / ".jupyter_cache"
+
+    def guard():
+        return compute.guard_notebook_cache(notebooks, root=tmp_path)
+
+    assert guard(), "no stamp yet: every notebook runs"
+    notebooks.mkdir(parents=True)
+    (notebooks / "executed").write_text("outputs")
+    assert not guard(), "nothing changed: the executed notebooks are kept"
+    assert (notebooks / "executed").exists()
+    (tmp_path / "robot" / "grasp.py").write_text("x = 2  # edited\n")
+    assert guard() and not notebooks.exists()
+    notebooks.mkdir()
+    assert not guard()
+    (tmp_path / "robot" / "__pycache__").mkdir()
+    (tmp_path / "robot" / "__pycache__" / "grasp.pyc").write_bytes(b"\0")
+    assert not guard(), "byte-code is not a source"
+    (tmp_path / "requirements.txt").write_text("numpy==2.5.0\n")
+    assert guard()
