@@ -52,26 +52,28 @@ def cache_entries(cache: Path) -> dict[str, int]:
     return counts
 
 
-def timed(command, cwd: Path, cache: Path) -> float:
+def timed(commands, cwd: Path, cache: Path) -> float:
+    """Seconds to run ``commands`` (lists of arguments) one after the other in ``cwd``."""
     env = {**os.environ, "MIMESIS_CACHE": str(cache), "PYTHONPATH": str(cwd)}
     env.pop("MIMESIS_SCHEDULER", None)
     start = time.perf_counter()
-    subprocess.run(command, cwd=cwd, env=env, check=True, stdout=subprocess.DEVNULL)
+    for command in commands:
+        subprocess.run(command, cwd=cwd, env=env, check=True, stdout=subprocess.DEVNULL)
     return time.perf_counter() - start
 
 
-def stages(work: Path, command, label):
-    """Clean, unchanged and grasp.py-edited runs of ``command``; prints their figures."""
+def stages(work: Path, commands, label):
+    """Clean, unchanged and grasp.py-edited runs of ``commands``; prints their figures."""
     cache = work / "cache"
     first = copy_repository(work / "first")
-    clean = timed(command, first, cache)
+    clean = timed(commands, first, cache)
     before = cache_entries(cache)
-    again = timed(command, first, cache)
+    again = timed(commands, first, cache)
     unchanged = cache_entries(cache)
     edited = copy_repository(work / "edited")
     grasp = edited / "robot" / "grasp.py"
     grasp.write_text(grasp.read_text() + "# one line changed (bench_cache)\n")
-    after_edit = timed(command, edited, cache)
+    after_edit = timed(commands, edited, cache)
     rerun = {name: n - unchanged.get(name, 0) for name, n in cache_entries(cache).items()
              if n > unchanged.get(name, 0)}
     print(f"{label}: clean {clean:.0f} s ({sum(before.values())} results cached); "
@@ -86,12 +88,14 @@ def main(book=True):
     reproduce = [sys.executable, "-m", "replication", "reproduce", "--no-renders", "--out",
                  "results"]
     with tempfile.TemporaryDirectory(prefix="bench-cache-") as work:
-        stages(Path(work), reproduce, "python -m replication reproduce --no-renders")
-    if book:
-        command = [str(BIN / "jupyter-book"), "build", "--all", "-W", "-n", "--keep-going",
-                   "book"]
+        stages(Path(work), [reproduce], "python -m replication reproduce --no-renders")
+    if book:  # what `make book` runs
+        commands = [[sys.executable, "-m", "replication.compute", "guard-notebook-cache",
+                     "book/_build/.jupyter_cache"],
+                    [str(BIN / "jupyter-book"), "build", "--all", "-W", "-n", "--keep-going",
+                     "book"]]
         with tempfile.TemporaryDirectory(prefix="bench-cache-book-") as work:
-            clean, again, rerun = stages(Path(work), command, "jupyter-book build --all")
+            clean, again, rerun = stages(Path(work), commands, "make book")
         print(f"book: clean {clean:.0f} s (target < {CLEAN_BOOK_TARGET} s), second "
               f"{again:.0f} s (target < {SECOND_BOOK_TARGET} s); only MuJoCo trials rerun "
               f"after the edit: {all('trial' in name for name in rerun)}")
