@@ -132,13 +132,12 @@ def test_bad_scheduler_address_is_a_clear_error(cache, monkeypatch):
 
 
 def test_an_edit_of_grasp_py_invalidates_the_trials_and_not_the_training(monkeypatch):
-    from replication import experiments
-    from robot.confirmation import _trial
+    from replication.experiments import train_models
+    from robot.grasp import run_trial
 
     def keys():
-        return (compute.code_key(_trial, experiments.TRIAL_DEPENDS),
-                compute.code_key(experiments.train_models.uncached,
-                                 experiments.train_models.depends, experiments.train_models.data))
+        return (compute.code_key(run_trial, ("robot.grasp",)),
+                compute.code_key(train_models.uncached, train_models.depends, train_models.data))
 
     before = keys()
     real = compute._hash_file
