@@ -1,0 +1,305 @@
+"""Generation from a discrete proto symbol: a genetic algorithm and the exact best path.
+
+Inamura Sec. 3.3 generates a motion from a proto symbol {A, B} (a left-to-right
+discrete HMM over motion-element labels) by searching, with a genetic algorithm,
+for the label sequence O = (o_1 .. o_l) of fixed length l that maximises
+P(O | A, B), then turning the labels into joint angles. The paper gives no GA
+parameters; ours are in :class:`GeneticSettings`, with their reasons.
+
+The objective max_O P(O | A, B) sums over state paths; finding its maximiser is
+NP-hard for HMMs in general (the "most probable string", Casacuberta & de la
+Higuera 2000; Lyngsø & Pedersen 2002), which is why the paper says "there is no
+general algorithm". Two things *are* exact, and :func:`best_path` computes both:
+
+* max over (Q, O) of the joint P(O, Q | A, B): for a given state the best label
+  is argmax_m B[i, m], so a Viterbi pass over the states with the best label's
+  emission gives the optimum path and its labels O* (dynamic programming);
+* an upper bound: for every O, P(O) = sum_Q P(Q) prod_t B[q_t, o_t] <=
+  sum_Q P(Q) prod_t max_m B[q_t, m], the forward likelihood with each state's
+  best emission.
+
+So log P(O*) <= max_O log P(O) <= ``upper_bound``: the GA's result is compared
+with both (its gap to the DP's labels may be of either sign; its gap to the
+bound is never negative). All likelihoods include the exit from the last state
+(HTK semantics, :mod:`mimesis.left_to_right`).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .generation import time_normalise
+from .left_to_right import log_likelihood, viterbi
+
+
+def check_proto_symbol(self_transition, emission):
+    """Validate a left-to-right DHMM given as arrays; return them as float arrays.
+
+    ``self_transition`` is ``(N,)`` a_ii in [0, 1); ``emission`` ``(N, M)``, rows
+    non-negative and summing to 1. Raises ``ValueError`` naming the bad value.
+    """
+    a = np.asarray(self_transition, dtype=float)
+    b = np.asarray(emission, dtype=float)
+    if a.ndim != 1 or b.ndim != 2 or b.shape[0] != a.shape[0]:
+        raise ValueError(f"self_transition must be (N,) and emission (N, M); got shapes "
+                         f"{a.shape} and {b.shape}")
+    bad = np.flatnonzero(~((a >= 0) & (a < 1)))
+    if bad.size:
+        raise ValueError(f"self_transition of state {bad[0]} must lie in [0, 1), got {a[bad[0]]}")
+    if not np.isfinite(b).all() or (b < 0).any():
+        i, m = np.argwhere(~np.isfinite(b) | (b < 0))[0]
+        raise ValueError(f"emission[{i}, {m}] = {b[i, m]} is not a probability")
+    sums = b.sum(axis=1)
+    bad = np.flatnonzero(np.abs(sums - 1) > 1e-6)
+    if bad.size:
+        raise ValueError(f"emission row {bad[0]} sums to {sums[bad[0]]}, not 1")
+    return a, b
+
+
+def _check_length(length, n_states):
+    if not (isinstance(length, int | np.integer) and length >= n_states):
+        raise ValueError(f"the sequence length l must be an integer >= the {n_states} nodes "
+                         f"(each node emits at least one label), got {length!r}")
+
+
+def label_log_b(emission, labels):
+    """``(T, N)`` log emission probabilities of a label sequence: log B[i, O_t] (for h8's recursions).
+
+    ``labels`` may also be ``(P, T)`` (a population); the result is then ``(P, T, N)``.
+    """
+    with np.errstate(divide="ignore"):
+        return np.moveaxis(np.log(emission)[:, labels], 0, -1)
+
+
+def population_log_likelihood(self_transition, emission, population):
+    """Forward log P(O) (nats, exit included) of each row of a ``(P, l)`` label array -> ``(P,)``.
+
+    The recursion of :func:`mimesis.left_to_right.log_likelihood`, vectorised over
+    the population (the GA's cost is this call; one chromosome at a time would
+    be P times slower in Python loops). Rows with no admissible path give -inf.
+    """
+    log_b = label_log_b(emission, population)  # (P, l, N)
+    with np.errstate(divide="ignore"):
+        log_stay, log_move = np.log(self_transition), np.log1p(-self_transition)
+    alpha = np.full(log_b.shape[::2], -np.inf)
+    alpha[:, 0] = log_b[:, 0, 0]
+    moved = np.full_like(alpha, -np.inf)
+    for t in range(1, log_b.shape[1]):
+        np.add(alpha[:, :-1], log_move[:-1], out=moved[:, 1:])
+        alpha = np.logaddexp(alpha + log_stay, moved) + log_b[:, t]
+    return alpha[:, -1] + log_move[-1]
+
+
+@dataclass(frozen=True)
+class BestPath:
+    """What :func:`best_path` returns (Inamura Sec. 3.3's objective, solved where it is exact).
+
+    Attributes
+    ----------
+    labels : ndarray (l,) int
+        O*: the best label of each state along the best path.
+    states : ndarray (l,) int
+        Q*: the best state path (starts in 0, ends in N - 1).
+    log_joint : float
+        max over (Q, O) of log P(O, Q) (nats): the exact optimum of the joint.
+    log_likelihood : float
+        Forward log P(O*) (nats): the GA's reference.
+    upper_bound : float
+        A bound on max_O log P(O) (nats): forward with each state's best emission.
+    """
+
+    labels: np.ndarray
+    states: np.ndarray
+    log_joint: float
+    log_likelihood: float
+    upper_bound: float
+
+
+def best_path(self_transition, emission, length):
+    """The exact best joint state-and-label path of ``length`` frames, by dynamic programming.
+
+    Viterbi (Rabiner Eq. 32-35, with the exit) over the states with the
+    per-state best label's log emission max_m log B[i, m]; see the module
+    docstring for why this is exact for the joint and a lower and upper bound
+    for the marginal. Raises ``ValueError`` when ``length`` is below the number
+    of nodes N.
+    """
+    a, b = check_proto_symbol(self_transition, emission)
+    _check_length(length, len(a))
+    with np.errstate(divide="ignore"):
+        best = np.log(b.max(axis=1))
+    log_b = np.broadcast_to(best, (length, len(a)))
+    log_joint, states = viterbi(log_b, a)
+    labels = b.argmax(axis=1)[states]
+    return BestPath(labels=labels, states=states, log_joint=log_joint,
+                    log_likelihood=log_likelihood(label_log_b(b, labels), a),
+                    upper_bound=log_likelihood(log_b, a))
+
+
+@dataclass(frozen=True)
+class GeneticSettings:
+    """Parameters of :func:`genetic_search` (neither Inamura nor the reference code gives any).
+
+    Attributes
+    ----------
+    population_size : int
+        Chromosomes per generation (100: the fitness of a whole population costs
+        one vectorised forward pass, a few ms for l = 100, N = 20).
+    n_generations : int
+        Upper limit on generations (200).
+    patience : int
+        Stop after this many generations without improving the best (30).
+    tournament_size : int
+        Parents are the best of this many drawn at random (3: mild pressure).
+    n_elite : int
+        Best chromosomes copied unchanged (2; at least 1, so that the best
+        fitness never decreases and the last population holds the best found).
+    crossover_rate : float
+        Probability that a pair exchanges a two-point segment (0.9).
+    mutation_rate : float or None
+        Per-gene mutation probability; None means 1 / l (one gene a chromosome
+        on average). A mutated gene is drawn from the emissions of the node at
+        that gene's relative position, i.e. from labels the model can emit there.
+    """
+
+    population_size: int = 100
+    n_generations: int = 200
+    patience: int = 30
+    tournament_size: int = 3
+    n_elite: int = 2
+    crossover_rate: float = 0.9
+    mutation_rate: float | None = None
+
+    def __post_init__(self):
+        def positive_int(name, value, low=1):
+            if not (isinstance(value, int | np.integer) and value >= low):
+                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+
+        positive_int("population_size", self.population_size, 2)
+        positive_int("n_generations", self.n_generations)
+        positive_int("patience", self.patience)
+        positive_int("tournament_size", self.tournament_size)
+        if self.tournament_size > self.population_size:
+            raise ValueError(f"tournament_size {self.tournament_size} exceeds the population "
+                             f"of {self.population_size}")
+        if not (isinstance(self.n_elite, int | np.integer)
+                and 1 <= self.n_elite < self.population_size):
+            raise ValueError(f"n_elite must be an integer in [1, population_size) (elitism keeps "
+                             f"the best fitness from decreasing), got {self.n_elite!r}")
+        if not 0 <= self.crossover_rate <= 1:
+            raise ValueError(f"crossover_rate must lie in [0, 1], got {self.crossover_rate!r}")
+        if self.mutation_rate is not None and not 0 < self.mutation_rate <= 1:
+            raise ValueError(f"mutation_rate must lie in (0, 1] or be None, "
+                             f"got {self.mutation_rate!r}")
+
+
+@dataclass(frozen=True)
+class GeneticResult:
+    """What :func:`genetic_search` returns.
+
+    Attributes
+    ----------
+    labels : ndarray (l,) int
+        The best chromosome found.
+    log_likelihood : float
+        Its forward log P(O) (nats, exit included): the fitness.
+    history : ndarray (G + 1,)
+        The population's best fitness after initialisation and after each of
+        the G generations run (non-decreasing, by elitism).
+    """
+
+    labels: np.ndarray
+    log_likelihood: float
+    history: np.ndarray
+
+
+def _draw(cumulative, rows, rng):
+    """One label from each of the emission rows ``rows`` (inverse CDF, vectorised)."""
+    u = rng.random(rows.shape)[..., None]
+    return np.minimum((cumulative[rows] < u).sum(axis=-1), cumulative.shape[1] - 1)
+
+
+def _initial_population(n, self_transition, length, cumulative, rng, shape=4.0):
+    """Labels drawn from the emissions along ``n`` random admissible paths of ``length`` frames.
+
+    Node i of a path lasts 1 frame plus its share of the other l - N frames,
+    the shares in proportion to Gamma(``shape``, 1 / (1 - a_ii) / ``shape``) draws
+    (mean: the node's expected stay).
+    """
+    n_states = len(self_transition)
+    weights = rng.gamma(shape, 1.0 / (1.0 - self_transition) / shape, size=(n, n_states))
+    share = np.cumsum(weights, axis=1) / weights.sum(axis=1, keepdims=True) * (length - n_states)
+    ends = np.arange(1, n_states + 1) + np.floor(share + 1e-9).astype(int)  # last end == l
+    states = (np.arange(length)[None, :, None] >= ends[:, None, :]).sum(axis=2)
+    return _draw(cumulative, states, rng)
+
+
+def _expected_nodes(self_transition, length):
+    """``(l,)`` the node each frame is in when every node lasts its expected share of ``length``.
+
+    A node's expected stay is 1 / (1 - a_ii) frames; the stays are scaled to fill
+    ``length`` frames.
+    """
+    ends = np.cumsum(1.0 / (1.0 - self_transition))
+    return np.minimum(np.searchsorted(ends / ends[-1] * length, np.arange(length) + 0.5),
+                      len(self_transition) - 1)
+
+
+def genetic_search(self_transition, emission, length, settings=None, random_state=None):
+    """Search for the label sequence of ``length`` frames most likely under a DHMM (Inamura Sec. 3.3).
+
+    A generational GA over chromosomes of ``length`` labels in [0, M), numpy
+    vectorised over the population: fitness the forward log P(O) with the exit
+    (:func:`population_log_likelihood`); tournament selection, two-point
+    crossover, per-gene mutation from the emissions of the node at the gene's
+    relative position, elitism (see :class:`GeneticSettings`). The initial
+    population is sampled from the model along random admissible paths.
+    Seeded by ``random_state`` (int, Generator or None). Returns a
+    :class:`GeneticResult`. Raises ``ValueError`` for bad settings or a
+    ``length`` below the number of nodes.
+    """
+    settings = GeneticSettings() if settings is None else settings
+    if not isinstance(settings, GeneticSettings):
+        raise TypeError(f"settings must be GeneticSettings, got {type(settings).__name__}")
+    a, b = check_proto_symbol(self_transition, emission)
+    n_states = len(a)
+    _check_length(length, n_states)
+    rng = np.random.default_rng(random_state)
+    n = settings.population_size
+    cumulative = np.cumsum(b, axis=1)
+    rate = 1.0 / length if settings.mutation_rate is None else settings.mutation_rate
+    node_at = _expected_nodes(a, length)
+
+    population = _initial_population(n, a, length, cumulative, rng)
+    fitness = population_log_likelihood(a, b, population)
+    history = [fitness.max()]
+    stale = 0
+    for _ in range(settings.n_generations):
+        contestants = rng.integers(n, size=(n, settings.tournament_size))
+        parents = population[contestants[np.arange(n), fitness[contestants].argmax(axis=1)]]
+        half = n // 2
+        mothers, fathers = parents[:half].copy(), parents[half: 2 * half].copy()
+        cuts = np.sort(rng.integers(length + 1, size=(half, 2)), axis=1)
+        frames = np.arange(length)
+        swap = ((frames >= cuts[:, :1]) & (frames < cuts[:, 1:])
+                & (rng.random((half, 1)) < settings.crossover_rate))
+        mothers[swap], fathers[swap] = fathers[swap], mothers[swap].copy()
+        children = np.concatenate([mothers, fathers, parents[2 * half:]])
+        mutate = rng.random(children.shape) < rate
+        drawn = _draw(cumulative, np.broadcast_to(node_at, children.shape)[mutate], rng)
+        rows, frames = np.nonzero(mutate)
+        neighbour = np.clip(frames + rng.choice([-1, 1], size=frames.shape), 0, length - 1)
+        copy = rng.random(frames.shape) < 0.5
+        children[mutate] = np.where(copy, children[rows, neighbour], drawn)
+        elite = np.argsort(fitness)[::-1][: settings.n_elite]
+        children[: settings.n_elite] = population[elite]
+        population = children
+        fitness = population_log_likelihood(a, b, population)
+        best = fitness.max()
+        stale = 0 if best > history[-1] else stale + 1
+        history.append(best)
+        if stale >= settings.patience:
+            break
+    winner = int(np.argmax(fitness))
+    return GeneticResult(labels=population[winner].copy(), log_likelihood=float(fitness[winner]),
+                         history=np.array(history))
