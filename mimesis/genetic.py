@@ -28,8 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .generation import time_normalise
-from .left_to_right import log_likelihood, viterbi
+from .left_to_right import _forward, log_likelihood, viterbi
 
 
 def check_proto_symbol(self_transition, emission):
@@ -63,9 +62,10 @@ def _check_length(length, n_states):
 
 
 def label_log_b(emission, labels):
-    """``(T, N)`` log emission probabilities of a label sequence: log B[i, O_t] (for h8's recursions).
+    """``(T, N)`` log emission probabilities log B[i, O_t] of a ``(T,)`` label sequence.
 
-    ``labels`` may also be ``(P, T)`` (a population); the result is then ``(P, T, N)``.
+    The ``log_b`` of :mod:`mimesis.left_to_right`. Any label array works: labels
+    of shape S give log_b of shape S + (N,).
     """
     with np.errstate(divide="ignore"):
         return np.moveaxis(np.log(emission)[:, labels], 0, -1)
@@ -74,20 +74,15 @@ def label_log_b(emission, labels):
 def population_log_likelihood(self_transition, emission, population):
     """Forward log P(O) (nats, exit included) of each row of a ``(P, l)`` label array -> ``(P,)``.
 
-    The recursion of :func:`mimesis.left_to_right.log_likelihood`, vectorised over
-    the population (the GA's cost is this call; one chromosome at a time would
-    be P times slower in Python loops). Rows with no admissible path give -inf.
+    The recursion of :func:`mimesis.left_to_right.log_likelihood` run for the
+    whole population at once (its batched forward pass): the GA's cost is this
+    call, and one chromosome at a time would be P times as many Python loops.
+    Rows with no admissible path give -inf.
     """
-    log_b = label_log_b(emission, population)  # (P, l, N)
     with np.errstate(divide="ignore"):
         log_stay, log_move = np.log(self_transition), np.log1p(-self_transition)
-    alpha = np.full(log_b.shape[::2], -np.inf)
-    alpha[:, 0] = log_b[:, 0, 0]
-    moved = np.full_like(alpha, -np.inf)
-    for t in range(1, log_b.shape[1]):
-        np.add(alpha[:, :-1], log_move[:-1], out=moved[:, 1:])
-        alpha = np.logaddexp(alpha + log_stay, moved) + log_b[:, t]
-    return alpha[:, -1] + log_move[-1]
+    log_b = label_log_b(emission, population.T)  # (l, P, N), the layout of _forward
+    return _forward(log_b, log_stay, log_move)[-1, :, -1] + log_move[-1]
 
 
 @dataclass(frozen=True)
@@ -246,7 +241,7 @@ def _expected_nodes(self_transition, length):
 
 
 def genetic_search(self_transition, emission, length, settings=None, random_state=None):
-    """Search for the label sequence of ``length`` frames most likely under a DHMM (Inamura Sec. 3.3).
+    """The label sequence of ``length`` frames most likely under a DHMM, by GA (Inamura Sec. 3.3).
 
     A generational GA over chromosomes of ``length`` labels in [0, M), numpy
     vectorised over the population: fitness the forward log P(O) with the exit
