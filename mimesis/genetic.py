@@ -298,3 +298,17 @@ def genetic_search(self_transition, emission, length, settings=None, random_stat
     winner = int(np.argmax(fitness))
     return GeneticResult(labels=population[winner].copy(), log_likelihood=float(fitness[winner]),
                          history=np.array(history))
+
+
+def generate_by_ga(proto_symbol, length, settings=None, random_state=None):
+    """A ``(length, D)`` motion from a proto symbol by GA (Inamura Sec. 3.3).
+
+    ``proto_symbol`` has ``.dhmm`` (fitted ``self_transition_``, ``emission_``)
+    and ``.elements`` (``decode(labels)`` -> element means), as
+    :class:`mimesis.discrete.ProtoSymbol`. The GA's best label sequence is
+    decoded frame by frame to its elements' means (no smoothing: the motion is
+    piecewise constant at the sampling rate). Returns ``(motion, GeneticResult)``.
+    """
+    dhmm = proto_symbol.dhmm
+    result = genetic_search(dhmm.self_transition_, dhmm.emission_, length, settings, random_state)
+    return proto_symbol.elements.decode(result.labels), result
