@@ -1,0 +1,129 @@
+"""Inamura Sec. 3.3 and 5.2: generation from the discrete proto symbols, by GA, by the exact
+best path and by averaging, on the synthetic whole-body behaviours.
+
+``python -m replication.inamura.generation_study`` writes
+``data/results/inamura/generation.csv``: per behaviour, the exact best path
+(``dp``), the GA for each seed (``ga``), a five times longer GA for the first
+seed (``ga_long``) and sampling-and-averaging for each seed (``averaging``),
+with the likelihood reached, its gaps to the DP path and to the upper bound,
+E_theta against the mean demonstration and the CPU time.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from mimesis.discrete import fit_proto_symbols, generate_by_averaging, generation_error, mean_motion
+from mimesis.elements import MotionElements
+from mimesis.genetic import GeneticSettings, best_path, generate_by_ga
+from replication.results import write_csv
+from robot.whole_body import KNOWN, STEP, load_all
+
+#: The behaviours learnt: the six of Table 1 and the stepping of Sec. 5.2.
+BEHAVIOURS = (*KNOWN, STEP)
+#: Repetitions 1-8 of each behaviour are learnt; 9 and 10 are held out (recognition after the loop).
+N_TRAIN = 8
+#: Motion elements: states and Gaussians per state of each behaviour's CHMM (h12's defaults).
+ELEMENT_STATES, ELEMENT_MIX = 8, 3
+#: Nodes of each discrete proto symbol.
+NODES = 10
+#: Seeds of the GA and of the averaging runs.
+SEEDS = tuple(range(5))
+#: A longer GA, run once per behaviour (seed 0), to show what a smaller gap to the optimum does.
+LONG_SETTINGS = GeneticSettings(n_generations=1000, patience=100)
+#: Samples averaged per motion by the averaging baseline (the reference code's GEN_NUM).
+N_AVERAGED = 30
+RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results" / "inamura"
+
+
+@dataclass(frozen=True)
+class Learned:
+    """Motion elements and each behaviour's proto symbol (``proto_symbols[b].score(theta)``)."""
+
+    elements: MotionElements
+    proto_symbols: dict
+
+
+def split(data, n_train=N_TRAIN):
+    """``(train, held_out)``: the first ``n_train`` recordings of each behaviour, and the rest."""
+    return ({b: s[:n_train] for b, s in data.items()}, {b: s[n_train:] for b, s in data.items()})
+
+
+def load_split(behaviours=BEHAVIOURS):
+    """The whole-body recordings (:mod:`robot.whole_body`) split by :func:`split`."""
+    return split(load_all(behaviours))
+
+
+def learn(train, **dhmm_params) -> Learned:
+    """B_C and B_D (Inamura Eq. 10, 11) on ``{behaviour: [(T, 20) radians]}``."""
+    elements = MotionElements(ELEMENT_STATES, ELEMENT_MIX).fit(train)
+    return Learned(elements, fit_proto_symbols(elements, train, NODES, **dhmm_params))
+
+
+def motion_length(sequences):
+    """l: the rounded mean length of a behaviour's recordings (frames)."""
+    return int(round(np.mean([len(s) for s in sequences])))
+
+
+def _row(behaviour, method, seed, log_likelihood, motion, proto_symbol, reference, best,
+         generations, seconds):
+    return {"behaviour": behaviour, "method": method, "seed": seed,
+            "log_likelihood": round(float(log_likelihood), 3),
+            "gap_to_dp": round(float(log_likelihood - best.log_likelihood), 3),
+            "gap_to_bound": round(float(best.upper_bound - log_likelihood), 3),
+            "requantised_log_likelihood": round(float(proto_symbol.score(motion)), 3),
+            "e_theta": round(generation_error(reference, motion), 4),
+            "generations": generations, "seconds": round(seconds, 3)}
+
+
+def generation_rows(learned: Learned, train, seeds=SEEDS, settings: GeneticSettings | None = None,
+                    behaviours=BEHAVIOURS):
+    """The rows of ``generation.csv`` (see the module docstring), one dict per run.
+
+    ``log_likelihood`` is the forward log P(O) (nats, exit included) of the
+    generated label sequence (for averaging, of the averaged motion's Eq. 4
+    labels); ``requantised_log_likelihood`` that of the decoded motion quantised
+    again; ``e_theta`` (rad) against the time-normalised mean of the
+    behaviour's training recordings; ``seconds`` CPU time of the generation
+    (the only column that changes between runs).
+    """
+    rows = []
+    for behaviour in behaviours:
+        proto = learned.proto_symbols[behaviour]
+        dhmm = proto.dhmm
+        reference = mean_motion(train[behaviour])
+        length = motion_length(train[behaviour])
+        start = time.process_time()
+        best = best_path(dhmm.self_transition_, dhmm.emission_, length)
+        elapsed = time.process_time() - start
+        rows.append(_row(behaviour, "dp", "", best.log_likelihood,
+                         learned.elements.decode(best.labels), proto, reference, best, "",
+                         elapsed))
+        runs = [("ga", seed, settings) for seed in seeds] + [("ga_long", seeds[0], LONG_SETTINGS)]
+        for method, seed, ga_settings in runs:
+            start = time.process_time()
+            motion, result = generate_by_ga(proto, length, ga_settings, random_state=seed)
+            elapsed = time.process_time() - start
+            rows.append(_row(behaviour, method, seed, result.log_likelihood, motion, proto,
+                             reference, best, len(result.history) - 1, elapsed))
+        for seed in seeds:
+            start = time.process_time()
+            motion = generate_by_averaging(proto, N_AVERAGED, random_state=seed)
+            elapsed = time.process_time() - start
+            rows.append(_row(behaviour, "averaging", seed, proto.score(motion), motion, proto,
+                             reference, best, "", elapsed))
+    return rows
+
+
+def main():
+    train, _ = load_split()
+    path = write_csv(RESULTS_DIR / "generation.csv", generation_rows(learn(train), train))
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
