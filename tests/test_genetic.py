@@ -133,3 +133,21 @@ def test_a_bad_model_is_named():
         best_path(a, b * np.array([[1.0], [2.0], [1.0]]), 5)
     with pytest.raises(ValueError, match="state 2"):
         best_path(np.array([0.5, 0.5, 1.0]), b, 5)
+
+
+def test_decoding_gives_the_elements_means():
+    from mimesis.discrete import ProtoSymbol
+    from mimesis.elements import MotionElements
+    from mimesis.genetic import generate_by_ga
+
+    rng = np.random.default_rng(0)
+    s = np.linspace(0, 1, 30)[:, None]
+    data = {"up": [np.hstack([s, -s]) + rng.normal(0, 0.01, (30, 2)) for _ in range(4)],
+            "down": [np.hstack([1 - s, s]) + rng.normal(0, 0.01, (30, 2)) for _ in range(4)]}
+    elements = MotionElements(n_states=3, n_mix=2).fit(data)
+    proto = ProtoSymbol.fit(elements, data["up"], n_states=3)
+    motion, result = generate_by_ga(proto, 30, GeneticSettings(n_generations=20), random_state=0)
+    assert motion.shape == (30, 2)
+    np.testing.assert_array_equal(motion, elements.means_[result.labels])
+    tags = {elements.tags_[k][0] for k in result.labels}
+    assert tags == {"up"}  # an 'up' proto symbol generates from the 'up' elements

@@ -1,0 +1,41 @@
+"""Speed of generation by GA and of the mimesis loop (Inamura Sec. 3.3, 4.2, 5.2-5.3).
+
+Targets: one GA generation of a 2 s, 20-DOF motion (the stepping proto symbol of the
+whole-body data: l = 104 frames at 50 Hz, 10 nodes, 168 elements) under 1 s on one
+core (the paper: about 1 s for its whole generation on a 1 GHz Pentium III); the exact
+best path under 50 ms; the 80-loop experiment of Chapter 12 under 2 minutes.
+"""
+
+import time
+import timeit
+
+from mimesis.genetic import GeneticSettings, best_path, genetic_search
+from replication.inamura import development_study
+from replication.inamura.generation_study import learn, load_split, motion_length
+from robot.whole_body import STEP
+
+
+def _best_seconds(func, repeat, number=1):
+    return min(timeit.repeat(func, repeat=repeat, number=number)) / number
+
+
+def main():
+    train, _ = load_split()
+    dhmm = learn(train).proto_symbols[STEP].dhmm
+    a, b, length = dhmm.self_transition_, dhmm.emission_, motion_length(train[STEP])
+    settings = GeneticSettings()
+    one = GeneticSettings(n_generations=1)
+    full = _best_seconds(lambda: genetic_search(a, b, length, settings, random_state=0), 3)
+    start = _best_seconds(lambda: genetic_search(a, b, length, one, random_state=0), 5)
+    generations = len(genetic_search(a, b, length, settings, random_state=0).history) - 1
+    per_generation = (full - start) / max(generations - 1, 1)
+    print(f"GA: l = {length}, {len(a)} nodes, {b.shape[1]} elements, population "
+          f"{settings.population_size}: {per_generation * 1e3:.1f} ms a generation (target < 1 s), "
+          f"{full:.2f} s for the run of {generations} generations")
+    dp = _best_seconds(lambda: best_path(a, b, length), 5, number=10)
+    print(f"best path (DP): {dp * 1e3:.2f} ms (target < 50 ms)")
+    begin = time.perf_counter()
+    development, _ = development_study.run()
+    loop = time.perf_counter() - begin
+    print(f"mimesis loop: {development_study.N_LOOPS} loops in {loop:.0f} s, set-up and "
+          f"calibration included (target < 120 s); {development.outcome}")
