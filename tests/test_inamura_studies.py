@@ -3,7 +3,8 @@ import pytest
 
 from mimesis.elements import MotionElements
 from replication.inamura import development_study as study
-from replication.inamura.generation_study import ELEMENT_MIX, ELEMENT_STATES, split
+from replication.inamura.generation_study import split
+from replication.inamura.recognition import ELEMENT_PARAMS
 from robot.whole_body import WHOLE_BODY_JOINTS, load_all
 
 
@@ -23,7 +24,7 @@ def test_the_knee_limit_bounds_only_the_knees_in_radians():
 
 def test_refitting_the_target_on_unchanged_data_is_a_full_refit():
     data, _ = split(load_all(("walk", "step")), n_train=3)
-    elements = MotionElements(ELEMENT_STATES, ELEMENT_MIX).fit(data)
+    elements = MotionElements(**ELEMENT_PARAMS).fit(data)
     refit = study.with_target_refit(elements, "step", data["step"])
     np.testing.assert_array_equal(refit.means_, elements.means_)
     np.testing.assert_array_equal(refit.variances_, elements.variances_)

@@ -37,16 +37,9 @@ from mimesis.development import JointLimit, Judge, develop
 from mimesis.discrete import fit_proto_symbols, generation_error, mean_motion
 from mimesis.elements import MixtureCHMM
 from mimesis.genetic import GeneticSettings, generate_by_ga
-from replication.inamura.generation_study import (
-    ELEMENT_MIX,
-    ELEMENT_STATES,
-    NODES,
-    RESULTS_DIR,
-    Learned,
-    learn,
-    load_split,
-    motion_length,
-)
+from replication.inamura.generation_study import Learned, learn, load_split, motion_length
+from replication.inamura.recognition import N_NODES
+from replication.inamura.results import RESULTS_DIR
 from replication.results import write_csv
 from robot.whole_body import STEP, WHOLE_BODY_JOINTS, joint_limits
 
@@ -80,9 +73,9 @@ def knee_limit(limit_deg=KNEE_LIMIT_DEG):
 
 def with_target_refit(elements, target, sequences):
     """A copy of ``elements`` with the ``target`` behaviour's CHMM refit on ``sequences``."""
-    refit = MixtureCHMM(ELEMENT_STATES, ELEMENT_MIX, elements.variance_floor, elements.n_iter,
-                        elements.tol, elements.random_state).fit(sequences)
-    new = type(elements)(ELEMENT_STATES, ELEMENT_MIX, elements.variance_floor,
+    refit = MixtureCHMM(elements.n_states, elements.n_mix, elements.variance_floor,
+                        elements.n_iter, elements.tol, elements.random_state).fit(sequences)
+    new = type(elements)(elements.n_states, elements.n_mix, elements.variance_floor,
                          elements.random_state, n_iter=elements.n_iter, tol=elements.tol)
     new.models_ = {**elements.models_, target: refit}
     dims = refit.means_.shape[-1]
@@ -97,7 +90,7 @@ def relearner(start: Learned, target):
     """``learn(database)`` for the loop: the target's elements refit, every DHMM refit."""
     def relearn(database):
         elements = with_target_refit(start.elements, target, database[target])
-        return Learned(elements, fit_proto_symbols(elements, database, NODES))
+        return Learned(elements, fit_proto_symbols(elements, database, N_NODES))
     return relearn
 
 

@@ -13,13 +13,14 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from mimesis.discrete import fit_proto_symbols, generate_by_averaging, generation_error, mean_motion
 from mimesis.elements import MotionElements
 from mimesis.genetic import GeneticSettings, best_path, generate_by_ga
+from replication.inamura.recognition import ELEMENT_PARAMS, N_NODES
+from replication.inamura.results import RESULTS_DIR
 from replication.results import write_csv
 from robot.whole_body import KNOWN, STEP, load_all
 
@@ -27,17 +28,12 @@ from robot.whole_body import KNOWN, STEP, load_all
 BEHAVIOURS = (*KNOWN, STEP)
 #: Repetitions 1-8 of each behaviour are learnt; 9 and 10 are held out (recognition after the loop).
 N_TRAIN = 8
-#: Motion elements: states and Gaussians per state of each behaviour's CHMM (h12's defaults).
-ELEMENT_STATES, ELEMENT_MIX = 8, 3
-#: Nodes of each discrete proto symbol.
-NODES = 10
 #: Seeds of the GA and of the averaging runs.
 SEEDS = tuple(range(5))
 #: A longer GA, run once per behaviour (seed 0), to show what a smaller gap to the optimum does.
 LONG_SETTINGS = GeneticSettings(n_generations=1000, patience=100)
 #: Samples averaged per motion by the averaging baseline (the reference code's GEN_NUM).
 N_AVERAGED = 30
-RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results" / "inamura"
 
 
 @dataclass(frozen=True)
@@ -59,9 +55,13 @@ def load_split(behaviours=BEHAVIOURS):
 
 
 def learn(train, **dhmm_params) -> Learned:
-    """B_C and B_D (Inamura Eq. 10, 11) on ``{behaviour: [(T, 20) radians]}``."""
-    elements = MotionElements(ELEMENT_STATES, ELEMENT_MIX).fit(train)
-    return Learned(elements, fit_proto_symbols(elements, train, NODES, **dhmm_params))
+    """B_C and B_D (Inamura Eq. 10, 11) on ``{behaviour: [(T, 20) radians]}``.
+
+    The elements and nodes of Chapter 9-10 (:data:`ELEMENT_PARAMS`, :data:`N_NODES`),
+    the codebook made of every behaviour learnt (the stepping included).
+    """
+    elements = MotionElements(**ELEMENT_PARAMS).fit(train)
+    return Learned(elements, fit_proto_symbols(elements, train, N_NODES, **dhmm_params))
 
 
 def motion_length(sequences):
