@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .generation import time_normalise
+from .discrete import generation_error
 from .recognition import recognize
 
 #: Joint-limit values beyond this (radians) are taken for degrees: no joint turns 2 pi.
@@ -76,24 +76,6 @@ class JointLimit:
         return float(np.mean(np.all((motion >= self.lower) & (motion <= self.upper), axis=1)))
 
 
-def e_theta(reference, motion):
-    """Inamura's outer evaluation E_theta (Eq. 12), radians.
-
-    (1/T) integral of |theta_in(t) - theta_out(t)| dt with |.| the Euclidean
-    norm over the joints: the mean over frames of the per-frame distance. A
-    motion of another length is first time-normalised to the ``(T, D)``
-    reference's T frames (Huang Eq. 12's resampling).
-    """
-    reference = np.asarray(reference, dtype=float)
-    motion = np.asarray(motion, dtype=float)
-    if reference.ndim != 2 or motion.ndim != 2 or reference.shape[1] != motion.shape[1]:
-        raise ValueError(f"reference and motion must be (T, D) with one D, got "
-                         f"{reference.shape} and {motion.shape}")
-    if len(motion) != len(reference):
-        motion = time_normalise(motion[None], [len(motion)], len(reference))[0]
-    return float(np.linalg.norm(reference - motion, axis=1).mean())
-
-
 @dataclass(frozen=True)
 class Judgement:
     """The judgement of one executed motion (Inamura Sec. 4.2, step 2).
@@ -103,7 +85,8 @@ class Judgement:
     label : object
         The proto symbol that recognises the motion best (Eq. 6).
     e_theta : float
-        Outer evaluation, Eq. 12 (radians).
+        Outer evaluation, Eq. 12 (radians): :func:`mimesis.discrete.generation_error`
+        against the reference.
     margin : float
         Inner evaluation R, Eq. 5 (nats, >= 0).
     value : float
@@ -158,7 +141,7 @@ class Judge:
         ``models`` maps each behaviour to a proto symbol with ``.score(motion)``.
         """
         recognition = recognize(motion, models)
-        e = e_theta(reference, motion)
+        e = generation_error(reference, motion)
         v = self.value(e, recognition.margin)
         good_side = v <= self.threshold if self.rule == "below" else v > self.threshold
         recognised = recognition.label == target and recognition.margin > 0

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from mimesis import LeftToRightHMM, generate, recognize
-from mimesis.development import JointLimit, Judge, develop, e_theta
+from mimesis.development import JointLimit, Judge, develop
+from mimesis.discrete import generation_error
 
 T = np.linspace(0.0, 1.0, 50)
 
@@ -36,7 +37,7 @@ def run(limit, n_loops=6, threshold=3.0):
     reference = np.mean(database["step"], axis=0)
     start = learn(database)
     first = limit.apply(averaged(start, "step", np.random.default_rng(0)))
-    e0 = e_theta(reference, first)
+    e0 = generation_error(reference, first)
     r0 = recognize(first, start.proto_symbols).margin
     judge = Judge(alpha=1 / max(e0, 1e-3), beta=r0, threshold=threshold)
     return develop(database, "step", learn=learn, generate=averaged, limit=limit, judge=judge,
@@ -93,13 +94,6 @@ def test_the_literal_rule_accepts_the_worse_motions():
     assert judged.value == pytest.approx(3 * np.sqrt(2) + 10.0 / margin) and not judged.accepted
     assert literal(far, reference, models, "a").accepted
     assert not ours(close, reference, models, "b").accepted  # recognised as a, not b
-
-
-def test_e_theta_is_the_mean_euclidean_distance_and_resamples():
-    reference = np.column_stack([np.linspace(0, 1, 11), np.zeros(11)])
-    assert e_theta(reference, reference) == 0.0
-    assert e_theta(reference, reference + [0.3, 0.4]) == pytest.approx(0.5)
-    assert e_theta(reference, reference[::2]) == pytest.approx(0.0, abs=1e-12)
 
 
 def test_the_limit_clips_and_counts_frames_within():
