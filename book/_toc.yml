@@ -9,3 +9,5 @@ chapters:
   - file: notebooks/06_box_sizes
   - file: notebooks/07_box_heights
   - file: notebooks/08_results
+  - file: notebooks/11_generation_ga
+  - file: notebooks/12_mimesis_loop
