@@ -117,10 +117,16 @@ def max_knee_deg(motion):
     return float(-np.rad2deg(np.asarray(motion)[:, KNEES].min()))
 
 
-def run(n_loops=N_LOOPS, limit_deg=KNEE_LIMIT_DEG, rule="below", target=STEP, seed=SEED):
-    """The loop end to end; returns ``(development, setup)``, setup a dict of what it used."""
+def run(n_loops=N_LOOPS, limit_deg=KNEE_LIMIT_DEG, rule="below", target=STEP, seed=SEED,
+        start=None):
+    """The loop end to end; returns ``(development, setup)``, setup a dict of what it used.
+
+    ``limit_deg`` None is a learner without a knee limit; ``start`` the models
+    learnt from D^0 (:func:`~replication.inamura.generation_study.learn`), to
+    reuse them between runs.
+    """
     train, held_out = load_split()
-    start = learn(train)
+    start = learn(train) if start is None else start
     reference = mean_motion(train[target])
     length = motion_length(train[target])
     limit = knee_limit(limit_deg) if limit_deg is not None else JointLimit.free(20)

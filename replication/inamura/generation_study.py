@@ -3,8 +3,9 @@ best path and by averaging, on the synthetic whole-body behaviours.
 
 ``python -m replication.inamura.generation_study`` writes
 ``data/results/inamura/generation.csv``: per behaviour, the exact best path
-(``dp``), the GA for each seed (``ga``), a five times longer GA for the first
-seed (``ga_long``) and sampling-and-averaging for each seed (``averaging``),
+(``dp``), the GA for each seed (``ga``), a GA allowed five times the generations
+for the first seed (``ga_long``) and sampling-and-averaging for each seed
+(``averaging``),
 with the likelihood reached, its gaps to the DP path and to the upper bound,
 E_theta against the mean demonstration and the CPU time.
 """
@@ -30,7 +31,7 @@ BEHAVIOURS = (*KNOWN, STEP)
 N_TRAIN = 8
 #: Seeds of the GA and of the averaging runs.
 SEEDS = tuple(range(5))
-#: A longer GA, run once per behaviour (seed 0), to show what a smaller gap to the optimum does.
+#: A longer GA, once per behaviour (seed 0), to show what a smaller gap to the optimum does.
 LONG_SETTINGS = GeneticSettings(n_generations=1000, patience=100)
 #: Samples averaged per motion by the averaging baseline (the reference code's GEN_NUM).
 N_AVERAGED = 30
