@@ -7,7 +7,8 @@ motion is then written as the sequence of its most likely elements (Eq. 4).
 
 * :class:`MixtureCHMM`: one left-to-right CHMM with m diagonal Gaussians per
   state, entered in the first state and left from the last (HTK's exit), trained
-  by Baum-Welch on the recursions of :mod:`mimesis.left_to_right`. hmmlearn's
+  by Baum-Welch on the recursions of :mod:`mimesis.left_to_right` (emission
+  log-densities from hmmlearn). hmmlearn's
   ``GMMHMM`` has no exit state, so the E-step is not hmmlearn's; SciPy's
   ``kmeans2`` (SciPy) starts the mixtures.
 * :class:`MotionElements`: one MixtureCHMM per behaviour; the codebook is all
@@ -18,21 +19,20 @@ motion is then written as the sequence of its most likely elements (Eq. 4).
 from __future__ import annotations
 
 import numpy as np
+from hmmlearn.stats import log_multivariate_normal_density
 from scipy.cluster.vq import kmeans2
 
-from .hmm import check_sequences
+from .hmm import check_positive_integer, check_sequences
 from .left_to_right import forward_backward_many, log_likelihood
 
 
 def diagonal_log_density(X, means, variances):
     """log N(x_t; mu_i, diag(var_i)) for every frame and component: ``(T, M)`` (nats).
 
-    ``X`` is ``(T, D)``, ``means`` and ``variances`` ``(M, D)`` (variances > 0).
+    ``X`` is ``(T, D)``, ``means`` and ``variances`` ``(M, D)`` (variances > 0);
+    hmmlearn's density.
     """
-    precision = 1.0 / variances
-    quadratic = ((X**2) @ precision.T - 2.0 * X @ (means * precision).T
-                 + np.sum(means**2 * precision, axis=1))
-    return -0.5 * (quadratic + np.sum(np.log(2.0 * np.pi * variances), axis=1))
+    return log_multivariate_normal_density(X, means, variances, "diag")
 
 
 def _logsumexp(x, axis):
@@ -72,9 +72,7 @@ def baum_welch(log_emissions, m_step, self_transition, n_iter, tol):
 
 def _check_params(estimator):
     for name in ("n_states", "n_iter"):
-        value = getattr(estimator, name)
-        if not (isinstance(value, int | np.integer) and value >= 1):
-            raise ValueError(f"{name} must be a positive integer, got {value!r}")
+        check_positive_integer(name, getattr(estimator, name))
 
 
 class MixtureCHMM:
@@ -156,26 +154,27 @@ class MixtureCHMM:
     def fit(self, sequences):
         """Baum-Welch on a list of ``(T_k, D)`` arrays, each at least N frames."""
         _check_params(self)
-        if not (isinstance(self.n_mix, int | np.integer) and self.n_mix >= 1):
-            raise ValueError(f"n_mix must be a positive integer, got {self.n_mix!r}")
+        check_positive_integer("n_mix", self.n_mix)
         if not self.variance_floor > 0:
             raise ValueError(f"variance_floor must be > 0, got {self.variance_floor!r}")
         sequences = check_sequences(sequences, min_length=self.n_states)
         stay = self._initialise(sequences)
-        components = []
+        frames = np.concatenate(sequences)
+        splits = np.cumsum([len(s) for s in sequences])[:-1]
+        components = []  # log c_ij N_ij(x_t) of every frame, (sum T_k, N, m)
 
         def log_emissions():
-            components[:] = [self._log_components(X) for X in sequences]
-            return [_logsumexp(c, axis=2)[..., 0] for c in components]
+            components[:] = [self._log_components(frames)]
+            return np.split(_logsumexp(components[0], axis=2)[..., 0], splits)
 
         def m_step(posteriors):
-            shape = self.means_.shape
-            occupancy, first, second = np.zeros(shape[:2]), np.zeros(shape), np.zeros(shape)
-            for X, c, p in zip(sequences, components, posteriors, strict=True):
-                r = p.gamma[:, :, None] * np.exp(c - _logsumexp(c, axis=2))
-                occupancy += r.sum(axis=0)
-                first += np.einsum("tnm,td->nmd", r, X)
-                second += np.einsum("tnm,td->nmd", r, X**2)
+            c = components[0]
+            gamma = np.concatenate([p.gamma for p in posteriors])
+            r = gamma[:, :, None] * np.exp(c - _logsumexp(c, axis=2))
+            occupancy = r.sum(axis=0)
+            flat = r.reshape(len(r), -1).T
+            first = (flat @ frames).reshape(self.means_.shape)
+            second = (flat @ frames**2).reshape(self.means_.shape)
             held = occupancy > 1e-10
             safe = np.where(held, occupancy, 1.0)[..., None]
             means = first / safe
@@ -246,6 +245,7 @@ class MotionElements:
                                           for m in self.models_.values()])
         self.tags_ = [(b, i, j) for b in self.models_ for i in range(self.n_states)
                       for j in range(self.n_mix)]
+        self._last_quantized = None
         return self
 
     def _check_fitted(self):
@@ -264,13 +264,21 @@ class MotionElements:
         """Eq. 4: the most likely element of every frame, ``(T,)`` int in [0, M).
 
         The argmax of the Gaussian density alone (no mixture weight), n = D dimensions.
+        The labels of the last sequence are remembered (compared byte for byte), so
+        that scoring one motion under several proto-symbols quantises it once.
         """
         self._check_fitted()
         (sequence,) = check_sequences([sequence])
         if sequence.shape[1] != self.means_.shape[1]:
             raise ValueError(f"sequence has {sequence.shape[1]} columns, the motion elements "
                              f"{self.means_.shape[1]}")
-        return np.argmax(diagonal_log_density(sequence, self.means_, self.variances_), axis=1)
+        key = (sequence.shape, sequence.tobytes())
+        last = getattr(self, "_last_quantized", None)
+        if last is None or last[0] != key:
+            labels = np.argmax(diagonal_log_density(sequence, self.means_, self.variances_),
+                               axis=1)
+            last = self._last_quantized = (key, labels)
+        return last[1].copy()
 
     def decode(self, labels):
         """The element means of a label sequence: ``(T, D)``, for generation."""
