@@ -11,3 +11,5 @@ chapters:
   - file: notebooks/08_results
   - file: notebooks/09_inamura_recognition
   - file: notebooks/10_inamura_nodes
+  - file: notebooks/11_generation_ga
+  - file: notebooks/12_mimesis_loop
