@@ -55,7 +55,7 @@ CATEGORIES = ("left hand", "right hand", "left arm", "right arm", "body", "box",
 def _number(name, value, *, positive=False, integer=False):
     bad = isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating))
     if not bad:
-        bad = (integer and int(value) != value) or not np.isfinite(value) or (
+        bad = not np.isfinite(value) or (integer and int(value) != value) or (
             value <= 0 if positive else value < 0)
     if bad:
         kind = "a positive" if positive else "a non-negative"
@@ -105,7 +105,8 @@ class Physics:
             if getattr(self, name) not in allowed:
                 raise ValueError(f"Physics.{name} must be one of {allowed}; "
                                  f"got {getattr(self, name)!r}")
-        if self.condim not in (1, 3, 4, 6):
+        if isinstance(self.condim, bool) or not isinstance(self.condim, (int, np.integer)) \
+                or self.condim not in (1, 3, 4, 6):
             raise ValueError(f"Physics.condim must be 1, 3, 4 or 6; got {self.condim!r}")
         if not isinstance(self.gravity_compensation, bool):
             raise ValueError("Physics.gravity_compensation must be True or False; "
@@ -291,6 +292,10 @@ class GraspScene:
         kg, ``centre`` (3,) metres in the floor frame; the stand's top is
         ``stand_top`` (depth x, width y) metres, its axis at ``stand_position``
         (x, y) metres, and it reaches from the floor to the box's bottom face.
+        The model then equals a fresh compile of that scene (``tests/test_scene.py``)
+        except in the layout of the world body's bounding-volume tree (its boxes
+        are refitted) and in the statistics only the viewer uses (``meansize``,
+        ``extent``, ``center``).
         """
         m = self.model
         half = np.asarray(size, dtype=float) / 2
@@ -308,10 +313,17 @@ class GraspScene:
         m.geom_pos[s] = *stand_position, stand_half[2]
         m.geom_rbound[s] = np.linalg.norm(stand_half)
         m.geom_aabb[s, :3], m.geom_aabb[s, 3:] = 0.0, stand_half
-        m.qpos0[self.box_qpos:self.box_qpos + 3] = centre
-        m.qpos0[self.box_qpos + 3:self.box_qpos + 7] = 1, 0, 0, 0
+        for qpos in (m.qpos0, m.qpos_spring):
+            qpos[self.box_qpos:self.box_qpos + 3] = centre
+            qpos[self.box_qpos + 3:self.box_qpos + 7] = 1, 0, 0, 0
         m.body_pos[b] = centre
-        mujoco.mj_setConst(m, self.data)
+        d = self.data
+        mujoco.mj_setConst(m, d)  # also refits the geoms' bounding volume hierarchy
+        # mj_setConst leaves the statistics the compiler derived from the masses; the
+        # solver's tolerance is scaled by meaninertia. Recomputed as the compiler does.
+        diagonal = d.M[m.M_rowadr + m.M_rownnz - 1]  # the mass matrix at qpos0
+        m.stat.meaninertia = sum(diagonal.tolist()) / m.nv
+        m.stat.meanmass = sum(m.body_mass[1:].tolist()) / (m.nbody - 1)
 
     def reset(self, angles):
         """Put the arms at ``angles`` (8,) radians, at rest, and the box at its start."""

@@ -5,7 +5,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from robot.grasp import Box, TrialSettings, run_trial, scene_for
+from robot.grasp import Box, Stand, TrialSettings, run_trial, scene_for
 from robot.icub import ROOT_HEIGHT, _model, load_icub
 from robot.kinematics import ARM_JOINTS, Body
 from robot.scene import (
@@ -47,24 +47,49 @@ def test_pinocchio_and_mujoco_agree_on_the_palms(body, scene):
     np.testing.assert_allclose(got, expected, atol=1e-6, rtol=0)
 
 
-def test_place_matches_a_fresh_compile(scene):
-    size, mass, centre = (BOX_DEPTH, 0.21, BOX_HEIGHT), 0.4, np.array([-0.3, 0.02, 0.7])
-    top, position = (0.05, 0.03), (-0.29, 0.01)
-    scene.place(size, mass, 0.7, centre, top, position)
+def fresh_compile(size, mass, friction, centre, top, position):
+    """The scene compiled from scratch with this box and stand."""
     spec = add_environment(robot_spec())
     spec.geom("box").size = np.array(size) / 2
     spec.geom("box").mass = mass
-    spec.geom("box").friction[0] = 0.7
+    spec.geom("box").friction[0] = friction
     spec.body("box").pos = centre
     stand_half = (centre[2] - size[2] / 2) / 2
     spec.geom("stand").size = [top[0] / 2, top[1] / 2, stand_half]
     spec.geom("stand").pos = [*position, stand_half]
-    fresh = spec.compile()
+    return spec.compile()
+
+
+#: Model arrays that describe the bounding-volume tree's layout, which place() refits
+#: but does not rebuild (the stand's own box is compared separately).
+TREE = {"bvh_aabb", "bvh_child", "bvh_nodeid", "bvh_depth"}
+
+
+def test_place_matches_a_fresh_compile(scene):
+    size, mass, centre = (BOX_DEPTH, 0.21, BOX_HEIGHT), 0.4, np.array([-0.3, 0.02, 0.7])
+    top, position = (0.05, 0.03), (-0.29, 0.01)
+    # Another box and stand first: nothing of them may remain.
+    scene.place((0.2, 0.4, 0.3), 1.3, 0.2, np.array([-0.25, -0.03, 0.9]), (0.1, 0.2),
+                (-0.25, -0.03))
+    scene.place(size, mass, 0.7, centre, top, position)
+    fresh = fresh_compile(size, mass, 0.7, centre, top, position)
     m = scene.model
-    for name in ("geom_size", "geom_pos", "geom_rbound", "geom_aabb", "geom_friction",
-                 "body_mass", "body_inertia", "body_subtreemass", "qpos0", "dof_invweight0"):
-        np.testing.assert_allclose(getattr(m, name), getattr(fresh, name), atol=1e-12,
-                                   err_msg=name)
+    compared = 0
+    for name in dir(m):
+        value = getattr(m, name)
+        if name.startswith("_") or name in TREE or not isinstance(value, np.ndarray) \
+                or value.dtype.kind not in "biuf":
+            continue
+        np.testing.assert_allclose(value, getattr(fresh, name), atol=1e-12, err_msg=name)
+        compared += 1
+    assert compared > 200
+    for name in ("meaninertia", "meanmass"):  # the solver's tolerance scales with meaninertia
+        assert getattr(m.stat, name) == pytest.approx(getattr(fresh.stat, name), rel=1e-14)
+
+    def stand_box(model):
+        return model.bvh_aabb[model.bvh_nodeid == scene.stand_geom]
+
+    np.testing.assert_allclose(stand_box(m), stand_box(fresh), atol=1e-12)
     # Same physics: drop the arms onto nothing, the box rests on the stand.
     runs = []
     for model in (m, fresh):
@@ -80,6 +105,8 @@ def test_place_matches_a_fresh_compile(scene):
     [
         ({"timestep": 0}, "Physics.timestep must be a positive finite number; got 0"),
         ({"condim": 2}, "Physics.condim must be 1, 3, 4 or 6; got 2"),
+        ({"condim": True}, "Physics.condim must be 1, 3, 4 or 6; got True"),
+        ({"condim": 4.5}, "Physics.condim must be 1, 3, 4 or 6; got 4.5"),
         ({"integrator": "rk5"}, "Physics.integrator must be one of .*'implicitfast'.*; got 'rk5'"),
         ({"cone": "round"}, "Physics.cone must be one of .*; got 'round'"),
         ({"held_joints": "glue"}, "Physics.held_joints must be one of .*; got 'glue'"),
@@ -89,6 +116,8 @@ def test_place_matches_a_fresh_compile(scene):
         ({"torsional_friction": float("nan")}, "Physics.torsional_friction must be"),
         ({"noslip_iterations": -1}, "Physics.noslip_iterations must be a non-negative integer"),
         ({"noslip_iterations": 2.5}, "Physics.noslip_iterations must be a non-negative integer"),
+        ({"noslip_iterations": float("inf")}, "Physics.noslip_iterations must be a non-negative "
+                                              "integer; got inf"),
         ({"kp": "60"}, "Physics.kp must be a positive finite number; got '60'"),
         ({"gravity_compensation": 1}, "Physics.gravity_compensation must be True or False"),
     ],
@@ -168,3 +197,22 @@ def test_contacts_without_constraints_have_no_force(scene):
     np.testing.assert_array_equal(scene.contact_forces(table, 2), [0.0, 0.0])
     mujoco.mj_step(m, d, 10)  # a few steps later the box presses on the stand
     assert scene.contact_forces(table, 2)[0] > 0
+
+
+def test_a_trial_is_the_same_on_a_fresh_scene_and_after_other_trials(body, scene):
+    centre, stand = np.array([-0.28, 0.0, 0.65]), Stand((-0.28, 0.0))
+    motion = scripted_grasp(body, 0.16, centre)
+    # On the cached scene, after trials that leave other state behind: one stopped early
+    # (box on the floor, mid-fall), one heavier box elsewhere on another stand.
+    first = run_trial(*motion, Box.of_width(0.16), centre, stand=stand, scene=scene)
+    wide = run_trial(*motion, Box.of_width(0.26), centre, stand=stand, scene=scene)
+    assert wide.record.stopped == "box on the floor"
+    run_trial(*motion, Box.of_width(0.14, mass=0.5, friction=0.3), [-0.25, 0.01, 0.70],
+              stand=Stand((-0.25, 0.01)), scene=scene)
+    again = run_trial(*motion, Box.of_width(0.16), centre, stand=stand, scene=scene)
+    fresh = run_trial(*motion, Box.of_width(0.16), centre, stand=stand, scene=GraspScene())
+    assert first.success
+    for other in (again, fresh):
+        for name in ("times", "box_position", "box_rotation", "palms", "force"):
+            np.testing.assert_array_equal(getattr(other.record, name),
+                                          getattr(first.record, name), err_msg=name)
