@@ -25,8 +25,9 @@ The success test, Huang's sentence made measurable (``judge``):
   of the final uninterrupted two-palm contact; it must begin while the box
   still rests on the stand, so the palms took it from the stand;
 - *without any slipping*: from the grip to the end (the squeeze, the lift and
-  the hold), the palm midpoint moves at most ``max_slip`` over the box (its
-  position in the box's own frame);
+  the hold), neither palm point moves more than ``max_slip`` over the box (its
+  position in the box's own frame), so a box turning between the palms slips
+  too;
 - *vertically*: from the grip to the end the box's vertical axis stays within
   ``max_tilt`` of the world vertical;
 - *lift it*: over the final ``min_hold`` seconds the box is at least
@@ -85,9 +86,12 @@ _COLUMN = {pair: k for k, pair in enumerate(FORCE_PAIRS)}
 _ROBOT = ("left hand", "right hand", "left arm", "right arm", "body")
 
 
+def _number(value):
+    return not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating))
+
+
 def _finite(name, value, *, positive=True):
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
-            or not np.isfinite(value) or (value <= 0 if positive else value < 0):
+    if not _number(value) or not np.isfinite(value) or (value <= 0 if positive else value < 0):
         kind = "positive" if positive else "non-negative"
         raise ValueError(f"{name} must be a {kind} finite number; got {value!r}")
 
@@ -110,9 +114,9 @@ class Box:
         for axis, s in zip(("depth", "width", "height"), size, strict=True):
             if not (np.isfinite(s) and s > 0):
                 raise ValueError(f"Box {axis} must be positive metres; got {s!r}")
-        if not (np.isfinite(self.mass) and self.mass > 0):
+        if not (_number(self.mass) and np.isfinite(self.mass) and self.mass > 0):
             raise ValueError(f"Box.mass must be positive kg; got {self.mass!r}")
-        if not (np.isfinite(self.friction) and self.friction >= 0):
+        if not (_number(self.friction) and np.isfinite(self.friction) and self.friction >= 0):
             raise ValueError(f"Box.friction must be non-negative; got {self.friction!r}")
         object.__setattr__(self, "size", size)
 
@@ -180,7 +184,11 @@ class TrialSettings:
       hands as they lift, and the paper reports the same ("the box may rotate
       some angle after lifting", Sec. III, Fig. 10); 15 deg tilts the 12 cm
       deep box's ends by +-1.6 cm, so every corner of a box raised ``min_lift``
-      is still above where it started.
+      is still above where it started. That argument alone would allow up to
+      about 27 deg; 15 deg is a round value below it, not derived. It is close
+      to what the scripted nominal grasp reaches (14.5 deg in the hold,
+      ``tests/test_grasp.py``): a limit 4 % lower fails that grasp, so verdicts
+      near the limit are fragile and the +-50 % threshold study matters most here.
     - ``min_hold`` = 1 s: the demonstrations hold the box at least 0.5 s; the
       robot must hold it twice that, long enough for a box that creeps out to
       show it. The simulation runs ``hold_time`` = 1.5 s past the trajectory,
@@ -214,6 +222,8 @@ class TrialSettings:
                 or self.record_every < 1:
             raise ValueError(f"TrialSettings.record_every must be an integer >= 1; "
                              f"got {self.record_every!r}")
+        if not isinstance(self.clip, bool):
+            raise ValueError(f"TrialSettings.clip must be True or False; got {self.clip!r}")
 
 
 @dataclass(frozen=True)
@@ -254,7 +264,7 @@ class TrialResult:
     success: bool
     reason: str  #: one of :data:`REASONS`
     lift: float  #: m, the lowest box height above its start over the final min_hold (nan: none)
-    slip: float  #: m, the farthest the palm midpoint moved over the box from the grip on
+    slip: float  #: m, the farthest either palm point moved over the box from the grip on
     tilt: float  #: rad, the largest angle of the box's axis from the vertical from the grip on
     max_force: float  #: N, squeeze, over the whole trial
     mean_force: float  #: N, squeeze, over the final min_hold
@@ -367,7 +377,10 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     called at every recorded sample (``time`` in seconds since the
     trajectory's first frame), e.g. to render.
     """
-    settings = settings or TrialSettings()
+    settings = TrialSettings() if settings is None else settings
+    if not isinstance(settings, TrialSettings):
+        raise TypeError(f"settings must be a robot.grasp.TrialSettings; "
+                        f"got {type(settings).__name__}")
     if not isinstance(box, Box):
         raise TypeError(f"box must be a robot.grasp.Box; got {type(box).__name__}")
     body = _body()
@@ -382,9 +395,6 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     check_stand(box, centre, stand)
     scene = scene or scene_for(settings.physics)
     m, d = scene.model, scene.data
-    scene.place(box.size, box.mass, box.friction, centre, stand.top, stand.position)
-    scene.reset(trajectory[0])
-
     dt = m.opt.timestep
     every = int(settings.record_every)
     end = float(times[-1] - times[0])
@@ -394,10 +404,8 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     velocities = np.diff(setpoints, axis=0) / (dt * every)  # intvelocity servos integrate these
 
     samples = []
-    table = scene.pair_table(FORCE_PAIRS)
-    forces = scene.contact_forces(table, len(FORCE_PAIRS))
-    penetrates = bool(forces[[_COLUMN["box", c] for c in _ROBOT]].any())
     stopped = None
+    table = scene.pair_table(FORCE_PAIRS)
     floor = _COLUMN["box", "floor"]
     # MuJoCo resets a state that went non-finite and counts it in these warnings.
     bad = [d.warning[w] for w in (mujoco.mjtWarning.mjWARN_BADQPOS,
@@ -407,26 +415,31 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     limit = settings.max_box_speed ** 2
     ctrl, xpos, xmat, site_xpos = d.ctrl[:len(trajectory.T)], d.xpos, d.xmat, d.site_xpos
     box_body, palm_sites = scene.box_body, scene.palm_sites
-    if not penetrates:
-        with _mujoco_warnings() as messages:
-            for velocity in velocities:
-                ctrl[:] = velocity
-                mujoco.mj_step(m, d, every)
-                if bad[0].number or bad[1].number or bad[2].number or not (
-                        box_speed @ box_speed <= limit):  # False for nan too
-                    stopped = "unstable"
-                    break
-                force = scene.contact_forces(table, len(FORCE_PAIRS))
-                samples.append((d.time - dt, xpos[box_body].copy(), xmat[box_body].copy(),
-                                site_xpos[palm_sites], force))
-                if observer is not None:
-                    observer(d.time, scene)
-                if force[floor] > 0:
-                    stopped = "box on the floor"
-                    break
-        if messages and stopped != "unstable":
-            warnings.warn(f"MuJoCo warned during a trial: {sorted(set(messages))}",
-                          RuntimeWarning, stacklevel=2)
+    # Every MuJoCo call of the trial (mj_setConst, mj_forward, mj_step) warns into this
+    # list, never into MUJOCO_LOG.TXT in the working directory.
+    with _mujoco_warnings() as messages:
+        scene.place(box.size, box.mass, box.friction, centre, stand.top, stand.position)
+        scene.reset(trajectory[0])
+        forces = scene.contact_forces(table, len(FORCE_PAIRS))
+        penetrates = bool(forces[[_COLUMN["box", c] for c in _ROBOT]].any())
+        for velocity in velocities if not penetrates else ():
+            ctrl[:] = velocity
+            mujoco.mj_step(m, d, every)
+            if bad[0].number or bad[1].number or bad[2].number or not (
+                    box_speed @ box_speed <= limit):  # False for nan too
+                stopped = "unstable"
+                break
+            force = scene.contact_forces(table, len(FORCE_PAIRS))
+            samples.append((d.time - dt, xpos[box_body].copy(), xmat[box_body].copy(),
+                            site_xpos[palm_sites], force))
+            if observer is not None:
+                observer(d.time, scene)
+            if force[floor] > 0:
+                stopped = "box on the floor"
+                break
+    if messages and stopped != "unstable":
+        warnings.warn(f"MuJoCo warned during a trial: {sorted(set(messages))}",
+                      RuntimeWarning, stacklevel=2)
     n = len(samples)
     columns = list(zip(*samples, strict=True)) if n else [()] * 5
     return TrialRecord(
@@ -493,10 +506,10 @@ def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialRe
     grip = grip_index(record)
     slip = tilt = nan
     if grip is not None:
-        # The palm midpoint in the box's frame; its travel from the grip is the slip.
-        offset = record.palms[grip:].mean(axis=1) - record.box_position[grip:]
-        local = np.einsum("nji,nj->ni", record.box_rotation[grip:], offset)
-        slip = float(np.linalg.norm(local - local[0], axis=1).max())
+        # Each palm point in the box's frame; the farthest travel from the grip is the slip.
+        offset = record.palms[grip:] - record.box_position[grip:, None]
+        local = np.einsum("nji,nkj->nki", record.box_rotation[grip:], offset)
+        slip = float(np.linalg.norm(local - local[0], axis=2).max())
         tilt = float(np.arccos(np.clip(record.box_rotation[grip:, 2, 2], -1, 1)).max())
     held_raised = in_palms & ~on_stand & (rise >= s.min_lift)
     lift = float(rise[final].min()) if final.any() else nan

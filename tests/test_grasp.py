@@ -2,6 +2,7 @@
 
 from dataclasses import replace
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -124,6 +125,23 @@ def test_box_sliding_down_the_palms_is_rejected(body):
     assert 0.002 < rise(result)[-1] < palm_rise(result) - SETTINGS.max_slip
 
 
+def test_box_turning_between_the_palms_is_slipping(lifted):
+    # The lifted record with the palms sliding 2 cm apart along x after the grip, one
+    # forward and one back (the box turns about its vertical axis between them): their
+    # midpoint stays where it was on the box, each palm slides over its face.
+    result, _ = lifted
+    record = result.record
+    grip = grip_index(record)
+    ramp = np.clip((np.arange(len(record.times)) - grip) / 20, 0, 1) * 0.02
+    palms = record.palms.copy()
+    palms[:, 0, 0] += ramp
+    palms[:, 1, 0] -= ramp
+    turned = judge(replace(record, palms=palms))
+    np.testing.assert_allclose(palms.mean(axis=1), record.palms.mean(axis=1))
+    assert turned.reason == "slipped" and turned.slip > 0.019
+    assert result.slip < 0.002  # the recorded palms did not slide
+
+
 def test_box_held_between_the_forearms_is_rejected(body):
     # A box behind the hands, between the forearms: lifted, but never touched by a palm.
     motion = scripted_grasp(body, 0.16, CENTRE, lift=0.10)
@@ -222,6 +240,24 @@ def test_unstable_simulation_is_a_failure_not_a_crash(motion, estimate, tmp_path
     assert not (tmp_path / "MUJOCO_LOG.TXT").exists()  # MuJoCo's warning went to the trial
 
 
+def test_a_warning_while_setting_up_a_trial_goes_to_the_trial(motion, tmp_path, monkeypatch):
+    # mj_forward in GraspScene.reset warns, here of a non-finite control, at time 0.
+    monkeypatch.chdir(tmp_path)
+    scene = scene_for()
+    reset = scene.reset
+
+    def bad_reset(angles):
+        reset(angles)
+        scene.data.ctrl[0] = np.nan
+        mujoco.mj_forward(scene.model, scene.data)
+
+    monkeypatch.setattr(scene, "reset", bad_reset)
+    with pytest.warns(RuntimeWarning, match="CTRL at ACTUATOR 0"):
+        run_trial(*motion, Box.of_width(0.16), CENTRE, stand=STAND, scene=scene,
+                  settings=TrialSettings(hold_time=0.1, min_hold=0.1))
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+
+
 @pytest.mark.parametrize(
     "kwargs, message",
     [
@@ -230,6 +266,9 @@ def test_unstable_simulation_is_a_failure_not_a_crash(motion, estimate, tmp_path
         ({"size": (0.12, 0.16)}, "depth, width, height"),
         ({"mass": 0.0}, "mass must be positive kg; got 0.0"),
         ({"friction": -1.0}, "friction must be non-negative; got -1.0"),
+        ({"friction": None}, "friction must be non-negative; got None"),
+        ({"mass": "0.15"}, "mass must be positive kg; got '0.15'"),
+        ({"mass": True}, "mass must be positive kg; got True"),
     ],
 )
 def test_bad_box_is_named(kwargs, message):
@@ -257,6 +296,7 @@ def test_bad_stand_is_named(kwargs, message):
         ({"min_hold": float("nan")}, "TrialSettings.min_hold must be a positive"),
         ({"record_every": 2.5}, "record_every must be an integer >= 1; got 2.5"),
         ({"physics": "fast"}, "TrialSettings.physics must be a robot.scene.Physics"),
+        ({"clip": "no"}, "TrialSettings.clip must be True or False; got 'no'"),
     ],
 )
 def test_bad_settings_are_named(kwargs, message):
@@ -285,6 +325,8 @@ def test_bad_trial_input_is_named(motion):
         run_trial(trajectory, times, box, [-0.28, np.nan, 0.65])
     with pytest.raises(TypeError, match="robot.grasp.Box"):
         run_trial(trajectory, times, (0.12, 0.16, 0.1), CENTRE)
+    with pytest.raises(TypeError, match="must be a robot.grasp.TrialSettings; got Physics"):
+        run_trial(trajectory, times, box, CENTRE, settings=Physics())
     with pytest.raises(ValueError, match="not above the stand's top"):
         run_trial(trajectory, times, box, CENTRE, stand=Stand((-0.20, 0.0)))
     with pytest.raises(ValueError, match="not narrower than the box"):
