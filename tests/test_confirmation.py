@@ -61,6 +61,54 @@ def test_no_success_and_success_everywhere():
     assert everything.runs == ((0.05, 0.20),)
 
 
+def pattern_run_many(pattern, lo=0.05, resolution=0.005):
+    """A run_many whose jobs are (value,): success where ``pattern`` (one bool per grid value)."""
+    calls = []
+
+    def run_many(jobs):
+        calls.append(len(jobs))
+        return [SimpleNamespace(success=bool(pattern[round((v - lo) / resolution)]))
+                for (v,) in jobs]
+
+    return run_many, calls
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_equals_a_blind_scan_when_every_run_and_gap_spans_the_coarse_step(seed):
+    # Random success sets on the 91 widths of 5-50 cm whose runs and gaps are each at
+    # least COARSE grid values long (the search's stated guarantee), any estimate.
+    rng = np.random.default_rng(seed)
+    values = grid((0.05, 0.50))
+    pattern, state = [], bool(rng.integers(2))
+    while len(pattern) < len(values):
+        pattern += [state] * int(rng.integers(4, 20))
+        state = not state
+    pattern = pattern[:len(values)]
+    if len(values) - (np.flatnonzero(np.diff(pattern))[-1] + 1 if any(np.diff(pattern)) else 0) < 4:
+        pattern[-4:] = [pattern[-5]] * 4  # keep the last run or gap COARSE long too
+    run_many, calls = pattern_run_many(pattern)
+    estimate = float(rng.uniform(0.0, 0.6))  # also outside the range: clipped to its ends
+    found = success_set(value, (0.05, 0.50), estimate, run_many=run_many)
+    blind = blind_scan(value, (0.05, 0.50), run_many=pattern_run_many(pattern)[0])
+    assert found.runs == blind.runs
+    np.testing.assert_array_equal(found.values, values[np.array(pattern)])
+    assert found.trials == sum(calls) == len(found.results) <= blind.trials == 91
+    assert all(r.success == pattern[round((v - 0.05) / 0.005)] for v, r in found.results.items())
+
+
+def test_single_values_at_the_ends_and_at_the_seed_are_found():
+    # Tried by every search: both ends of the range and the grid value nearest the estimate.
+    run_many, _ = synthetic((0.05, 0.05), (0.215, 0.215), (0.50, 0.50))
+    found = success_set(value, (0.05, 0.50), estimate=0.2149, run_many=run_many)
+    assert found.seed == 0.215
+    assert found.runs == ((0.05, 0.05), (0.215, 0.215), (0.50, 0.50))
+    # A range of 4 grid values (one coarse step) is tried at its ends only: a single
+    # success between them is missed, as documented.
+    run_many, calls = synthetic((0.06, 0.06))
+    short = success_set(value, (0.05, 0.065), estimate=0.05, run_many=run_many)
+    assert short.runs == () and short.trials == sum(calls) == 2
+
+
 @pytest.mark.parametrize(
     "kwargs, message",
     [
@@ -109,5 +157,8 @@ def test_trials_in_a_process_pool_give_the_same_results(scripted_row):
     with trial_pool(1) as pool:
         parallel = list(pool.map(trial, *zip(*[job_at(w) for w in widths], strict=True)))
     for w, result in zip(widths, parallel, strict=True):
-        assert result.reason == blind.results[w].reason and result.lift == blind.results[w].lift \
-            or (np.isnan(result.lift) and np.isnan(blind.results[w].lift))
+        expected = blind.results[w]
+        assert result.reason == expected.reason
+        np.testing.assert_array_equal([result.lift, result.slip, result.tilt, result.max_force],
+                                      [expected.lift, expected.slip, expected.tilt,
+                                       expected.max_force])
