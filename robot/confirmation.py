@@ -90,13 +90,22 @@ class SuccessSet:
         ])
 
 
+def _number(value):
+    """A real number (a 0-d numeric array too), not a bool or a string."""
+    if isinstance(value, np.ndarray):
+        return value.ndim == 0 and value.dtype.kind in "iuf"
+    return not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating))
+
+
 def grid(value_range, resolution=RESOLUTION) -> np.ndarray:
     """The grid values of ``value_range`` (lo, hi) metres at ``resolution``, both ends in."""
-    if not (np.isfinite(resolution) and resolution > 0):
+    if not (_number(resolution) and np.isfinite(resolution) and resolution > 0):
         raise ValueError(f"resolution must be positive metres; got {resolution!r}")
-    lo, hi = (float(v) for v in value_range)
-    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+    ends = tuple(value_range) if isinstance(value_range, (tuple, list, np.ndarray)) else ()
+    if not (len(ends) == 2 and all(_number(v) and np.isfinite(v) for v in ends)
+            and ends[0] < ends[1]):
         raise ValueError(f"value_range must be finite (lo, hi) with lo < hi; got {value_range!r}")
+    lo, hi = (float(v) for v in ends)
     steps = np.arange(int(np.floor((hi - lo) / resolution + 1e-9)) + 1)
     return np.round(lo + resolution * steps, 9)
 
@@ -114,7 +123,7 @@ def success_set(job_at: Callable[[float], tuple], value_range, estimate, *,
     values = grid(value_range, resolution)
     if isinstance(coarse, bool) or int(coarse) != coarse or coarse < 1:
         raise ValueError(f"coarse must be an integer >= 1 grid steps; got {coarse!r}")
-    if not np.isfinite(estimate):
+    if not (_number(estimate) and np.isfinite(estimate)):
         raise ValueError(f"estimate must be finite metres; got {estimate!r}")
     n = len(values)
     seed = int(np.clip(np.rint((estimate - values[0]) / resolution), 0, n - 1))
@@ -160,6 +169,8 @@ def blind_scan(job_at: Callable[[float], tuple], value_range, *, resolution=RESO
     """The reference :func:`success_set` finds: a trial at every grid value."""
     values = grid(value_range, resolution)
     outcomes = run_many([job_at(float(v)) for v in values])
+    if len(outcomes) != len(values):
+        raise ValueError(f"run_many returned {len(outcomes)} results for {len(values)} jobs")
     success = np.array([r.success for r in outcomes])
     return SuccessSet(
         runs=_runs(values, success), estimate=float("nan"), seed=float("nan"),

@@ -116,6 +116,11 @@ def test_single_values_at_the_ends_and_at_the_seed_are_found():
         ({"coarse": 0}, "coarse must be an integer >= 1 grid steps; got 0"),
         ({"value_range": (0.3, 0.1)}, r"value_range must be finite \(lo, hi\) with lo < hi"),
         ({"estimate": float("nan")}, "estimate must be finite metres; got nan"),
+        ({"estimate": None}, "estimate must be finite metres; got None"),
+        ({"resolution": "5 mm"}, "resolution must be positive metres; got '5 mm'"),
+        ({"resolution": True}, "resolution must be positive metres; got True"),
+        ({"value_range": (0.1,)}, r"value_range must be finite \(lo, hi\) with lo < hi"),
+        ({"value_range": "ab"}, r"value_range must be finite \(lo, hi\) with lo < hi"),
     ],
 )
 def test_bad_search_input_is_named(kwargs, message):
@@ -162,3 +167,10 @@ def test_trials_in_a_process_pool_give_the_same_results(scripted_row):
         np.testing.assert_array_equal([result.lift, result.slip, result.tilt, result.max_force],
                                       [expected.lift, expected.slip, expected.tilt,
                                        expected.max_force])
+
+
+def test_a_run_many_that_loses_results_is_named():
+    with pytest.raises(ValueError, match="run_many returned 0 results for 4 jobs"):
+        blind_scan(value, (0.05, 0.065), run_many=lambda jobs: [])
+    with pytest.raises(ValueError, match="run_many returned 0 results for 2 jobs"):
+        success_set(value, (0.05, 0.065), 0.05, run_many=lambda jobs: [])
