@@ -1,11 +1,14 @@
 """Grasp trials in contact simulation (robot.grasp): the success test on scripted trials."""
 
+import inspect
+import re
 from dataclasses import replace
 
 import mujoco
 import numpy as np
 import pytest
 
+import robot.grasp
 from robot.estimate import estimate_grasp
 from robot.grasp import (
     FORCE_PAIRS,
@@ -212,9 +215,13 @@ def test_same_trial_twice_gives_the_same_result(motion, lifted):
 
 
 def test_every_reason_is_defined():
-    assert "lifted" in REASONS and all(isinstance(v, str) and v for v in REASONS.values())
-    for reason in ("not in the palms", "slipped", "tilted", "hit the stand", "not raised"):
-        assert reason in REASONS
+    # Every outcome string the module can return is defined in REASONS, and nothing more.
+    source = inspect.getsource(robot.grasp)
+    returned = set(re.findall(r'reason = "([^"]+)"', source))
+    returned |= set(re.findall(r'reason = "[^"]+" if .* else "([^"]+)"', source))
+    returned |= set(re.findall(r'failure\("([^"]+)"\)', source))
+    assert returned == set(REASONS) and len(REASONS) == 12
+    assert all(isinstance(v, str) and v for v in REASONS.values())
 
 
 def test_joint_beyond_its_limit_is_reported(body, motion, estimate):
