@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robot.grasp import Box, TrialSettings, arm_reach, scene_for, trial
+from robot.grasp import Box, TrialSettings, _number, arm_reach, scene_for, trial
 
 #: Box widths searched, metres: from 5 cm, wider than the default stand's top
 #: (:class:`robot.grasp.Stand`, 4 cm) so the palms cannot land on it, to a box
@@ -88,13 +88,6 @@ class SuccessSet:
                 round((a - lo) / self.resolution), round((b - lo) / self.resolution) + 1), 9)
             for a, b in self.runs
         ])
-
-
-def _number(value):
-    """A real number (a 0-d numeric array too), not a bool or a string."""
-    if isinstance(value, np.ndarray):
-        return value.ndim == 0 and value.dtype.kind in "iuf"
-    return not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating))
 
 
 def grid(value_range, resolution=RESOLUTION) -> np.ndarray:

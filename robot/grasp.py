@@ -87,6 +87,9 @@ _ROBOT = ("left hand", "right hand", "left arm", "right arm", "body")
 
 
 def _number(value):
+    """A real number (a 0-d numeric array too), not a bool or a string."""
+    if isinstance(value, np.ndarray):
+        return value.ndim == 0 and value.dtype.kind in "iuf"
     return not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating))
 
 
