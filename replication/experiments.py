@@ -3,29 +3,33 @@
 This module ties the body-agnostic Mimesis Model (:mod:`mimesis`) to a body
 (:mod:`robot`). For each scenario, two proto symbols trained on the human
 demonstrations are mixed with the paper's coefficients, a motion is generated
-from each mixture, and the iCub replays it: Pinocchio forward kinematics gives
-the first estimate of the box it grasps, MuJoCo confirms it (training, Tables I
-and III). A line is fitted from coefficient to effect; for untrained boxes the
-line gives coefficients, and the motions generated with them are tried on
+from each mixture with each of :data:`GENERATION_SEEDS`, and the iCub replays it
+in one scene fixed for the whole scenario (:func:`scenario_scene`): MuJoCo finds
+every box width (or height) the motion lifts (its success set), and the motion's
+effect is one statistic of that set (:func:`effect_of`). A line is fitted from
+coefficient to effect over every seed's points; for untrained boxes the line gives
+coefficients, and the motions generated with them (one per seed) are tried on
 boxes of exactly those sizes or heights (testing, Tables II and IV).
 
-The paper's test values (27, 30, 36, 40 cm in its trained 25-43 cm; 50, 55,
-60, 63 cm in 49-64 cm) are moved to the same relative positions inside our own
-trained ranges, because our robot's ranges are not the paper's.
+Everything that decides a number is fixed here before any trial runs: the scene
+rule, the seeds, the statistic, the grids, the physics variants and the
+threshold factors. The paper's test values (27, 30, 36, 40 cm in its trained
+25-43 cm; 50, 55, 60, 63 cm in 49-64 cm) are moved to the same relative positions
+inside our own trained ranges, because our robot's ranges are not the paper's.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from mimesis import EffectModel, LeftToRightHMM, generate, interpolate
-from mimesis.demonstrations import PRIMITIVES, load_primitive
+from mimesis.demonstrations import PRIMITIVES, load_primitive, load_scenes
 from replication.paper import paper_table
-from robot.confirmation import Confirmation, confirm_height, confirm_size, trial_pool
 from robot.estimate import GraspEstimate, estimate_grasp
-from robot.grasp import Box, TrialResult, TrialSettings, run_trial
+from robot.grasp import Box, TrialSettings, arm_reach
+from robot.human import ANTHROPOMETRY, BODY_HEIGHT
 from robot.icub import load_icub
 from robot.kinematics import Body, LimitViolation
 
@@ -37,16 +41,40 @@ N_STATES = 10
 #: Sampled motions averaged into one generated motion (Huang 2013 Sec. II-D; the
 #: reference C++ code also uses 30).
 N_SAMPLES = 30
-#: Seed of every generation: the same random numbers for every mixture, so that a
-#: table's rows differ by their coefficients, not by their draws.
-GENERATION_SEED = 0
+#: Seeds of the generation, fixed before any trial: every mixture is generated once
+#: per seed, with the same seeds for every mixture, so that a table's rows differ by
+#: their coefficients and the spread over seeds shows what the draw alone changes.
+#: ``python -m replication reproduce --seeds N`` runs more.
+GENERATION_SEEDS = (0, 1, 2, 3, 4)
 #: Coefficients of the first primitive in the training rows (Tables I and III).
 TRAINING_COEFFICIENTS = (0.0, 0.2, 0.5, 0.8, 1.0)
+#: Coefficients of the second primitive in the success maps (11 values, step 0.1).
+MAP_COEFFICIENTS = tuple(round(0.1 * k, 1) for k in range(11))
 #: Every MuJoCo trial of the experiments. A generated motion may pass a joint limit
 #: (the paper warns of it for extrapolation); the robot's position control cannot
 #: go there, so the set-points are clipped, and :attr:`Motion.violations` and each
 #: trial's ``violations`` report where and by how much.
 TRIAL_SETTINGS = TrialSettings(clip=True)
+#: Fine resolution of every success set, metres (the issue's 5 mm).
+RESOLUTION = 0.005
+#: Step of the coarse scan that starts every success set and of the success maps,
+#: metres: four fine steps, so that a run of successes narrower than 2 cm can be
+#: missed by the scan; the maps show it where it matters.
+COARSE_STEP = 0.02
+#: The grids searched, metres: box widths from a box the palms can just pinch to one
+#: wider than the iCub's elbows are apart; box-centre heights from below the iCub's
+#: waist to above its head (the arms reach about 0.38 m from the shoulders at 0.79 m).
+WIDTH_RANGE = (0.02, 0.40)
+HEIGHT_RANGE = (0.40, 1.00)
+#: The stand's top, as a fraction of the narrowest box it carries in the squeezing
+#: direction (and of the box depth along x): narrower than every box tested, so that
+#: palms closing on a box can never land on the stand instead.
+STAND_FRACTION = 0.75
+#: Threshold factors of the sensitivity study: each success threshold moved by -50 %
+#: and +50 %, one at a time, on the recorded trials.
+THRESHOLD_FACTORS = (0.5, 1.5)
+#: The success thresholds of :class:`~robot.grasp.TrialSettings` the study moves.
+THRESHOLDS = ("min_lift", "max_slip", "max_tilt")
 
 
 @dataclass(frozen=True)
@@ -70,55 +98,115 @@ SCENARIOS = {
 }
 
 
+def get_scenario(name) -> Scenario:
+    """The scenario called ``name`` (``"size"`` or ``"height"``), or a ValueError naming it."""
+    if name not in SCENARIOS:
+        raise ValueError(f"unknown scenario {name!r}; choose one of {sorted(SCENARIOS)}")
+    return SCENARIOS[name]
+
+
+# --- The scene of a scenario: fixed by a rule, before any trial -------------------------
+
+
+def body_scale() -> float:
+    """The iCub's size relative to the demonstrator: the ratio of their shoulder heights.
+
+    The iCub's shoulders stand about 0.79 m above its soles, the demonstrator's
+    0.818 x 1.75 m (Winter's anthropometry, :mod:`robot.human`).
+    """
+    shoulders, _ = arm_reach()
+    return float(shoulders[:, 2].mean() / (ANTHROPOMETRY["shoulder_height"] * BODY_HEIGHT))
+
+
+@dataclass(frozen=True)
+class ScenarioScene:
+    """The one scene of a scenario, the same for every row, motion and seed.
+
+    The box is ``depth`` x width x ``height`` metres; in the size scenario its
+    width is the tested value and its centre is fixed at ``centre``; in the
+    height scenario the width is ``width`` and the tested value is the centre's
+    height above the floor, ``centre[2]`` being unused. The stand is a post under
+    the box centre, from the floor to the box bottom, with a ``stand_top``
+    (x, y) metres narrower than every box it carries. ``values`` is the grid of
+    tested widths or heights, metres.
+    """
+
+    quantity: str
+    depth: float
+    height: float
+    width: float | None
+    centre: np.ndarray
+    stand_top: tuple[float, float]
+    values: np.ndarray
+
+    def placement(self, value) -> tuple[Box, np.ndarray]:
+        """The box and its centre (3,) metres for a tested width or height ``value``."""
+        value = float(value)
+        if self.quantity == "size":
+            return Box(size=(self.depth, value, self.height)), self.centre.copy()
+        return Box(size=(self.depth, self.width, self.height)), np.r_[self.centre[:2], value]
+
+
+def grid(value_range, step=RESOLUTION) -> np.ndarray:
+    """The grid ``lo, lo + step, ..., hi`` metres, rounded to the micrometre."""
+    lo, hi = value_range
+    if not (step > 0 and hi > lo):
+        raise ValueError(f"a grid needs hi > lo and a positive step; got {value_range}, {step}")
+    n = int(np.floor((hi - lo) / step + 1e-9))
+    return np.round(lo + step * np.arange(n + 1), 6)
+
+
+def scenario_scene(scenario: Scenario, body: Body | None = None, data_dir=None) -> ScenarioScene:
+    """The scene rule, stated before any trial and independent of the motion under test.
+
+    - **Box dimensions** are the demonstrated boxes scaled to the iCub by
+      :func:`body_scale` (the paper's human boxes for a human body, ours for the
+      iCub): the mean of the scenario's two demonstrated boxes. In the size
+      scenario the width is the tested value (depth and height from the two
+      boxes); in the height scenario the width is the scaled demonstrated width.
+    - **Box position** is where the iCub's own palms meet when it replays the
+      demonstrations of the two primitives: the mean of the forward-kinematics
+      box centres (:func:`robot.estimate.estimate_grasp`) over all their training
+      recordings, on the robot's midplane (y = 0). The size scenario keeps the
+      whole centre; the height scenario keeps its distance (x) and tests heights.
+    - **The stand** reaches from the floor to the box bottom, under the box
+      centre, with a top :data:`STAND_FRACTION` of the narrowest box in the
+      squeezing direction (and of the box depth along x).
+    """
+    body = body if body is not None else load_icub()
+    scale = body_scale()
+    demonstrated = load_scenes(data_dir)["primitives"]
+    boxes = np.array([demonstrated[p]["box_size_m"] for p in scenario.primitives]) * scale
+    depth, width, height = boxes.mean(axis=0)
+    centres = []
+    for name in scenario.primitives:
+        demos = load_primitive(name, data_dir)
+        centres += [estimate_grasp(body, q, t).box_centre
+                    for q, t in zip(demos.sequences, demos.times, strict=True)]
+    centre = np.mean(centres, axis=0)
+    centre[1] = 0.0
+    if scenario.quantity == "size":
+        values = grid(WIDTH_RANGE)
+        narrowest = float(values[0])
+        return ScenarioScene("size", float(depth), float(height), None, centre,
+                             (STAND_FRACTION * depth, STAND_FRACTION * narrowest), values)
+    return ScenarioScene("height", float(depth), float(height), float(width), centre,
+                         (STAND_FRACTION * depth, STAND_FRACTION * width), grid(HEIGHT_RANGE))
+
+
+# --- Motions --------------------------------------------------------------------------
+
+
 @dataclass(frozen=True)
 class Motion:
-    """A motion generated from a mixture: ``coefficients`` (2,), ``trajectory`` (T, 8)
-    radians, ``times`` (T,) seconds, and the joint-limit excursions found in it."""
+    """A motion generated from a mixture with one seed: ``coefficients`` (2,),
+    ``trajectory`` (T, 8) radians, ``times`` (T,) seconds, and its joint-limit excursions."""
 
     coefficients: np.ndarray
+    seed: int
     trajectory: np.ndarray
     times: np.ndarray
     violations: tuple[LimitViolation, ...]
-
-
-@dataclass(frozen=True)
-class TrainingRow:
-    """One row of Table I or III: a mixture, its FK estimate and its MuJoCo confirmation.
-
-    ``size`` is the search over box widths at the estimated box centre; for the
-    height scenario ``height`` is the search over box heights with a box of the
-    confirmed width (``None`` in the size scenario, or when no width held).
-    """
-
-    motion: Motion
-    estimate: GraspEstimate
-    size: Confirmation
-    height: Confirmation | None
-
-
-@dataclass(frozen=True)
-class TestingRow(TrainingRow):
-    """One row of Table II or IV: a target, the predicted mixture, and the trial on the target.
-
-    ``target`` (metres) stands for the paper's ``paper_target`` (see
-    :func:`mapped_targets`); ``trial`` is the MuJoCo trial of the generated motion
-    on a box of exactly the target width, or at exactly the target height (with
-    the confirmed width; ``None`` if no width held).
-    """
-
-    target: float
-    paper_target: float
-    trial: TrialResult | None
-
-
-@dataclass(frozen=True)
-class ScenarioResult:
-    """Everything one scenario computes."""
-
-    scenario: Scenario
-    training: tuple[TrainingRow, ...]
-    effect: EffectModel
-    testing: tuple[TestingRow, ...]
 
 
 def train_models(primitives=PRIMITIVES, n_states=N_STATES, data_dir=None):
@@ -129,78 +217,19 @@ def train_models(primitives=PRIMITIVES, n_states=N_STATES, data_dir=None):
     }
 
 
-def generate_motion(models, primitives, coefficients, body: Body, seed=GENERATION_SEED):
+def generate_motion(models, primitives, coefficients, body: Body, seed: int):
     """Interpolate ``models[primitives]`` with ``coefficients`` (Eq. 5-11), generate (Sec. II-D).
 
-    The motion is checked against ``body``'s joint limits; excursions are kept in
-    :attr:`Motion.violations`, never clipped here.
+    ``seed`` seeds the sampling of the generation. The motion is checked against
+    ``body``'s joint limits; excursions are kept in :attr:`Motion.violations`, never
+    clipped here.
     """
     coefficients = np.asarray(coefficients, dtype=float)
     model = interpolate([models[p] for p in primitives], coefficients)
     trajectory = generate(model, N_SAMPLES, random_state=seed)
     times = np.arange(len(trajectory)) / SAMPLE_RATE_HZ
     violations = tuple(body.limit_violations(trajectory, times))
-    return Motion(coefficients, trajectory, times, violations)
-
-
-def confirm(quantity, motion: Motion, estimate: GraspEstimate, pool, progress=False):
-    """Confirm a motion's FK estimate in MuJoCo; returns the ``(size, height)`` searches.
-
-    The width search always runs: it finds the boxes the motion squeezes at the
-    estimated centre. A box exactly as wide as the estimate is merely touched, so
-    the height search uses the centre of the confirmed widths.
-    """
-    size = confirm_size(motion.trajectory, motion.times, estimate, settings=TRIAL_SETTINGS,
-                        pool=pool, progress=progress)
-    if quantity == "size" or size.reported is None:
-        return size, None
-    return size, confirm_height(motion.trajectory, motion.times, estimate, width=size.reported,
-                                settings=TRIAL_SETTINGS, pool=pool, progress=progress)
-
-
-def measured(row: TrainingRow) -> float | None:
-    """The effect a row's motion achieved, metres: the centre of its confirmed interval."""
-    return (row.size if row.height is None else row.height).reported
-
-
-def run_training(scenario: Scenario, models, body: Body, pool, progress=False):
-    """Tables I / III: the effect of each training mixture, estimated then confirmed."""
-    rows = []
-    for c in TRAINING_COEFFICIENTS:
-        motion = generate_motion(models, scenario.primitives, (c, 1.0 - c), body)
-        estimate = estimate_grasp(body, motion.trajectory, motion.times)
-        rows.append(TrainingRow(motion, estimate,
-                                *confirm(scenario.quantity, motion, estimate, pool, progress)))
-    return tuple(rows)
-
-
-def fit_effect(rows) -> EffectModel:
-    """The learning step (Sec. II-E): a line from the second coefficient to the confirmed effect.
-
-    Rows whose motion grasped nothing in MuJoCo have no effect and are left out;
-    at least three must remain.
-    """
-    grasped = [r for r in rows if measured(r) is not None]
-    if len(grasped) < 3:
-        raise ValueError(
-            f"only {len(grasped)} of {len(rows)} training motions grasped a box in MuJoCo; "
-            "a line needs at least 3"
-        )
-    coefficients = np.array([r.motion.coefficients for r in grasped])
-    return EffectModel().fit(coefficients, np.array([measured(r) for r in grasped]))
-
-
-def mapped_targets(scenario: Scenario, effect: EffectModel):
-    """The paper's test values moved to the same relative positions in our trained range.
-
-    Returns ``(targets, paper_targets)``, both ``(4,)`` metres.
-    """
-    training, testing = (paper_table(n) for n in scenario.tables)
-    paper_lo, paper_hi = training.values_cm.min() / 100, training.values_cm.max() / 100
-    paper_targets = testing.values_cm / 100
-    relative = (paper_targets - paper_lo) / (paper_hi - paper_lo)
-    lo, hi = effect.effect_range_
-    return lo + relative * (hi - lo), paper_targets
+    return Motion(coefficients, int(seed), trajectory, times, violations)
 
 
 def fk_value(quantity, estimate: GraspEstimate) -> float:
@@ -208,59 +237,127 @@ def fk_value(quantity, estimate: GraspEstimate) -> float:
     return estimate.box_size if quantity == "size" else estimate.box_height
 
 
-def target_box(quantity, estimate: GraspEstimate, size: Confirmation, target):
-    """The ``(box, centre)`` of a target: exactly the target width at the estimated centre,
-    or the confirmed width at exactly the target height; ``None`` if no width held."""
-    if quantity == "size":
-        return Box.of_width(target), estimate.box_centre
-    if size.reported is None:
-        return None
-    return Box.of_width(size.reported), np.r_[estimate.box_centre[:2], target]
+# --- The statistic of a success set ---------------------------------------------------
 
 
-def try_target(quantity, motion: Motion, estimate: GraspEstimate, size: Confirmation, target):
-    """One MuJoCo trial of ``motion`` on its :func:`target_box`; ``None`` if there is none."""
-    placed = target_box(quantity, estimate, size, target)
-    if placed is None:
-        return None
-    return run_trial(motion.trajectory, motion.times, *placed, settings=TRIAL_SETTINGS)
+def success_runs(values, successes) -> list[tuple[float, float]]:
+    """The maximal runs of consecutive successes: ``(first, last)`` value of each run.
 
-
-def run_testing(scenario: Scenario, models, effect: EffectModel, body: Body, pool,
-                progress=False):
-    """Tables II / IV: untrained targets -> predicted coefficients -> motions -> MuJoCo."""
-    targets, paper_targets = mapped_targets(scenario, effect)
-    rows = []
-    for target, paper_target, coefficients in zip(targets, paper_targets,
-                                                  effect.inverse(targets), strict=True):
-        motion = generate_motion(models, scenario.primitives, coefficients, body)
-        estimate = estimate_grasp(body, motion.trajectory, motion.times)
-        size, height = confirm(scenario.quantity, motion, estimate, pool, progress)
-        rows.append(TestingRow(
-            motion, estimate, size, height, float(target), float(paper_target),
-            try_target(scenario.quantity, motion, estimate, size, target),
-        ))
-    return tuple(rows)
-
-
-def run_scenario(name, models=None, body=None, pool=None, progress=False) -> ScenarioResult:
-    """Train, learn and test one scenario (``"size"`` or ``"height"``) end to end.
-
-    ``models`` default to :func:`train_models`; ``body`` to the iCub; ``pool`` to a
-    fresh two-process pool of MuJoCo workers.
+    ``values`` are sorted grid values (the ones tried) and ``successes`` their
+    booleans; adjacent entries of ``values`` count as consecutive.
     """
-    if name not in SCENARIOS:
-        raise ValueError(f"unknown scenario {name!r}; choose one of {sorted(SCENARIOS)}")
-    scenario = SCENARIOS[name]
-    models = models if models is not None else train_models(scenario.primitives)
-    body = body if body is not None else load_icub()
-    own_pool = pool is None
-    pool = trial_pool() if own_pool else pool
-    try:
-        training = run_training(scenario, models, body, pool, progress)
-        effect = fit_effect(training)
-        testing = run_testing(scenario, models, effect, body, pool, progress)
-    finally:
-        if own_pool:
-            pool.shutdown()
-    return ScenarioResult(scenario, training, effect, testing)
+    runs, start = [], None
+    for k, (value, ok) in enumerate(zip(values, successes, strict=True)):
+        if ok and start is None:
+            start = value
+        if start is not None and (not ok or k == len(values) - 1):
+            runs.append((float(start), float(value if ok else values[k - 1])))
+            start = None
+    return runs
+
+
+def effect_of(runs, estimate_value) -> float | None:
+    """The effect of a motion, chosen before any result: the centre of its widest run.
+
+    ``runs`` are the (lo, hi) metres of every run of successes; a tie in width goes
+    to the run whose centre is nearest the FK ``estimate_value``. ``None`` when
+    the motion lifted nothing.
+    """
+    if not runs:
+        return None
+    widest = max(hi - lo for lo, hi in runs)
+    tied = [(lo + hi) / 2 for lo, hi in runs if hi - lo >= widest - 1e-9]
+    return float(min(tied, key=lambda c: abs(c - estimate_value)))
+
+
+# --- Runs, rows and results -----------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TrainingRun:
+    """One training mixture with one seed: its motion, FK estimate and success set.
+
+    ``results`` maps every tried value (metres) to its TrialResult; ``runs`` are
+    the (lo, hi) runs of successes on the fine grid; ``effect`` is
+    :func:`effect_of` them (None: nothing lifted); ``trials`` and
+    ``blind_trials`` count the MuJoCo trials used and those of a blind scan.
+    """
+
+    motion: Motion
+    estimate: GraspEstimate
+    results: dict
+    runs: tuple[tuple[float, float], ...]
+    effect: float | None
+    trials: int
+    blind_trials: int
+
+
+@dataclass(frozen=True)
+class TestingRun:
+    """One untrained target with one seed: the predicted mixture's motion on the target box."""
+
+    target: float  #: metres, the box width or height tried
+    paper_target: float  #: metres, the paper's target it stands for
+    motion: Motion
+    estimate: GraspEstimate
+    trial: object  #: the TrialResult on the target box
+
+
+@dataclass(frozen=True)
+class ScenarioResult:
+    """Everything one scenario computes (every seed)."""
+
+    scenario: Scenario
+    scene: ScenarioScene
+    seeds: tuple[int, ...]
+    training: tuple[TrainingRun, ...]
+    effect: EffectModel
+    testing: tuple[TestingRun, ...]
+
+
+def fit_effect(runs) -> EffectModel:
+    """The learning step (Sec. II-E): a line from c_2 to the effect, over every seed's points.
+
+    Runs whose motion lifted nothing have no effect and are left out; at least
+    three must remain.
+    """
+    held = [r for r in runs if r.effect is not None]
+    if len(held) < 3:
+        raise ValueError(f"only {len(held)} of {len(runs)} training motions lifted a box in "
+                         "MuJoCo; a line needs at least 3")
+    return EffectModel().fit(np.array([r.motion.coefficients for r in held]),
+                             np.array([r.effect for r in held]))
+
+
+def trained_range(runs) -> tuple[float, float]:
+    """The trained range of effects, metres: lowest and highest per-mixture median over seeds."""
+    medians = [np.median(effects) for effects in effects_by_mixture(runs).values() if effects]
+    if len(medians) < 2:
+        raise ValueError(f"a trained range needs two mixtures that lifted a box; got "
+                         f"{len(medians)}")
+    return float(min(medians)), float(max(medians))
+
+
+def effects_by_mixture(runs) -> dict[float, list[float]]:
+    """The effects (metres) of every seed, keyed by the mixture's c_2, in coefficient order."""
+    grouped: dict[float, list[float]] = {}
+    for run in runs:
+        key = round(float(run.motion.coefficients[1]), 6)
+        grouped.setdefault(key, [])
+        if run.effect is not None:
+            grouped[key].append(run.effect)
+    return grouped
+
+
+def mapped_targets(scenario: Scenario, trained: tuple[float, float]):
+    """The paper's test values moved to the same relative positions in our ``trained`` range.
+
+    ``trained`` is (lo, hi) metres (:func:`trained_range`). Returns ``(targets,
+    paper_targets)``, both ``(4,)`` metres.
+    """
+    training, testing = (paper_table(n) for n in scenario.tables)
+    paper_lo, paper_hi = training.values_cm.min() / 100, training.values_cm.max() / 100
+    paper_targets = testing.values_cm / 100
+    relative = (paper_targets - paper_lo) / (paper_hi - paper_lo)
+    lo, hi = trained
+    return lo + relative * (hi - lo), paper_targets

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from mimesis import EffectModel
+
 PAPER_TABLES = Path(__file__).resolve().parents[1] / "data" / "paper" / "huang2013_tables.csv"
 """The transcribed file of the paper's Tables I-IV."""
 
@@ -121,6 +123,20 @@ def paper_table(number: int, path: str | Path = PAPER_TABLES) -> PaperTable:
     if number not in ROMAN:
         raise ValueError(f"the paper has Tables 1-4 (I-IV), not {number!r}")
     return read_paper_tables(path)[number]
+
+
+def paper_effect(number: int, path: str | Path = PAPER_TABLES):
+    """The paper's regression (Sec. II-E) fitted to its training Table ``number`` (1 or 3).
+
+    The one place the paper's line is computed: a :class:`~mimesis.EffectModel` of the
+    printed values (centimetres) on the printed second coefficient. The book's Fig. 6 / 9,
+    the line summaries and the paper's self-check all use it.
+    """
+    table = paper_table(number, path)
+    if table.role != "training":
+        raise ValueError(f"{table.name} is a testing table; the paper fitted its line to "
+                         "Table I or III")
+    return EffectModel().fit(table.coefficients, table.values_cm)
 
 
 def _check_row(row: dict[str, str], path: Path, line: int) -> int:

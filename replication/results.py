@@ -1,29 +1,27 @@
-"""Tables I-IV as rows: our values beside the paper's, for the book and for CSV files.
+"""Tables I-IV and their companions as rows: our values beside the paper's, for book and CSV.
 
-One function turns a :class:`~replication.experiments.ScenarioResult` into the
-rows of the paper's training or testing table; the notebooks show those rows as
-Markdown and :func:`write_csv` writes the same rows to ``data/results/``. Lengths
-are in centimetres, as in the paper.
+Each function turns what :mod:`replication.experiments` computes into the rows
+of one table; the notebooks show those rows as Markdown and :func:`write_csv`
+writes the same rows to ``data/results/``. Lengths are in centimetres, as in the
+paper. Over seeds, a training row gives the median and range of the effect, a
+testing row the number of seeds whose motion lifted the target box.
 """
 
 from __future__ import annotations
 
 import csv
-from functools import partial
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
 
-from mimesis import EffectModel
 from replication.experiments import (
     SCENARIOS,
-    TRIAL_SETTINGS,
     ScenarioResult,
+    effects_by_mixture,
     fk_value,
-    measured,
 )
-from replication.paper import paper_table
-from robot.grasp import Box, check_placement, run_trial
+from replication.paper import paper_effect, paper_table
 
 CM = 100.0  #: centimetres per metre
 
@@ -32,11 +30,9 @@ def _cm(value):
     return None if value is None else round(float(value) * CM, 1)
 
 
-def _interval(confirmation):
-    if confirmation is None or confirmation.interval is None:
-        return "none"
-    lo, hi = confirmation.interval
-    return f"{lo * CM:.1f}-{hi * CM:.1f}"
+def runs_text(runs) -> str:
+    """Every run of successes as text, e.g. ``"6.0-8.5; 10.0-17.5"`` cm, or ``"none"``."""
+    return "; ".join(f"{lo * CM:.1f}-{hi * CM:.1f}" for lo, hi in runs) or "none"
 
 
 def _mixture(primitives, coefficients):
@@ -50,78 +46,111 @@ def _excursions(motion):
     return "; ".join(str(v) for v in motion.violations) or "none"
 
 
-def _trials(row):
-    searches = [c for c in (row.size, row.height) if c is not None]
-    return sum(c.trials for c in searches), sum(c.blind_trials for c in searches)
+def seeds_rows(result: ScenarioResult) -> list[dict]:
+    """``seeds.csv``: one row per table, row and seed; the effect (training) or outcome (testing)."""
+    scenario = result.scenario
+    training, testing = scenario.tables
+    rows = []
+    mixtures = list(effects_by_mixture(result.training))
+    for run in result.training:
+        rows.append({
+            "scenario": scenario.name, "table": training,
+            "row": mixtures.index(round(float(run.motion.coefficients[1]), 6)) + 1,
+            "seed": run.motion.seed,
+            **_mixture(("first", "second"), run.motion.coefficients),
+            "target_cm": None,
+            "fk_estimate_cm": _cm(fk_value(scenario.quantity, run.estimate)),
+            "runs_cm": runs_text(run.runs), "effect_cm": _cm(run.effect), "outcome": None,
+            "trials": run.trials, "blind_trials": run.blind_trials,
+            "limit_excursions": _excursions(run.motion),
+        })
+    targets = sorted({t.target for t in result.testing})
+    for run in result.testing:
+        rows.append({
+            "scenario": scenario.name, "table": testing, "row": targets.index(run.target) + 1,
+            "seed": run.motion.seed,
+            **_mixture(("first", "second"), run.motion.coefficients),
+            "target_cm": _cm(run.target),
+            "fk_estimate_cm": _cm(fk_value(scenario.quantity, run.estimate)),
+            "runs_cm": None, "effect_cm": None, "outcome": run.trial.reason,
+            "trials": 1, "blind_trials": 1, "limit_excursions": _excursions(run.motion),
+        })
+    return rows
 
 
 def training_rows(result: ScenarioResult) -> list[dict]:
-    """Table I (size) or III (height): one dict per training mixture."""
-    paper = paper_table(result.scenario.tables[0])
+    """Table I (size) or III (height): one dict per mixture, aggregated over the seeds."""
+    scenario = result.scenario
+    paper = paper_table(scenario.tables[0])
+    grouped = effects_by_mixture(result.training)
     rows = []
-    for row, paper_value in zip(result.training, paper.values_cm, strict=True):
-        trials, blind = _trials(row)
-        entry = {
-            **_mixture(result.scenario.primitives, row.motion.coefficients),
-            "fk_estimate_cm": _cm(fk_value(result.scenario.quantity, row.estimate)),
-            "width_interval_cm": _interval(row.size),
-        }
-        if result.scenario.quantity == "height":
-            entry["height_interval_cm"] = _interval(row.height)
-        entry.update({
-            "ours_cm": _cm(measured(row)),
+    for (c2, effects), paper_c, paper_value in zip(grouped.items(), paper.coefficients,
+                                                   paper.values_cm, strict=True):
+        runs = [r for r in result.training if round(float(r.motion.coefficients[1]), 6) == c2]
+        if not np.isclose(paper_c[1], c2):
+            raise ValueError(f"mixture c_2 = {c2} is not the paper's {paper_c[1]} of "
+                             f"{paper.name}")
+        fk = [fk_value(scenario.quantity, r.estimate) for r in runs]
+        rows.append({
+            **_mixture(scenario.primitives, (1 - c2, c2)),
+            "fk_median_cm": _cm(np.median(fk)),
+            "seeds_lifted": len(effects),
+            "n_seeds": len(runs),
+            "effect_median_cm": _cm(np.median(effects)) if effects else None,
+            "effect_min_cm": _cm(min(effects)) if effects else None,
+            "effect_max_cm": _cm(max(effects)) if effects else None,
             "paper_cm": float(paper_value),
-            "trials": trials,
-            "blind_trials": blind,
-            "limit_excursions": _excursions(row.motion),
+            "trials": sum(r.trials for r in runs),
+            "blind_trials": sum(r.blind_trials for r in runs),
+            "seeds_with_excursions": sum(bool(r.motion.violations) for r in runs),
         })
-        rows.append(entry)
     return rows
 
 
 def testing_rows(result: ScenarioResult) -> list[dict]:
-    """Table II (size) or IV (height): one dict per untrained target."""
-    first, second = result.scenario.primitives
-    paper = paper_table(result.scenario.tables[1])
+    """Table II (size) or IV (height): one dict per target, counted over the seeds."""
+    scenario = result.scenario
+    first, second = scenario.primitives
+    paper = paper_table(scenario.tables[1])
+    targets = sorted({t.target for t in result.testing})
     rows = []
-    for row, paper_c in zip(result.testing, paper.coefficients, strict=True):
-        trials, blind = _trials(row)
-        trial = row.trial
+    for target, paper_c in zip(targets, paper.coefficients, strict=True):
+        runs = [r for r in result.testing if r.target == target]
+        reasons = Counter(r.trial.reason for r in runs)
+        lifts = [r.trial.lift for r in runs if r.trial.success]
         rows.append({
-            "paper_target_cm": _cm(row.paper_target),
-            "target_cm": _cm(row.target),
-            **_mixture((first, second), row.motion.coefficients),
+            "paper_target_cm": _cm(runs[0].paper_target),
+            "target_cm": _cm(target),
+            **_mixture((first, second), runs[0].motion.coefficients),
             f"paper_c_{first}": float(paper_c[0]),
             f"paper_c_{second}": float(paper_c[1]),
-            "fk_estimate_cm": _cm(fk_value(result.scenario.quantity, row.estimate)),
-            "outcome": "no width held" if trial is None else trial.reason,
-            "lift_cm": None if trial is None or not np.isfinite(trial.lift) else _cm(trial.lift),
-            "interval_cm": _interval(row.size if result.scenario.quantity == "size"
-                                     else row.height),
-            "trials": trials + (trial is not None),
-            "blind_trials": blind,
-            "limit_excursions": _excursions(row.motion),
+            "seeds_lifted": reasons.get("lifted", 0),
+            "n_seeds": len(runs),
+            "outcomes": "; ".join(f"{reason} {n}" for reason, n in sorted(reasons.items())),
+            "lift_median_cm": _cm(np.median(lifts)) if lifts else None,
+            "seeds_with_excursions": sum(bool(r.motion.violations) for r in runs),
         })
     return rows
 
 
 def effect_summary(result: ScenarioResult) -> dict:
-    """The learned line (Fig. 6 / 9): effect = intercept + slope * c_second, in cm."""
+    """The learned line (Fig. 6 / 9) over every seed's points: effect = a + b c_second, in cm."""
     return _line_summary(result.scenario.name, f"c_{result.scenario.primitives[1]}",
                          result.effect, CM)
 
 
 def paper_effect_summary(scenario_name: str) -> dict:
     """The same line fitted to the paper's Table I (or III), as :func:`effect_summary`."""
-    training = paper_table(SCENARIOS[scenario_name].tables[0])
-    effect = EffectModel().fit(training.coefficients, training.values_cm)
-    return _line_summary(scenario_name, f"c_{training.labels[1]}", effect, 1.0)
+    number = SCENARIOS[scenario_name].tables[0]
+    return _line_summary(scenario_name, f"c_{paper_table(number).labels[1]}",
+                         paper_effect(number), 1.0)
 
 
-def _line_summary(name, regressor, effect: EffectModel, to_cm):
+def _line_summary(name, regressor, effect, to_cm):
     return {
         "scenario": name,
         "regressor": regressor,
+        "points": len(effect.loo_predictions_),
         "intercept_cm": round(effect.intercept_ * to_cm, 2),
         "slope_cm": round(effect.coef_ * to_cm, 2),
         "r2": round(effect.r2_, 4),
@@ -129,29 +158,15 @@ def _line_summary(name, regressor, effect: EffectModel, to_cm):
     }
 
 
-def write_csv(path, rows: list[dict]) -> Path:
-    """Write ``rows`` (dicts with the same keys) to ``path`` as CSV; returns the path."""
-    if not rows:
-        raise ValueError(f"no rows to write to {path}")
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("w", newline="") as stream:
-        writer = csv.DictWriter(stream, fieldnames=list(rows[0]), lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-    return path
-
-
 def paper_self_check(scenario_name: str) -> list[dict]:
     """The paper checked against itself: its testing table recomputed from its training table.
 
-    The same :class:`~mimesis.EffectModel` the pipeline uses is fitted to the
-    paper's Table I (or III); its inverse query gives the coefficients for the
-    paper's Table II (or IV) targets, beside the coefficients the paper printed.
+    The paper's own line (:func:`~replication.paper.paper_effect`) inverted at its
+    printed targets gives coefficients, beside the coefficients the paper printed.
     """
     scenario = SCENARIOS[scenario_name]
     training, testing = (paper_table(n) for n in scenario.tables)
-    effect = EffectModel().fit(training.coefficients, training.values_cm)
+    effect = paper_effect(scenario.tables[0])
     first, second = training.labels
     rows = []
     for target, printed, recomputed in zip(testing.values_cm, testing.coefficients,
@@ -168,67 +183,86 @@ def paper_self_check(scenario_name: str) -> list[dict]:
     return rows
 
 
-def width_scan(row, widths, pool=None) -> list:
-    """The blind alternative to the search: one trial of a row's motion at every width (m).
+def robustness_rows(robustness) -> list[dict]:
+    """``robustness.csv``: one row per variant, table, row and seed, with the outcome.
 
-    The box is centred at the row's FK ``estimate.box_centre`` with the trial settings
-    of the experiments; returns one :class:`~robot.grasp.TrialResult` per width. Widths
-    that cannot be placed there raise (see :func:`robot.grasp.check_placement`). Shows
-    whether the widths a motion lifts form one interval, as the search assumes.
+    ``robustness`` is what :func:`replication.experiments.robustness` returns.
     """
-    widths = np.asarray(widths, dtype=float)
-    centre = np.asarray(row.estimate.box_centre, dtype=float)
-    boxes = [Box.of_width(w) for w in widths]
-    for box in boxes:
-        check_placement(box, centre)
-    trial = partial(run_trial, settings=TRIAL_SETTINGS)
-    args = ([row.motion.trajectory] * len(boxes), [row.motion.times] * len(boxes), boxes,
-            [centre] * len(boxes))
-    return list(map(trial, *args) if pool is None else pool.map(trial, *args))
+    return [{"variant": r.variant, "table": r.table, "row": r.row, "seed": r.seed,
+             "target_cm": _cm(r.value), "outcome": r.trial.reason,
+             "hand_stand_contact": r.trial.hand_stand, "arm_stand_contact": r.trial.arm_stand}
+            for r in robustness]
 
 
-def success_runs(values, results) -> list[tuple[float, float]]:
-    """The maximal runs of consecutive successes: ``(first, last)`` values of each run.
+def robustness_counts(robustness) -> list[dict]:
+    """Per variant and table: how many of the rows (all seeds) succeed, and the failure reasons."""
+    grouped: dict[tuple, list] = {}
+    for r in robustness:
+        grouped.setdefault((r.variant, r.table), []).append(r.trial)
+    rows = []
+    for (variant, table), trials in grouped.items():
+        reasons = Counter(t.reason for t in trials if not t.success)
+        rows.append({"variant": variant, "table": table,
+                     "lifted": sum(t.success for t in trials), "trials": len(trials),
+                     "failures": "; ".join(f"{k} {n}" for k, n in sorted(reasons.items()))
+                     or "none"})
+    return rows
 
-    ``values`` are sorted grid values and ``results`` their trial results; one run means
-    the successes form one interval.
-    """
-    runs = []
-    start = None
-    for k, (value, result) in enumerate(zip(values, results, strict=True)):
-        if result.success and start is None:
-            start = value
-        if start is not None and (not result.success or k == len(values) - 1):
-            runs.append((float(start), float(value if result.success else values[k - 1])))
-            start = None
-    return runs
+
+def map_rows(success_map, quantity) -> list[dict]:
+    """``success_map_size.csv`` / ``success_map_height.csv``: one row per map cell."""
+    column = "width_cm" if quantity == "size" else "height_cm"
+    return [{"coefficient": round(float(c), 3), column: _cm(value),
+             "outcome": "lifted" if trial.success else "not lifted", "reason": trial.reason}
+            for c, value, trial in success_map]
+
+
+def write_csv(path, rows: list[dict]) -> Path:
+    """Write ``rows`` (dicts with the same keys) to ``path`` as CSV; returns the path."""
+    if not rows:
+        raise ValueError(f"no rows to write to {path}")
+    keys = list(rows[0])
+    for number, row in enumerate(rows):
+        if list(row) != keys:
+            raise ValueError(f"{path}: row {number} has columns {list(row)}, not {keys}")
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as stream:
+        writer = csv.DictWriter(stream, fieldnames=keys, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+    return path
 
 
 def scenario_facts(result: ScenarioResult) -> dict:
     """The numbers chapter 8's summary states about one scenario (lengths in cm).
 
-    ``held``: training motions with a confirmed effect, of ``n_training``;
-    ``monotone``: the confirmed effects change monotonically with c_2 (held rows only);
-    ``lifted``: test motions that lifted their target box, of ``n_testing``;
-    ``fk_shortfall_cm``: mean of confirmed minus FK estimate over the held training rows;
-    ``test_error_cm``: largest |confirmed - target| over the test rows with a confirmation.
+    ``held``: training runs (mixture x seed) with an effect, of ``n_training``;
+    ``mixtures_held``: mixtures that lifted a box in every seed, of ``n_mixtures``;
+    ``monotone``: the per-mixture medians change monotonically with c_2;
+    ``lifted``: test runs (target x seed) that lifted their target box, of ``n_testing``;
+    ``targets_all_seeds``: targets lifted in every seed, of ``n_targets``;
+    ``fk_gap_cm``: median of effect minus FK estimate over the held training runs.
     """
     quantity = result.scenario.quantity
-    held = [r for r in result.training if measured(r) is not None]
-    c2 = np.array([r.motion.coefficients[1] for r in held])
-    effect = np.array([measured(r) for r in held])[np.argsort(c2)]
-    steps = np.diff(effect)
-    fk = np.array([fk_value(quantity, r.estimate) for r in held])
-    confirmed_tests = [(measured(r), r.target) for r in result.testing if measured(r) is not None]
+    grouped = effects_by_mixture(result.training)
+    medians = [np.median(e) for e in grouped.values() if e]
+    steps = np.diff(medians)
+    held = [r for r in result.training if r.effect is not None]
+    n_seeds = len(result.seeds)
+    targets = sorted({t.target for t in result.testing})
+    per_target = [sum(r.trial.success for r in result.testing if r.target == t) for t in targets]
     return {
         "scenario": result.scenario.name,
         "n_training": len(result.training),
         "held": len(held),
-        "monotone": bool(np.all(steps >= 0) or np.all(steps <= 0)),
+        "n_mixtures": len(grouped),
+        "mixtures_held": sum(len(e) == n_seeds for e in grouped.values()),
+        "monotone": bool(len(steps) and (np.all(steps >= 0) or np.all(steps <= 0))),
         "n_testing": len(result.testing),
-        "lifted": sum(r.trial is not None and r.trial.success for r in result.testing),
-        "fk_shortfall_cm": round(float(np.mean(np.array([measured(r) for r in held]) - fk))
-                                 * CM, 1),
-        "test_error_cm": (None if not confirmed_tests else
-                          round(max(abs(m - t) for m, t in confirmed_tests) * CM, 1)),
+        "lifted": sum(r.trial.success for r in result.testing),
+        "n_targets": len(targets),
+        "targets_all_seeds": sum(n == n_seeds for n in per_target),
+        "fk_gap_cm": (None if not held else round(float(np.median(
+            [r.effect - fk_value(quantity, r.estimate) for r in held])) * CM, 1)),
     }
