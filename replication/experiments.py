@@ -26,7 +26,9 @@ import numpy as np
 
 from mimesis import EffectModel, LeftToRightHMM, generate, interpolate
 from mimesis.demonstrations import PRIMITIVES, load_primitive, load_scenes
+from replication.compute import cached, parallel_map
 from replication.paper import paper_table
+from robot.confirmation import _trial as _confirmation_trial
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import Box, TrialSettings, arm_reach
 from robot.human import ANTHROPOMETRY, BODY_HEIGHT
@@ -224,7 +226,7 @@ def generate_motion(models, primitives, coefficients, body: Body, seed: int):
     ``body``'s joint limits; excursions are kept in :attr:`Motion.violations`, never
     clipped here.
     """
-    coefficients = np.asarray(coefficients, dtype=float)
+    coefficients = np.round(np.asarray(coefficients, dtype=float), 12)  # 1 - 0.8 is 0.2
     model = interpolate([models[p] for p in primitives], coefficients)
     trajectory = generate(model, N_SAMPLES, random_state=seed)
     times = np.arange(len(trajectory)) / SAMPLE_RATE_HZ
@@ -361,3 +363,273 @@ def mapped_targets(scenario: Scenario, trained: tuple[float, float]):
     relative = (paper_targets - paper_lo) / (paper_hi - paper_lo)
     lo, hi = trained
     return lo + relative * (hi - lo), paper_targets
+
+
+# --- MuJoCo: trials, success sets, the scenario end to end ----------------------------
+
+#: The modules whose source decides a trial's outcome: every cached trial is keyed by them.
+ROBOT_MODULES = ("robot.grasp", "robot.scene", "robot.confirmation")
+
+
+def trial_settings(scene: ScenarioScene, settings: TrialSettings = TRIAL_SETTINGS):
+    """``settings`` with the scenario's stand (its top narrower than every box it carries)."""
+    radius = min(scene.stand_top) / 2
+    return replace(settings, physics=replace(settings.physics, stand_radius=radius))
+
+
+def trial_job(scene: ScenarioScene, motion: Motion, value, settings=TRIAL_SETTINGS) -> tuple:
+    """The arguments of one MuJoCo trial of ``motion`` in ``scene`` at a width or height.
+
+    Everything but the trajectory and its times comes from the scene and
+    ``value``: the box and stand never depend on the motion under test.
+    """
+    box, centre = scene.placement(value)
+    return (motion.trajectory, motion.times, box, centre, trial_settings(scene, settings))
+
+
+def run_many(jobs, desc="trials") -> list:
+    """Every trial of ``jobs`` over both cores, each kept in the results cache."""
+    return parallel_map(trial, jobs, desc=desc, cache_depends=ROBOT_MODULES)
+
+
+def success_sets(scene: ScenarioScene, motions, runner=run_many):
+    """Every value of ``scene.values`` at which each of ``motions`` lifts the box.
+
+    A blind coarse scan every :data:`COARSE_STEP`, then a bisection on the fine
+    grid of every edge between a success and a failure, until each edge lies
+    between neighbouring grid values; a run of successes narrower than the coarse
+    step between two coarse failures is missed (the success maps show where that
+    matters). The trials of all motions run together, one batch per round.
+    Returns one ``(results, runs)`` per motion: the dict value -> TrialResult of
+    every trial, and the runs of successes among the tried values.
+    """
+    values = scene.values
+    coarse = sorted({*range(0, len(values), int(round(COARSE_STEP / RESOLUTION))),
+                     len(values) - 1})
+    tried = [{} for _ in motions]
+    pending = [(k, i) for k in range(len(motions)) for i in coarse]
+    while pending:
+        outcomes = runner([trial_job(scene, motions[k], values[i]) for k, i in pending],
+                          "success sets")
+        for (k, i), outcome in zip(pending, outcomes, strict=True):
+            tried[k][i] = outcome
+        pending = []
+        for k, results in enumerate(tried):
+            order = sorted(results)
+            pending += [(k, (a + b) // 2) for a, b in zip(order, order[1:], strict=False)
+                        if b - a > 1 and results[a].success != results[b].success]
+    found = []
+    for results in tried:
+        by_value = {float(values[i]): results[i] for i in sorted(results)}
+        found.append((by_value, success_runs(list(by_value),
+                                             [r.success for r in by_value.values()])))
+    return found
+
+
+def trial(trajectory, times, box, centre, settings):
+    """One trial (a top-level function, for the worker processes); see :func:`trial_job`."""
+    return _confirmation_trial(trajectory, times, box, centre, settings)
+
+
+def run_training(scenario, scene, models, body, seeds=GENERATION_SEEDS, runner=run_many):
+    """Tables I / III: every training mixture with every seed, its FK estimate, success set
+    and effect."""
+    motions = [generate_motion(models, scenario.primitives, (c, 1.0 - c), body, seed)
+               for seed in seeds for c in TRAINING_COEFFICIENTS]
+    runs = []
+    for motion, (results, found) in zip(motions, success_sets(scene, motions, runner),
+                                        strict=True):
+        estimate = estimate_grasp(body, motion.trajectory, motion.times)
+        runs.append(TrainingRun(motion, estimate, results, tuple(found),
+                                effect_of(found, fk_value(scenario.quantity, estimate)),
+                                len(results), len(scene.values)))
+    return tuple(runs)
+
+
+def run_testing(scenario, scene, models, body, effect: EffectModel, trained,
+                seeds=GENERATION_SEEDS, runner=run_many):
+    """Tables II / IV: each target's predicted mixture, generated with every seed, on the target."""
+    targets, paper_targets = mapped_targets(scenario, trained)
+    coefficients = effect.inverse(targets)
+    planned = [(float(t), float(p), generate_motion(models, scenario.primitives, c, body, seed))
+               for t, p, c in zip(targets, paper_targets, coefficients, strict=True)
+               for seed in seeds]
+    trials = runner([trial_job(scene, motion, t) for t, _, motion in planned], "testing")
+    return tuple(TestingRun(t, p, motion, estimate_grasp(body, motion.trajectory, motion.times),
+                            result)
+                 for (t, p, motion), result in zip(planned, trials, strict=True))
+
+
+@cached(depends=("replication.experiments", *ROBOT_MODULES, "mimesis"),
+        data=("data/demonstrations",))
+def run_scenario(name, seeds=GENERATION_SEEDS) -> ScenarioResult:
+    """Train, learn and test one scenario (``"size"`` or ``"height"``) end to end, every seed.
+
+    Computed once and kept in the results cache: chapters 6-8 and ``reproduce`` share it.
+    """
+    scenario = get_scenario(name)
+    seeds = tuple(int(s) for s in seeds)
+    if not seeds:
+        raise ValueError("run_scenario needs at least one generation seed")
+    models = train_models(scenario.primitives)
+    body = load_icub()
+    scene = scenario_scene(scenario, body)
+    training = run_training(scenario, scene, models, body, seeds)
+    effect = fit_effect(training)
+    testing = run_testing(scenario, scene, models, body, effect, trained_range(training), seeds)
+    return ScenarioResult(scenario, scene, seeds, training, effect, testing)
+
+
+# --- Success maps: coefficient x width (height) ----------------------------------------
+
+
+@cached(depends=("replication.experiments", *ROBOT_MODULES, "mimesis"),
+        data=("data/demonstrations",))
+def success_map(name, coefficients=MAP_COEFFICIENTS, seed=GENERATION_SEEDS[0],
+                step=COARSE_STEP):
+    """Every cell of c_2 (``coefficients``) x the scenario's grid every ``step`` metres.
+
+    One trial per cell of the motion generated with ``seed``; returns a list of
+    ``(c_2, value, TrialResult)``. The cells of the training coefficients are the
+    coarse scans of their success sets (the same trials, from the cache).
+    """
+    scenario = get_scenario(name)
+    models = train_models(scenario.primitives)
+    body = load_icub()
+    scene = scenario_scene(scenario, body)
+    values = scene.values[::int(round(step / RESOLUTION))]
+    motions = {c2: generate_motion(models, scenario.primitives, (1 - c2, c2), body, seed)
+               for c2 in coefficients}
+    cells = [(float(c2), float(v), motions[c2]) for c2 in coefficients for v in values]
+    trials = run_many([trial_job(scene, motion, v) for _, v, motion in cells], "success map")
+    return [(c2, v, result) for (c2, v, _), result in zip(cells, trials, strict=True)]
+
+
+# --- Physics robustness of the final rows ---------------------------------------------
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A change of the physics or of the box, and what a failure under it would say.
+
+    ``physics`` holds :class:`~robot.scene.Physics` fields to replace; the box's
+    mass and friction are multiplied by ``mass_factor`` and ``friction_factor``.
+    """
+
+    name: str
+    physics: tuple = ()
+    mass_factor: float = 1.0
+    friction_factor: float = 1.0
+    meaning: str = ""
+
+
+#: The variants every final row is re-run under, fixed before the results.
+VARIANTS = (
+    Variant("noslip 0", (("noslip_iterations", 0),),
+            meaning="soft contacts creep without the no-slip pass: a failure here only is "
+                    "the solver's, not the grasp's"),
+    Variant("noslip 50", (("noslip_iterations", 50),),
+            meaning="a stricter no-slip pass: a grasp that fails here leans on solver slack"),
+    Variant("pyramidal cone", (("cone", "pyramidal"),),
+            meaning="another friction-cone model: a failure says the outcome hangs on it"),
+    Variant("1 ms step", (("timestep", 0.001),),
+            meaning="half the time step: a failure says the outcome is a discretisation effect"),
+    Variant("box mass x2", mass_factor=2.0,
+            meaning="a heavier box: a failure says the squeeze holds the nominal box only"),
+    Variant("friction x0.5", friction_factor=0.5,
+            meaning="a more slippery box: a failure says the grip relies on high friction"),
+)
+
+
+def variant_job(job: tuple, variant: Variant) -> tuple:
+    """A trial's arguments (:func:`trial_job`) under ``variant``."""
+    trajectory, times, box, centre, settings = job
+    box = replace(box, mass=box.mass * variant.mass_factor,
+                  friction=box.friction * variant.friction_factor)
+    settings = replace(settings, physics=replace(settings.physics, **dict(variant.physics)))
+    return trajectory, times, box, centre, settings
+
+
+@dataclass(frozen=True)
+class RobustnessTrial:
+    """One final row (``table``, ``row``, ``seed``) at ``value`` metres under ``variant``."""
+
+    variant: str
+    table: int
+    row: int
+    seed: int
+    value: float
+    trial: object
+
+
+def final_rows(result: ScenarioResult):
+    """``(table, row, seed, value, job)`` of every final row: each training run at its effect,
+    each test run at its target."""
+    training, testing = result.scenario.tables
+    mixtures = list(effects_by_mixture(result.training))
+    targets = sorted({t.target for t in result.testing})
+    rows = [(training, mixtures.index(round(float(r.motion.coefficients[1]), 6)) + 1,
+             r.motion.seed, r.effect, trial_job(result.scene, r.motion, r.effect))
+            for r in result.training if r.effect is not None]
+    rows += [(testing, targets.index(r.target) + 1, r.motion.seed, r.target,
+              trial_job(result.scene, r.motion, r.target)) for r in result.testing]
+    return rows
+
+
+@cached(depends=("replication.experiments", *ROBOT_MODULES, "mimesis"),
+        data=("data/demonstrations",))
+def robustness(name, seeds=GENERATION_SEEDS, variants=VARIANTS) -> list[RobustnessTrial]:
+    """Every final row of a scenario re-run under every variant (plus the nominal physics)."""
+    rows = final_rows(run_scenario(name, seeds))
+    plan = [(Variant("nominal"), row) for row in rows]
+    plan += [(variant, row) for variant in variants for row in rows]
+    trials = run_many([variant_job(row[4], variant) for variant, row in plan], "robustness")
+    return [RobustnessTrial(variant.name, table, row, seed, value, result)
+            for (variant, (table, row, seed, value, _)), result in zip(plan, trials, strict=True)]
+
+
+# --- Threshold sensitivity: the recorded trials re-judged -----------------------------
+
+
+def threshold_variants(settings: TrialSettings = TRIAL_SETTINGS):
+    """``(threshold, factor, settings)`` for each of :data:`THRESHOLDS` moved by each factor."""
+    return [(name, factor, replace(settings, **{name: getattr(settings, name) * factor}))
+            for name in THRESHOLDS for factor in THRESHOLD_FACTORS]
+
+
+def _rejudge(result, settings):
+    return result if result.record is None else judge(result.record, settings)
+
+
+def rejudged(result: ScenarioResult, settings: TrialSettings) -> ScenarioResult:
+    """``result`` with every recorded trial judged again under ``settings``, no new trial.
+
+    Success sets are recomputed from the tried values (an edge that moves between
+    two tried values is located to them only); the line is refitted to the new
+    effects (``effect`` is None when fewer than three remain); the test trials are
+    re-judged on the same targets.
+    """
+    training = []
+    for run in result.training:
+        results = {v: _rejudge(r, settings) for v, r in run.results.items()}
+        found = success_runs(list(results), [r.success for r in results.values()])
+        training.append(replace(run, results=results, runs=tuple(found),
+                                effect=effect_of(found, fk_value(result.scenario.quantity,
+                                                                 run.estimate))))
+    testing = tuple(replace(run, trial=_rejudge(run.trial, settings)) for run in result.testing)
+    held = [r for r in training if r.effect is not None]
+    effect = fit_effect(training) if len(held) >= 3 else None
+    return replace(result, training=tuple(training), effect=effect, testing=testing)
+
+
+def map_estimates(name, coefficients=MAP_COEFFICIENTS, seed=GENERATION_SEEDS[0]):
+    """The FK estimate (metres) of each success-map motion, keyed by c_2 (no MuJoCo)."""
+    scenario = get_scenario(name)
+    models = train_models(scenario.primitives)
+    body = load_icub()
+    estimates = {}
+    for c2 in coefficients:
+        motion = generate_motion(models, scenario.primitives, (1 - c2, c2), body, seed)
+        estimates[float(c2)] = fk_value(scenario.quantity,
+                                        estimate_grasp(body, motion.trajectory, motion.times))
+    return estimates

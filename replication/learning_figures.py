@@ -1,99 +1,163 @@
-"""Figures of the learning step (Huang 2013 Fig. 6, 7, 9, 10): the fitted lines and the renders."""
+"""Figures of the learning step (Huang 2013 Fig. 6, 7, 9, 10) and their success maps."""
 
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
 
-from mimesis import EffectModel
 from replication.experiments import (
-    TRIAL_SETTINGS,
+    GENERATION_SEEDS,
+    SCENARIOS,
     ScenarioResult,
+    effects_by_mixture,
     fk_value,
-    measured,
-    target_box,
+    map_estimates,
+    run_scenario,
+    success_map,
+    trial_settings,
 )
-from replication.paper import paper_table
+from replication.paper import paper_effect, paper_table
 from replication.results import CM
+from robot.grasp import REASONS
 from robot.render import key_times, render_keyframes
 
 KEY_FRAME_TITLES = ("start", "reach", "grasp", "hold")
+#: One colour per trial outcome in the success maps.
+REASON_COLOURS = dict(zip(REASONS, ("C2", "0.85", "C3", "C1", "C4", "k", "C5", "C7"),
+                          strict=False))
 
 
-def _line(ax, effect: EffectModel, scale, **style):
+def _line(ax, effect, scale, **style):
     c = np.linspace(0.0, 1.0, 2)
     ax.plot(c, scale * (effect.intercept_ + effect.coef_ * c), **style)
 
 
-def regression_figure(result: ScenarioResult):
-    """Fig. 6 / 9: confirmed effect against the second coefficient, ours beside the paper's.
+def _quantity(result):
+    return "box size" if result.scenario.quantity == "size" else "box height"
 
-    Left: our training mixtures (dots, bars spanning the MuJoCo success
-    interval), the fitted line, and the test motions at their predicted
-    coefficients (filled: lifted, open: not). Right: the paper's Tables I/II
-    (or III/IV) and the same regression fitted to them.
+
+def regression_figure(result: ScenarioResult):
+    """Fig. 6 / 9: effect against the second coefficient over every seed, beside the paper's.
+
+    Left: every seed's effect (small dots), the median per mixture with a bar over
+    the seeds' range, the line fitted to all points, and the test targets at their
+    predicted coefficients labelled with the seeds that lifted them. Right: the
+    paper's Tables I/II (or III/IV) and the same regression fitted to them.
     """
     scenario = result.scenario
-    quantity = "box size" if scenario.quantity == "size" else "box height"
     second = scenario.primitives[1]
     fig, (ours, theirs) = plt.subplots(1, 2, figsize=(10, 4))
-    for row in result.training:
-        searched = row.size if scenario.quantity == "size" else row.height
-        c2 = row.motion.coefficients[1]
-        if searched is None or searched.interval is None:
-            ours.plot(c2, fk_value(scenario.quantity, row.estimate) * CM, "x", color="C3")
-            continue
-        lo, hi = searched.interval
-        ours.errorbar(c2, measured(row) * CM, yerr=[[(measured(row) - lo) * CM],
-                                                     [(hi - measured(row)) * CM]],
-                      fmt="o", color="C0", capsize=3)
-    _line(ours, result.effect, CM, color="C0", label="fitted line")
-    for row in result.testing:
-        lifted = row.trial is not None and row.trial.success
-        ours.plot(row.motion.coefficients[1], row.target * CM, "s", color="C2",
-                  markerfacecolor="C2" if lifted else "none")
-    ours.plot([], [], "o", color="C0", label="training: confirmed (bar: success interval)")
-    ours.plot([], [], "x", color="C3", label="training: nothing held (at its FK estimate)")
-    ours.plot([], [], "s", color="C2", label="test: lifted (open: not)")
+    for run in result.training:
+        c2 = run.motion.coefficients[1]
+        if run.effect is None:
+            ours.plot(c2, fk_value(scenario.quantity, run.estimate) * CM, "x", color="C3", ms=5)
+        else:
+            ours.plot(c2, run.effect * CM, ".", color="C0", alpha=0.5)
+    for c2, effects in effects_by_mixture(result.training).items():
+        if effects:
+            median = np.median(effects)
+            ours.errorbar(c2, median * CM, yerr=[[(median - min(effects)) * CM],
+                                                 [(max(effects) - median) * CM]],
+                          fmt="o", color="C0", capsize=4, mfc="white")
+    _line(ours, result.effect, CM, color="C0", label="line through every seed's points")
+    n_seeds = len(result.seeds)
+    for target in sorted({t.target for t in result.testing}):
+        runs = [r for r in result.testing if r.target == target]
+        lifted = sum(r.trial.success for r in runs)
+        c2 = runs[0].motion.coefficients[1]
+        ours.plot(c2, target * CM, "s", color="C2",
+                  markerfacecolor="C2" if lifted == n_seeds else "none")
+        ours.annotate(f"{lifted}/{n_seeds}", (c2, target * CM), textcoords="offset points",
+                      xytext=(6, -10), fontsize=8, color="C2")
+    ours.plot([], [], ".", color="C0", label="training: one seed's effect")
+    ours.plot([], [], "o", color="C0", mfc="white", label="median over seeds (bar: range)")
+    ours.plot([], [], "x", color="C3", label="nothing lifted (at its FK estimate)")
+    ours.plot([], [], "s", color="C2", mfc="none",
+              label="test target: seeds that lifted it (filled: all)")
     ours.set(title="this replication (iCub in MuJoCo)", xlabel=f"c_{second}",
-             ylabel=f"{quantity} (cm)")
-    ours.legend(fontsize=8)
+             ylabel=f"{_quantity(result)} (cm)")
+    ours.legend(fontsize=7)
     training, testing = (paper_table(n) for n in scenario.tables)
-    paper_effect = EffectModel().fit(training.coefficients, training.values_cm)
     theirs.plot(training.coefficients[:, 1], training.values_cm, "o", color="C1",
-                label=f"Table {training.name.split()[1]} (training)")
-    _line(theirs, paper_effect, 1.0, color="C1", label="same regression")
+                label=f"{training.name} (training)")
+    _line(theirs, paper_effect(training.number), 1.0, color="C1", label="same regression")
     theirs.plot(testing.coefficients[:, 1], testing.values_cm, "s", color="C2",
-                label=f"Table {testing.name.split()[1]} (testing, printed)")
+                label=f"{testing.name} (testing, printed)")
     theirs.set(title="Huang et al. 2013 (Webots iCub)", xlabel=f"c_{training.labels[1]}",
-               ylabel=f"{quantity} (cm)")
+               ylabel=f"{_quantity(result)} (cm)")
     theirs.legend(fontsize=8)
     fig.tight_layout()
     return fig
 
 
+def success_map_figure(cells, result: ScenarioResult, fk_estimates):
+    """The companion of Fig. 6 / 9: every (c_2, width or height) cell, lifted or why not.
+
+    ``cells`` are ``(c_2, value, TrialResult)``; ``fk_estimates`` maps c_2 to the FK
+    estimate (metres) of the map's motion. The line fitted to the training points
+    and the FK estimates are drawn on top.
+    """
+    fig, ax = plt.subplots(figsize=(8.0, 4.5))
+    coefficients = sorted({c for c, _, _ in cells})
+    width = 0.8 * (np.diff(coefficients).min() if len(coefficients) > 1 else 0.1)
+    values = sorted({v for _, v, _ in cells})
+    height = (np.diff(values).min() if len(values) > 1 else 0.01) * CM
+    seen = set()
+    for c2, value, trial in cells:
+        label = None if trial.reason in seen else trial.reason
+        seen.add(trial.reason)
+        ax.add_patch(plt.Rectangle((c2 - width / 2, value * CM - height / 2), width, height,
+                                   color=REASON_COLOURS.get(trial.reason, "C9"), label=label))
+    _line(ax, result.effect, CM, color="C0", lw=2, label="learned line (all seeds)")
+    c = sorted(fk_estimates)
+    ax.plot(c, [fk_estimates[k] * CM for k in c], "x--", color="k", lw=1, label="FK estimate")
+    ax.set(xlim=(coefficients[0] - width, coefficients[-1] + width),
+           ylim=(values[0] * CM - height, values[-1] * CM + height),
+           xlabel=f"c_{result.scenario.primitives[1]}", ylabel=f"{_quantity(result)} (cm)",
+           title=f"success map, seed {result.seeds[0]}: one MuJoCo trial per cell")
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    fig.tight_layout()
+    return fig
+
+
 def keyframe_figure(result: ScenarioResult, width=320, height=240, camera="close"):
-    """Fig. 7 / 10: each test motion on its target box at four key instants (MuJoCo renders)."""
-    rows = result.testing
+    """Fig. 7 / 10: each test target's first-seed motion on its box at four key instants."""
+    seed = result.seeds[0]
+    rows = sorted((r for r in result.testing if r.motion.seed == seed), key=lambda r: r.target)
+    settings = trial_settings(result.scene)
     fig, axes = plt.subplots(len(rows), 4, figsize=(10, 2.0 * len(rows)), squeeze=False)
     unit = "size" if result.scenario.quantity == "size" else "height"
     for axes_row, row in zip(axes, rows, strict=True):
         motion = row.motion
-        placed = target_box(result.scenario.quantity, row.estimate, row.size, row.target)
-        images = ([] if placed is None else
-                  render_keyframes(motion.trajectory, motion.times, *placed,
-                                   key_times(row.estimate, motion.times, TRIAL_SETTINGS),
-                                   width=width, height=height, camera=camera,
-                                   settings=TRIAL_SETTINGS))
+        box, centre = result.scene.placement(row.target)
+        images = render_keyframes(motion.trajectory, motion.times, box, centre,
+                                  key_times(row.estimate, motion.times, settings),
+                                  width=width, height=height, camera=camera, settings=settings)
         for k, ax in enumerate(axes_row):
             ax.set_axis_off()
-            if k < len(images):
-                ax.imshow(images[k])
+            ax.imshow(images[k])
             if k == 0:
-                outcome = "no width held" if row.trial is None else row.trial.reason
-                ax.set_title(f"box {unit} {row.target * CM:.1f} cm: {outcome}", fontsize=8,
-                             loc="left")
+                ax.set_title(f"box {unit} {row.target * CM:.1f} cm, seed {seed}: "
+                             f"{row.trial.reason}", fontsize=8, loc="left")
             else:
                 ax.set_title(KEY_FRAME_TITLES[k], fontsize=8)
     fig.tight_layout()
     return fig
+
+
+#: The paper's figure numbers of each scenario: (regression, renders).
+FIGURES = {"size": (6, 7), "height": (9, 10)}
+
+
+def result_figures(seeds=GENERATION_SEEDS, renders=True) -> dict:
+    """Every figure of ``data/results/`` by file name (Fig. 6, 7, 9, 10 and the success maps)."""
+    figures = {}
+    for name in SCENARIOS:
+        result = run_scenario(name, seeds)
+        regression, frames = FIGURES[name]
+        figures[f"fig{regression}.png"] = regression_figure(result)
+        figures[f"success_map_{name}.png"] = success_map_figure(
+            success_map(name), result, map_estimates(name))
+        if renders:
+            figures[f"fig{frames}.png"] = keyframe_figure(result)
+    return figures

@@ -13,50 +13,24 @@ from pathlib import Path
 
 import matplotlib
 
-from replication.experiments import SCENARIOS, run_scenario, train_models
-from replication.learning_figures import keyframe_figure, regression_figure
-from replication.results import (
-    effect_summary,
-    paper_self_check,
-    testing_rows,
-    training_rows,
-    write_csv,
-)
-from robot.confirmation import trial_pool
-from robot.icub import load_icub
+from replication.experiments import GENERATION_SEEDS
+from replication.learning_figures import result_figures
+from replication.results import result_tables, write_csv
 
 RESULTS_DIR = Path(__file__).resolve().parents[1] / "data" / "results"
-#: The paper's figure numbers of each scenario: (regression, renders).
-FIGURES = {"size": (6, 7), "height": (9, 10)}
 
 
-def reproduce(out_dir=RESULTS_DIR, renders=True, progress=True) -> list[Path]:
-    """Run everything and write it to ``out_dir``; returns the files written."""
+def reproduce(out_dir=RESULTS_DIR, renders=True, progress=True, seeds=GENERATION_SEEDS
+              ) -> list[Path]:
+    """Run everything (or read it from the results cache) and write it to ``out_dir``.
+
+    ``seeds`` are the generation seeds (default the book's five). Returns the files written.
+    """
     matplotlib.use("Agg")
     out_dir = Path(out_dir)
-    models = train_models()
-    body = load_icub()
-    written = []
-    effects = []
-    pool = trial_pool()
-    try:
-        for name, scenario in SCENARIOS.items():
-            result = run_scenario(name, models=models, body=body, pool=pool, progress=progress)
-            training, testing = scenario.tables
-            written.append(write_csv(out_dir / f"table{training}.csv", training_rows(result)))
-            written.append(write_csv(out_dir / f"table{testing}.csv", testing_rows(result)))
-            written.append(write_csv(out_dir / f"paper_check_table{testing}.csv",
-                                     paper_self_check(name)))
-            effects.append(effect_summary(result))
-            regression, frames = FIGURES[name]
-            figures = [(regression, regression_figure)]
-            if renders:
-                figures.append((frames, keyframe_figure))
-            for number, draw in figures:
-                path = out_dir / f"fig{number}.png"
-                draw(result).savefig(path, dpi=100, metadata={"Software": None})
-                written.append(path)
-    finally:
-        pool.shutdown()
-    written.append(write_csv(out_dir / "effect_lines.csv", effects))
+    written = [write_csv(out_dir / name, rows) for name, rows in result_tables(seeds).items()]
+    for name, figure in result_figures(seeds, renders).items():
+        path = out_dir / name
+        figure.savefig(path, dpi=100, metadata={"Software": None})
+        written.append(path)
     return written

@@ -16,11 +16,19 @@ from pathlib import Path
 import numpy as np
 
 from replication.experiments import (
+    GENERATION_SEEDS,
     SCENARIOS,
+    TRIAL_SETTINGS,
     ScenarioResult,
     effects_by_mixture,
     fk_value,
+    rejudged,
+    robustness,
+    run_scenario,
+    success_map,
+    threshold_variants,
 )
+from replication.notebook import markdown_table
 from replication.paper import paper_effect, paper_table
 
 CM = 100.0  #: centimetres per metre
@@ -47,7 +55,7 @@ def _excursions(motion):
 
 
 def seeds_rows(result: ScenarioResult) -> list[dict]:
-    """``seeds.csv``: one row per table, row and seed; the effect (training) or outcome (testing)."""
+    """``seeds.csv``: one row per table, row and seed; effect (training) or outcome (testing)."""
     scenario = result.scenario
     training, testing = scenario.tables
     rows = []
@@ -217,6 +225,71 @@ def map_rows(success_map, quantity) -> list[dict]:
             for c, value, trial in success_map]
 
 
+def threshold_summary(result: ScenarioResult) -> list[dict]:
+    """Every table under each success threshold moved by each factor (recorded trials re-judged).
+
+    One row per (threshold, factor), the nominal thresholds first: training runs
+    that lifted a box, the median effect per mixture, the refitted line's slope
+    and R^2, and the test runs that lifted their target.
+    """
+    studies = [("nominal", 1.0, TRIAL_SETTINGS), *threshold_variants()]
+    rows = []
+    for threshold, factor, settings in studies:
+        judged = rejudged(result, settings)
+        grouped = effects_by_mixture(judged.training)
+        rows.append({
+            "scenario": result.scenario.name,
+            "threshold": threshold,
+            "factor": factor,
+            "value": (None if threshold == "nominal"
+                      else round(float(getattr(settings, threshold)), 4)),
+            "training_lifted": sum(r.effect is not None for r in judged.training),
+            "n_training": len(judged.training),
+            "median_effects_cm": "; ".join("-" if not e else f"{np.median(e) * CM:.1f}"
+                                           for e in grouped.values()),
+            "slope_cm": None if judged.effect is None else round(judged.effect.coef_ * CM, 2),
+            "r2": None if judged.effect is None else round(judged.effect.r2_, 3),
+            "testing_lifted": sum(r.trial.success for r in judged.testing),
+            "n_testing": len(judged.testing),
+        })
+    return rows
+
+
+def table_cells(rows: list[dict]) -> list[list]:
+    """The values of each row dict as a list, ``"-"`` where there is none (nothing lifted)."""
+    return [["-" if v is None else v for v in row.values()] for row in rows]
+
+
+#: The book's column titles of the CSV columns (the others are shown as they are).
+HEADERS = {
+    "fk_median_cm": "FK estimate, median (cm)", "seeds_lifted": "seeds lifted",
+    "n_seeds": "seeds", "effect_median_cm": "ours, median (cm)",
+    "effect_min_cm": "ours, min (cm)", "effect_max_cm": "ours, max (cm)",
+    "paper_cm": "paper (cm)", "trials": "trials", "blind_trials": "blind trials",
+    "seeds_with_excursions": "seeds with joint-limit excursions",
+    "paper_target_cm": "paper target (cm)", "target_cm": "our target (cm)",
+    "outcomes": "outcomes over seeds", "lift_median_cm": "lift, median (cm)",
+    "fk_estimate_cm": "FK estimate (cm)", "runs_cm": "every run of successes (cm)",
+    "effect_cm": "effect (cm)", "limit_excursions": "joint-limit excursions",
+}
+
+
+def _decimals(key):
+    if key.startswith("paper_c_"):
+        return 2
+    if key.startswith("c_") or key in ("r2", "factor", "value"):
+        return 3
+    return 1
+
+
+def markdown_rows(rows: list[dict], keys=None) -> str:
+    """``rows`` (dicts) as a Markdown table of their ``keys`` (default all), with book titles."""
+    keys = list(rows[0]) if keys is None else list(keys)
+    return markdown_table([HEADERS.get(k, k.replace("_", " ")) for k in keys],
+                          table_cells([{k: r[k] for k in keys} for r in rows]),
+                          decimals=[_decimals(k) for k in keys])
+
+
 def write_csv(path, rows: list[dict]) -> Path:
     """Write ``rows`` (dicts with the same keys) to ``path`` as CSV; returns the path."""
     if not rows:
@@ -266,3 +339,64 @@ def scenario_facts(result: ScenarioResult) -> dict:
         "fk_gap_cm": (None if not held else round(float(np.median(
             [r.effect - fk_value(quantity, r.estimate) for r in held])) * CM, 1)),
     }
+
+
+def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
+    """Every CSV of ``data/results/`` by file name, from the cached experiments."""
+    tables: dict[str, list[dict]] = {"seeds.csv": [], "robustness.csv": [],
+                                     "thresholds.csv": []}
+    lines = []
+    for name, scenario in SCENARIOS.items():
+        result = run_scenario(name, seeds)
+        training, testing = scenario.tables
+        tables[f"table{training}.csv"] = training_rows(result)
+        tables[f"table{testing}.csv"] = testing_rows(result)
+        tables[f"paper_check_table{testing}.csv"] = paper_self_check(name)
+        tables[f"success_map_{name}.csv"] = map_rows(success_map(name), scenario.quantity)
+        tables["seeds.csv"] += seeds_rows(result)
+        tables["robustness.csv"] += robustness_rows(robustness(name, seeds))
+        tables["thresholds.csv"] += threshold_summary(result)
+        lines.append(effect_summary(result))
+    tables["effect_lines.csv"] = lines
+    return tables
+
+
+def verdict(k: int, n: int) -> str:
+    """The rule, fixed before the results: a claim holds if it holds in every case counted,
+    partly if in at least half of them, else not."""
+    if n == 0:
+        raise ValueError("a verdict needs at least one case")
+    if k == n:
+        return "holds"
+    return f"partly ({k} of {n})" if 2 * k >= n else f"does not hold ({k} of {n})"
+
+
+def paper_claims(result: ScenarioResult, robust) -> list[dict]:
+    """The paper's claims about one scenario, with our counts and :func:`verdict`.
+
+    ``robust`` is :func:`replication.experiments.robustness` of the same scenario.
+    """
+    facts = scenario_facts(result)
+    training, testing = result.scenario.tables
+    paper_slope = paper_effect_summary(result.scenario.name)["slope_cm"]
+    variants = [r for r in robust if r.variant != "nominal"]
+    names = sorted({r.variant for r in variants})
+    rows = [
+        ("every training mixture lifts a box", facts["held"], facts["n_training"],
+         f"{facts['held']} of {facts['n_training']} runs (mixture x seed)"),
+        ("the effect is monotone in the coefficient, in the paper's direction",
+         int(facts["monotone"] and np.sign(result.effect.coef_) == np.sign(paper_slope)), 1,
+         f"medians {'monotone' if facts['monotone'] else 'not monotone'}, slope "
+         f"{result.effect.coef_ * CM:+.1f} cm (paper {paper_slope:+.1f} cm)"),
+        ("the motions from the inverted line lift the untrained boxes", facts["lifted"],
+         facts["n_testing"], f"{facts['lifted']} of {facts['n_testing']} runs (target x seed)"),
+    ]
+    for table in (training, testing):
+        trials = [r.trial for r in variants if r.table == table]
+        if trials:
+            k = sum(t.success for t in trials)
+            rows.append((f"Table {('I', 'II', 'III', 'IV')[table - 1]}'s final rows lift under "
+                         "the physics variants", k, len(trials),
+                         f"{k} of {len(trials)} (row x seed x {len(names)} variants)"))
+    return [{"scenario": result.scenario.name, "claim": claim, "ours": text,
+             "verdict": verdict(k, n)} for claim, k, n, text in rows]

@@ -1,14 +1,13 @@
-"""The experiment glue: mixtures, targets, the learned line, the paper's self-check, CSV."""
+"""The experiment glue: seeds, the scene rule, the success set, the statistic, the line, targets."""
 
-import csv
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from mimesis import EffectModel, LeftToRightHMM, generate
+from mimesis import LeftToRightHMM, generate
 from replication import experiments as ex
-from replication.results import paper_self_check, write_csv
+from robot.grasp import TrialResult
 from robot.icub import load_icub
 
 
@@ -23,76 +22,178 @@ def models():
             "b": _model(np.deg2rad([-50.0, 30.0, 5.0, 50.0] * 2))}
 
 
-def test_pure_mixture_is_the_first_model_and_seeded(models):
-    body = load_icub()
-    motion = ex.generate_motion(models, ("a", "b"), (1.0, 0.0), body)
-    np.testing.assert_array_equal(motion.trajectory,
-                                  generate(models["a"], ex.N_SAMPLES, ex.GENERATION_SEED))
+@pytest.fixture(scope="module")
+def body():
+    return load_icub()
+
+
+@pytest.fixture(scope="module")
+def scenes(body):
+    return {name: ex.scenario_scene(s, body) for name, s in ex.SCENARIOS.items()}
+
+
+def test_pure_mixture_is_the_first_model_and_seeded(models, body):
+    motion = ex.generate_motion(models, ("a", "b"), (1.0, 0.0), body, seed=3)
+    np.testing.assert_array_equal(motion.trajectory, generate(models["a"], ex.N_SAMPLES, 3))
     np.testing.assert_allclose(np.diff(motion.times), 1.0 / ex.SAMPLE_RATE_HZ)
-    again = ex.generate_motion(models, ("a", "b"), (1.0, 0.0), body)
+    again = ex.generate_motion(models, ("a", "b"), (1.0, 0.0), body, seed=3)
     np.testing.assert_array_equal(motion.trajectory, again.trajectory)
-    assert motion.violations == ()
+    assert motion.seed == 3 and motion.violations == ()
 
 
-def test_limit_excursions_are_kept_not_clipped(models):
-    body = load_icub()
+def test_seeds_change_the_generated_motion(models, body):
+    motions = [ex.generate_motion(models, ("a", "b"), (0.5, 0.5), body, seed=s)
+               for s in ex.GENERATION_SEEDS]
+    assert len(ex.GENERATION_SEEDS) >= 5
+    for i, first in enumerate(motions):
+        for second in motions[i + 1:]:
+            assert (first.trajectory.shape != second.trajectory.shape
+                    or not np.allclose(first.trajectory, second.trajectory))
+
+
+def test_rounded_coefficients_give_the_same_motion(models, body):
+    # 1 - 0.8 is 0.19999999999999996: the map's cell and the training row are one motion.
+    one = ex.generate_motion(models, ("a", "b"), (1 - 0.8, 0.8), body, seed=0)
+    two = ex.generate_motion(models, ("a", "b"), (0.2, 0.8), body, seed=0)
+    np.testing.assert_array_equal(one.trajectory, two.trajectory)
+
+
+def test_limit_excursions_are_kept_not_clipped(models, body):
     # Extrapolating to 4 a - 3 b puts the first state's shoulder rolls at 4 * 20 - 3 * 30 =
     # -10 deg, below their lower limit of 0.
     with pytest.warns(UserWarning, match="negative"):
-        motion = ex.generate_motion(models, ("a", "b"), (4.0, -3.0), body)
+        motion = ex.generate_motion(models, ("a", "b"), (4.0, -3.0), body, seed=0)
     assert {"l_shoulder_roll", "r_shoulder_roll"} <= {v.joint for v in motion.violations}
     assert motion.trajectory[:, 1].min() < np.deg2rad(-5.0)
 
 
-def _row(c2, reported, quantity="size"):
-    search = SimpleNamespace(reported=reported)
-    return SimpleNamespace(motion=SimpleNamespace(coefficients=np.array([1 - c2, c2])),
-                           size=search, height=search if quantity == "height" else None)
+def test_the_scene_does_not_depend_on_the_motion(models, body, scenes):
+    one = ex.generate_motion(models, ("a", "b"), (1.0, 0.0), body, seed=0)
+    two = ex.generate_motion(models, ("a", "b"), (0.0, 1.0), body, seed=4)
+    for scene in scenes.values():
+        value = scene.values[len(scene.values) // 2]
+        first, second = ex.trial_job(scene, one, value), ex.trial_job(scene, two, value)
+        assert first[2] == second[2]  # the same box
+        np.testing.assert_array_equal(first[3], second[3])  # at the same place
+        assert first[4] == second[4]  # on the same stand, with the same physics
+        assert not np.array_equal(first[0][:10], second[0][:10])  # only the motion differs
 
 
-def test_effect_line_skips_rows_that_held_nothing():
-    rows = [_row(0.0, 0.05), _row(0.2, None), _row(0.5, 0.10), _row(1.0, 0.15)]
-    effect = ex.fit_effect(rows)
-    assert effect.coef_ == pytest.approx(0.1)
-    assert effect.intercept_ == pytest.approx(0.05)
-    with pytest.raises(ValueError, match="only 2 of 4 training motions"):
-        ex.fit_effect(rows[:3] + [_row(1.0, None)])
+def test_the_scene_rule(scenes):
+    size, height = scenes["size"], scenes["height"]
+    # One box centre for every width; one distance and one width for every height.
+    for value in size.values[[0, -1]]:
+        box, centre = size.placement(value)
+        assert box.width == pytest.approx(value)
+        np.testing.assert_array_equal(centre, size.centre)
+    for value in height.values[[0, -1]]:
+        box, centre = height.placement(value)
+        assert box.width == height.width and centre[2] == pytest.approx(value)
+        np.testing.assert_array_equal(centre[:2], height.centre[:2])
+    # The stand's top is narrower than every box it carries, in the squeezing direction.
+    assert size.stand_top[1] < size.values.min()
+    assert height.stand_top[1] < height.width
+    # The boxes are the demonstrated ones scaled to the iCub: smaller than the human's.
+    scale = ex.body_scale()
+    assert 0.4 < scale < 0.7
+    assert height.width == pytest.approx(0.20 * scale)  # both height boxes are 20 cm wide
+    assert size.depth == pytest.approx((0.15 + 0.20) / 2 * scale)
+    assert size.centre[1] == height.centre[1] == 0.0
 
 
-def test_measured_takes_the_height_search_for_heights():
-    row = SimpleNamespace(size=SimpleNamespace(reported=0.08),
-                          height=SimpleNamespace(reported=0.7))
-    assert ex.measured(row) == 0.7
-    assert ex.measured(SimpleNamespace(size=SimpleNamespace(reported=0.08), height=None)) == 0.08
+def test_grid_ends_on_both_values():
+    np.testing.assert_allclose(ex.grid((0.02, 0.04)), [0.02, 0.025, 0.03, 0.035, 0.04])
+    with pytest.raises(ValueError, match="hi > lo"):
+        ex.grid((0.04, 0.02))
+
+
+def _result(success, value=0.0):
+    return TrialResult(success, "lifted" if success else "no contact", 0.0, 0.0, 0.0, 0.0,
+                       0.0, 0.0)
+
+
+def test_success_set_finds_both_runs_of_a_synthetic_motion(scenes):
+    scene = scenes["size"]
+    motion = SimpleNamespace(trajectory=np.zeros((2, 8)), times=np.arange(2.0))
+
+    def lifts(width):  # two runs: 6.0-8.5 cm and 15.0-22.0 cm
+        return 0.06 - 1e-9 <= width <= 0.085 + 1e-9 or 0.15 - 1e-9 <= width <= 0.22 + 1e-9
+
+    calls = []
+
+    def runner(jobs, desc=""):
+        calls.extend(jobs)  # both motions' trials in each batch
+        return [_result(lifts(job[2].width)) for job in jobs]
+
+    (results, runs), (_, again) = ex.success_sets(scene, [motion, motion], runner)
+    assert runs == [(0.06, 0.085), (0.15, 0.22)]
+    assert 2 * len(results) == len(calls) and len(results) < len(scene.values) / 2
+    assert again == runs
+    assert ex.effect_of(runs, 0.1) == pytest.approx(0.185)  # the wider run's centre
+
+
+def test_effect_is_the_centre_of_the_widest_run():
+    assert ex.effect_of([], 0.1) is None
+    assert ex.effect_of([(0.05, 0.06), (0.10, 0.20)], 0.05) == pytest.approx(0.15)
+    # A tie goes to the run nearest the FK estimate.
+    assert ex.effect_of([(0.05, 0.07), (0.10, 0.12)], 0.10) == pytest.approx(0.11)
+    assert ex.effect_of([(0.05, 0.07), (0.10, 0.12)], 0.05) == pytest.approx(0.06)
+
+
+@pytest.mark.parametrize(("pattern", "runs"), [
+    ("0011100", [(2, 4)]),
+    ("0110110", [(1, 2), (4, 5)]),
+    ("1000001", [(0, 0), (6, 6)]),
+    ("0000000", []),
+    ("1111111", [(0, 6)]),
+])
+def test_success_runs_are_the_maximal_blocks_of_successes(pattern, runs):
+    values = np.arange(len(pattern)) * 0.5
+    found = ex.success_runs(values, [c == "1" for c in pattern])
+    assert found == [(lo * 0.5, hi * 0.5) for lo, hi in runs]
+
+
+def _run(c2, effect, seed=0):
+    return SimpleNamespace(motion=SimpleNamespace(coefficients=np.array([1 - c2, c2]), seed=seed),
+                           effect=effect)
+
+
+def test_effect_line_is_fitted_to_every_seed_and_skips_nothing_lifted():
+    runs = [_run(0.0, 0.05, 0), _run(0.0, 0.07, 1), _run(0.5, None, 0), _run(0.5, 0.11, 1),
+            _run(1.0, 0.15, 0), _run(1.0, 0.17, 1)]
+    effect = ex.fit_effect(runs)
+    assert len(effect.loo_predictions_) == 5
+    slope, intercept = np.polyfit([0, 0, 0.5, 1, 1], [0.05, 0.07, 0.11, 0.15, 0.17], 1)
+    assert effect.coef_ == pytest.approx(slope) and effect.intercept_ == pytest.approx(intercept)
+    with pytest.raises(ValueError, match="only 2 of 3 training motions"):
+        ex.fit_effect([_run(0.0, 0.05), _run(0.5, None), _run(1.0, 0.1)])
+
+
+def test_trained_range_is_that_of_the_medians():
+    runs = [_run(0.0, 0.05), _run(0.0, 0.07), _run(0.0, 0.30), _run(1.0, 0.15), _run(1.0, None)]
+    assert ex.trained_range(runs) == pytest.approx((0.07, 0.15))
+    assert ex.effects_by_mixture(runs) == {0.0: [0.05, 0.07, 0.30], 1.0: [0.15]}
 
 
 def test_paper_targets_keep_their_relative_position():
-    effect = EffectModel().fit([0.0, 0.5, 1.0], [0.05, 0.10, 0.20])
-    targets, paper = ex.mapped_targets(ex.SCENARIOS["size"], effect)
+    targets, paper = ex.mapped_targets(ex.SCENARIOS["size"], (0.05, 0.20))
     np.testing.assert_allclose(paper, [0.27, 0.30, 0.36, 0.40])
     # Table I spans 25-43 cm: 27 cm sits 2/18 of the way up, so at 5 + 15 * 2/18 cm here.
     np.testing.assert_allclose(targets, 0.05 + 0.15 * (paper - 0.25) / 0.18)
 
 
-def test_paper_self_check_is_the_same_line_as_polyfit():
-    slope, intercept = np.polyfit([1.0, 0.8, 0.5, 0.2, 0.0], [43, 39, 35, 28, 25], 1)
-    for row in paper_self_check("size"):
-        assert row["refit_c_big"] == pytest.approx((row["target_cm"] - intercept) / slope,
-                                                   abs=5e-4)
-        assert row["refit_c_small"] + row["refit_c_big"] == pytest.approx(1.0, abs=1e-3)
-    rows = paper_self_check("size")
-    assert [r["paper_sum"] for r in rows] == [1.0, 0.99, 1.0, 0.9]
+def test_variants_change_only_what_they_name(scenes, models, body):
+    motion = ex.generate_motion(models, ("a", "b"), (0.5, 0.5), body, seed=0)
+    job = ex.trial_job(scenes["size"], motion, 0.1)
+    by_name = {v.name: v for v in ex.VARIANTS}
+    heavy = ex.variant_job(job, by_name["box mass x2"])
+    assert heavy[2].mass == 2 * job[2].mass and heavy[4] == job[4]
+    loose = ex.variant_job(job, by_name["noslip 0"])
+    assert loose[4].physics.noslip_iterations == 0 and loose[2] == job[2]
+    assert loose[4].physics.stand_radius == job[4].physics.stand_radius
 
 
 def test_unknown_scenario_is_named():
     with pytest.raises(ValueError, match="unknown scenario 'width'"):
-        ex.run_scenario("width")
+        ex.get_scenario("width")
 
-
-def test_csv_round_trip(tmp_path):
-    rows = [{"a": 1.5, "b": "x"}, {"a": 2.0, "b": "none"}]
-    path = write_csv(tmp_path / "sub" / "t.csv", rows)
-    with path.open() as stream:
-        assert list(csv.DictReader(stream)) == [{"a": "1.5", "b": "x"}, {"a": "2.0", "b": "none"}]
-    with pytest.raises(ValueError, match="no rows"):
-        write_csv(tmp_path / "empty.csv", [])

@@ -1,100 +1,150 @@
-"""The helpers chapters 6-8 use from replication.results: scans, runs, facts, the paper's line."""
+"""The table builders of replication.results on synthetic results (no MuJoCo): seeds
+aggregated, counts, the CSV columns, the paper's line and self-check."""
 
+import csv
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from replication.experiments import SCENARIOS, TRIAL_SETTINGS
+from replication import results as rs
+from replication.experiments import SCENARIOS, RobustnessTrial
 from replication.paper import paper_table
-from replication.results import paper_effect_summary, scenario_facts, success_runs, width_scan
-from robot.estimate import estimate_grasp
-from robot.grasp import Box, TrialResult, run_trial
-from robot.icub import load_icub
-from robot.scripted import scripted_grasp
-
-WIDTH, CENTRE = 0.16, np.array([-0.28, 0.0, 0.65])
+from robot.grasp import TrialResult
 
 
-def outcome(success):
-    return TrialResult(success, "lifted" if success else "no contact", 0.0, 0.0, 0.0, 0.0, 0.0,
-                       0.0)
+def outcome(reason, lift=0.03):
+    return TrialResult(reason == "lifted", reason, lift, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
-@pytest.mark.parametrize(("pattern", "runs"), [
-    ("0011100", [(2, 4)]),
-    ("0110110", [(1, 2), (4, 5)]),
-    ("1000001", [(0, 0), (6, 6)]),
-    ("0000000", []),
-    ("1111111", [(0, 6)]),
-])
-def test_success_runs_are_the_maximal_blocks_of_successes(pattern, runs):
-    values = np.arange(len(pattern)) * 0.5
-    found = success_runs(values, [outcome(c == "1") for c in pattern])
-    assert found == [(lo * 0.5, hi * 0.5) for lo, hi in runs]
+def motion(c2, seed, violations=()):
+    return SimpleNamespace(coefficients=np.array([1 - c2, c2]), seed=seed, violations=violations)
+
+
+def make_training_run(c2, seed, effect, fk):
+    runs = () if effect is None else ((effect - 0.01, effect + 0.01),)
+    return SimpleNamespace(motion=motion(c2, seed), estimate=SimpleNamespace(box_size=fk),
+                           runs=runs, effect=effect, trials=10, blind_trials=77)
+
+
+def make_testing_run(target, seed, reason, c2=0.3):
+    return SimpleNamespace(target=target, paper_target=0.27, motion=motion(c2, seed),
+                           estimate=SimpleNamespace(box_size=target - 0.02),
+                           trial=outcome(reason))
+
+
+@pytest.fixture
+def result():
+    """Five mixtures x three seeds; c_2 = 0.5 lifts in one seed only."""
+    effects = {1.0: (0.20, 0.22, 0.21), 0.8: (0.17, 0.18, 0.16), 0.5: (None, 0.12, None),
+               0.2: (0.08, 0.09, 0.10), 0.0: (0.05, 0.06, 0.04)}
+    training = tuple(make_training_run(c2, seed, e[seed], 0.8 * (e[seed] or 0.1))
+                     for seed in range(3) for c2, e in effects.items())
+    targets = (0.07, 0.09, 0.13, 0.16)
+    testing = tuple(make_testing_run(t, seed, "lifted" if (k + seed) % 3 else "slipped")
+                    for k, t in enumerate(targets) for seed in range(3))
+    return SimpleNamespace(scenario=SCENARIOS["size"], seeds=(0, 1, 2), training=training,
+                           testing=testing)
+
+
+def test_training_rows_give_median_and_range_over_seeds(result):
+    rows = rs.training_rows(result)
+    assert [r["c_big_box"] for r in rows] == [1.0, 0.8, 0.5, 0.2, 0.0]  # the paper's order
+    first = rows[0]
+    assert (first["effect_median_cm"], first["effect_min_cm"], first["effect_max_cm"]) == (
+        21.0, 20.0, 22.0)
+    assert first["seeds_lifted"] == 3 and first["n_seeds"] == 3
+    assert first["paper_cm"] == paper_table(1).values_cm[0]
+    assert first["trials"] == 30 and first["blind_trials"] == 231
+    middle = rows[2]
+    assert middle["seeds_lifted"] == 1 and middle["effect_median_cm"] == 12.0
+
+
+def test_testing_rows_count_the_seeds_that_lifted(result):
+    rows = rs.testing_rows(result)
+    assert [r["target_cm"] for r in rows] == [7.0, 9.0, 13.0, 16.0]
+    # Target k, seed s lifts unless (k + s) is a multiple of 3: 2 of 3 seeds every time.
+    assert [r["seeds_lifted"] for r in rows] == [2, 2, 2, 2]
+    assert rows[0]["outcomes"] == "lifted 2; slipped 1"
+    assert rows[0]["paper_c_small_box"] == paper_table(2).coefficients[0, 0]
+
+
+def test_seeds_rows_have_one_row_per_table_row_and_seed(result, tmp_path):
+    rows = rs.seeds_rows(result)
+    assert len(rows) == 15 + 12
+    assert {"scenario", "table", "row", "seed", "effect_cm", "outcome"} <= set(rows[0])
+    training = [r for r in rows if r["table"] == 1]
+    assert {(r["row"], r["seed"]) for r in training} == {(k, s) for k in range(1, 6)
+                                                         for s in range(3)}
+    assert all(r["outcome"] is None for r in training)
+    assert [r["effect_cm"] for r in training if r["row"] == 3] == [None, 12.0, None]
+    testing = [r for r in rows if r["table"] == 2]
+    assert all(r["effect_cm"] is None and r["outcome"] for r in testing)
+    path = rs.write_csv(tmp_path / "seeds.csv", rows)
+    with path.open() as stream:
+        assert len(list(csv.DictReader(stream))) == 27
+
+
+def test_scenario_facts_count_runs_mixtures_and_targets(result):
+    facts = rs.scenario_facts(result)
+    assert (facts["held"], facts["n_training"]) == (13, 15)
+    assert (facts["mixtures_held"], facts["n_mixtures"]) == (4, 5)
+    assert facts["monotone"] is True
+    assert (facts["lifted"], facts["n_testing"]) == (8, 12)
+    assert (facts["targets_all_seeds"], facts["n_targets"]) == (0, 4)
+    assert facts["fk_gap_cm"] > 0  # the FK estimates of the fixture are 80 % of the effect
+
+
+def test_robustness_and_map_rows_have_the_issue_columns(tmp_path):
+    trial = outcome("slipped")
+    trial = SimpleNamespace(**vars(trial), hand_stand=False, arm_stand=True)
+    rows = rs.robustness_rows([RobustnessTrial("noslip 0", 2, 1, 0, 0.07, trial)])
+    assert rows == [{"variant": "noslip 0", "table": 2, "row": 1, "seed": 0, "target_cm": 7.0,
+                     "outcome": "slipped", "hand_stand_contact": False,
+                     "arm_stand_contact": True}]
+    counts = rs.robustness_counts([RobustnessTrial("noslip 0", 2, 1, 0, 0.07, trial),
+                                   RobustnessTrial("noslip 0", 2, 2, 0, 0.09, outcome("lifted"))])
+    assert counts == [{"variant": "noslip 0", "table": 2, "lifted": 1, "trials": 2,
+                       "failures": "slipped 1"}]
+    size = rs.map_rows([(0.5, 0.1, outcome("lifted")), (0.5, 0.12, outcome("no contact"))],
+                       "size")
+    assert list(size[0]) == ["coefficient", "width_cm", "outcome", "reason"]
+    assert [r["outcome"] for r in size] == ["lifted", "not lifted"]
+    assert list(rs.map_rows([(0.5, 0.7, outcome("lifted"))], "height")[0])[1] == "height_cm"
+
+
+def test_write_csv_refuses_rows_of_other_columns(tmp_path):
+    with pytest.raises(ValueError, match="no rows"):
+        rs.write_csv(tmp_path / "empty.csv", [])
+    with pytest.raises(ValueError, match="row 1 has columns"):
+        rs.write_csv(tmp_path / "bad.csv", [{"a": 1}, {"b": 2}])
+    path = rs.write_csv(tmp_path / "sub" / "t.csv", [{"a": 1.5, "b": "x"}])
+    assert path.read_text() == "a,b\n1.5,x\n"
 
 
 def test_paper_line_is_the_least_squares_line_of_its_training_table():
     for name in SCENARIOS:
         table = paper_table(SCENARIOS[name].tables[0])
         slope, intercept = np.polyfit(table.coefficients[:, 1], table.values_cm, 1)
-        line = paper_effect_summary(name)
+        line = rs.paper_effect_summary(name)
         assert line["slope_cm"] == pytest.approx(slope, abs=0.005)
         assert line["intercept_cm"] == pytest.approx(intercept, abs=0.005)
-        assert 0 < line["r2"] <= 1
+        assert line["points"] == 5 and 0 < line["r2"] <= 1
     # Table I grows with the big box, Table III falls with the low box.
-    assert paper_effect_summary("size")["slope_cm"] > 0 > paper_effect_summary("height")["slope_cm"]
+    assert rs.paper_effect_summary("size")["slope_cm"] > 0 > rs.paper_effect_summary(
+        "height")["slope_cm"]
 
 
-def fake_row(c2, fk, reported, target=None, lifted=None):
-    confirmation = SimpleNamespace(reported=reported)
-    return SimpleNamespace(
-        motion=SimpleNamespace(coefficients=np.array([1 - c2, c2])),
-        estimate=SimpleNamespace(box_size=fk, box_height=fk),
-        size=confirmation, height=None, target=target,
-        trial=None if lifted is None else outcome(lifted),
-    )
+def test_paper_self_check_is_the_same_line_as_polyfit():
+    slope, intercept = np.polyfit([1.0, 0.8, 0.5, 0.2, 0.0], [43, 39, 35, 28, 25], 1)
+    rows = rs.paper_self_check("size")
+    for row in rows:
+        assert row["refit_c_big"] == pytest.approx((row["target_cm"] - intercept) / slope,
+                                                   abs=5e-4)
+        assert row["refit_c_small"] + row["refit_c_big"] == pytest.approx(1.0, abs=1e-3)
+    assert [r["paper_sum"] for r in rows] == [1.0, 0.99, 1.0, 0.9]
 
 
-def test_scenario_facts_count_and_measure_known_rows():
-    training = [fake_row(0.0, 0.05, 0.07), fake_row(0.5, 0.08, None), fake_row(1.0, 0.10, 0.13)]
-    testing = [fake_row(0.2, 0.06, 0.08, target=0.09, lifted=True),
-               fake_row(0.8, 0.09, None, target=0.12, lifted=False)]
-    result = SimpleNamespace(scenario=SCENARIOS["size"], training=training, testing=testing)
-    facts = scenario_facts(result)
-    assert facts["held"] == 2 and facts["n_training"] == 3
-    assert facts["monotone"] is True
-    assert facts["lifted"] == 1 and facts["n_testing"] == 2
-    assert facts["fk_shortfall_cm"] == pytest.approx(2.5)  # mean of 2 and 3 cm
-    assert facts["test_error_cm"] == pytest.approx(1.0)  # only the confirmed test row
-
-
-def test_scenario_facts_see_a_non_monotone_relation():
-    training = [fake_row(0.0, 0.05, 0.07), fake_row(0.5, 0.05, 0.06), fake_row(1.0, 0.1, 0.13)]
-    result = SimpleNamespace(scenario=SCENARIOS["size"], training=training, testing=[])
-    assert scenario_facts(result)["monotone"] is False
-    assert scenario_facts(result)["test_error_cm"] is None
-
-
-@pytest.fixture(scope="module")
-def scripted_row():
-    body = load_icub()
-    trajectory, times = scripted_grasp(body, WIDTH, CENTRE)
-    return SimpleNamespace(motion=SimpleNamespace(trajectory=trajectory, times=times),
-                           estimate=estimate_grasp(body, trajectory, times))
-
-
-def test_width_scan_is_one_trial_per_width(scripted_row):
-    scan = width_scan(scripted_row, [0.03, WIDTH])
-    direct = run_trial(scripted_row.motion.trajectory, scripted_row.motion.times,
-                       Box.of_width(WIDTH), scripted_row.estimate.box_centre,
-                       settings=TRIAL_SETTINGS)
-    assert [r.success for r in scan] == [False, True]
-    assert scan[1].lift == direct.lift and scan[1].reason == direct.reason == "lifted"
-
-
-def test_width_scan_names_a_box_that_cannot_be_placed(scripted_row):
-    far = SimpleNamespace(motion=scripted_row.motion,
-                          estimate=SimpleNamespace(box_centre=np.array([-0.9, 0.0, 0.65])))
-    with pytest.raises(ValueError, match="out of reach"):
-        width_scan(far, [WIDTH])
+def test_runs_text_lists_every_run():
+    assert rs.runs_text([(0.06, 0.085), (0.15, 0.22)]) == "6.0-8.5; 15.0-22.0"
+    assert rs.runs_text([]) == "none"
