@@ -28,9 +28,9 @@ from mimesis import EffectModel, LeftToRightHMM, generate, interpolate
 from mimesis.demonstrations import PRIMITIVES, load_primitive, load_scenes
 from replication.compute import cached, parallel_map
 from replication.paper import paper_table
-from robot.confirmation import _trial as _confirmation_trial
+from robot.confirmation import grid, success_set
 from robot.estimate import GraspEstimate, estimate_grasp
-from robot.grasp import Box, TrialSettings, arm_reach
+from robot.grasp import Box, Stand, TrialSettings, arm_reach, judge, trial
 from robot.human import ANTHROPOMETRY, BODY_HEIGHT
 from robot.icub import load_icub
 from robot.kinematics import Body, LimitViolation
@@ -59,15 +59,17 @@ MAP_COEFFICIENTS = tuple(round(0.1 * k, 1) for k in range(11))
 TRIAL_SETTINGS = TrialSettings(clip=True)
 #: Fine resolution of every success set, metres (the issue's 5 mm).
 RESOLUTION = 0.005
-#: Step of the coarse scan that starts every success set and of the success maps,
-#: metres: four fine steps, so that a run of successes narrower than 2 cm can be
-#: missed by the scan; the maps show it where it matters.
-COARSE_STEP = 0.02
-#: The grids searched, metres: box widths from a box the palms can just pinch to one
-#: wider than the iCub's elbows are apart; box-centre heights from below the iCub's
-#: waist to above its head (the arms reach about 0.38 m from the shoulders at 0.79 m).
-WIDTH_RANGE = (0.02, 0.40)
-HEIGHT_RANGE = (0.40, 1.00)
+#: Fine steps between the points of the coarse scan that starts every success set
+#: (2 cm): a run of successes, or a gap, shorter than that can be missed
+#: (:func:`robot.confirmation.success_set`). The success maps use the same step.
+COARSE = 4
+COARSE_STEP = COARSE * RESOLUTION
+#: The grids searched, metres. Box widths from a box the palms can just pinch to
+#: one whose faces lie at the arms' reach (0.38 m from the shoulders) at the scene's
+#: distance; box-centre heights from below the iCub's waist to above its head (a box
+#: the arms cannot reach there is an "out of reach" failure, not simulated).
+WIDTH_RANGE = (0.02, 0.50)
+HEIGHT_RANGE = (0.30, 1.10)
 #: The stand's top, as a fraction of the narrowest box it carries in the squeezing
 #: direction (and of the box depth along x): narrower than every box tested, so that
 #: palms closing on a box can never land on the stand instead.
@@ -139,7 +141,16 @@ class ScenarioScene:
     width: float | None
     centre: np.ndarray
     stand_top: tuple[float, float]
-    values: np.ndarray
+    value_range: tuple[float, float]
+
+    @property
+    def values(self) -> np.ndarray:
+        """The fine grid of tested values, metres."""
+        return grid(self.value_range)
+
+    def stand(self, centre) -> Stand:
+        """The stand under a box ``centre`` (3,) metres."""
+        return Stand(position=tuple(np.asarray(centre, dtype=float)[:2]), top=self.stand_top)
 
     def placement(self, value) -> tuple[Box, np.ndarray]:
         """The box and its centre (3,) metres for a tested width or height ``value``."""
@@ -147,15 +158,6 @@ class ScenarioScene:
         if self.quantity == "size":
             return Box(size=(self.depth, value, self.height)), self.centre.copy()
         return Box(size=(self.depth, self.width, self.height)), np.r_[self.centre[:2], value]
-
-
-def grid(value_range, step=RESOLUTION) -> np.ndarray:
-    """The grid ``lo, lo + step, ..., hi`` metres, rounded to the micrometre."""
-    lo, hi = value_range
-    if not (step > 0 and hi > lo):
-        raise ValueError(f"a grid needs hi > lo and a positive step; got {value_range}, {step}")
-    n = int(np.floor((hi - lo) / step + 1e-9))
-    return np.round(lo + step * np.arange(n + 1), 6)
 
 
 def scenario_scene(scenario: Scenario, body: Body | None = None, data_dir=None) -> ScenarioScene:
@@ -188,12 +190,13 @@ def scenario_scene(scenario: Scenario, body: Body | None = None, data_dir=None) 
     centre = np.mean(centres, axis=0)
     centre[1] = 0.0
     if scenario.quantity == "size":
-        values = grid(WIDTH_RANGE)
-        narrowest = float(values[0])
+        narrowest = WIDTH_RANGE[0]
         return ScenarioScene("size", float(depth), float(height), None, centre,
-                             (STAND_FRACTION * depth, STAND_FRACTION * narrowest), values)
+                             (float(STAND_FRACTION * depth), STAND_FRACTION * narrowest),
+                             WIDTH_RANGE)
     return ScenarioScene("height", float(depth), float(height), float(width), centre,
-                         (STAND_FRACTION * depth, STAND_FRACTION * width), grid(HEIGHT_RANGE))
+                         (float(STAND_FRACTION * depth), float(STAND_FRACTION * width)),
+                         HEIGHT_RANGE)
 
 
 # --- Motions --------------------------------------------------------------------------
@@ -367,82 +370,37 @@ def mapped_targets(scenario: Scenario, trained: tuple[float, float]):
 
 # --- MuJoCo: trials, success sets, the scenario end to end ----------------------------
 
-#: The modules whose source decides a trial's outcome: every cached trial is keyed by them.
-ROBOT_MODULES = ("robot.grasp", "robot.scene", "robot.confirmation")
-
-
-def trial_settings(scene: ScenarioScene, settings: TrialSettings = TRIAL_SETTINGS):
-    """``settings`` with the scenario's stand (its top narrower than every box it carries)."""
-    radius = min(scene.stand_top) / 2
-    return replace(settings, physics=replace(settings.physics, stand_radius=radius))
-
-
 def trial_job(scene: ScenarioScene, motion: Motion, value, settings=TRIAL_SETTINGS) -> tuple:
-    """The arguments of one MuJoCo trial of ``motion`` in ``scene`` at a width or height.
+    """The arguments of one MuJoCo trial (:func:`robot.grasp.trial`) of ``motion`` in ``scene``
+    at a width or height ``value`` (metres).
 
     Everything but the trajectory and its times comes from the scene and
-    ``value``: the box and stand never depend on the motion under test.
+    ``value``: the box and the stand never depend on the motion under test.
     """
     box, centre = scene.placement(value)
-    return (motion.trajectory, motion.times, box, centre, trial_settings(scene, settings))
+    return (motion.trajectory, motion.times, box, centre, scene.stand(centre), settings)
 
 
 def run_many(jobs, desc="trials") -> list:
-    """Every trial of ``jobs`` over both cores, each kept in the results cache."""
-    return parallel_map(trial, jobs, desc=desc, cache_depends=ROBOT_MODULES)
-
-
-def success_sets(scene: ScenarioScene, motions, runner=run_many):
-    """Every value of ``scene.values`` at which each of ``motions`` lifts the box.
-
-    A blind coarse scan every :data:`COARSE_STEP`, then a bisection on the fine
-    grid of every edge between a success and a failure, until each edge lies
-    between neighbouring grid values; a run of successes narrower than the coarse
-    step between two coarse failures is missed (the success maps show where that
-    matters). The trials of all motions run together, one batch per round.
-    Returns one ``(results, runs)`` per motion: the dict value -> TrialResult of
-    every trial, and the runs of successes among the tried values.
-    """
-    values = scene.values
-    coarse = sorted({*range(0, len(values), int(round(COARSE_STEP / RESOLUTION))),
-                     len(values) - 1})
-    tried = [{} for _ in motions]
-    pending = [(k, i) for k in range(len(motions)) for i in coarse]
-    while pending:
-        outcomes = runner([trial_job(scene, motions[k], values[i]) for k, i in pending],
-                          "success sets")
-        for (k, i), outcome in zip(pending, outcomes, strict=True):
-            tried[k][i] = outcome
-        pending = []
-        for k, results in enumerate(tried):
-            order = sorted(results)
-            pending += [(k, (a + b) // 2) for a, b in zip(order, order[1:], strict=False)
-                        if b - a > 1 and results[a].success != results[b].success]
-    found = []
-    for results in tried:
-        by_value = {float(values[i]): results[i] for i in sorted(results)}
-        found.append((by_value, success_runs(list(by_value),
-                                             [r.success for r in by_value.values()])))
-    return found
-
-
-def trial(trajectory, times, box, centre, settings):
-    """One trial (a top-level function, for the worker processes); see :func:`trial_job`."""
-    return _confirmation_trial(trajectory, times, box, centre, settings)
+    """Every trial of ``jobs`` (:func:`trial_job` tuples) over both cores."""
+    return parallel_map(trial, jobs, desc=desc)
 
 
 def run_training(scenario, scene, models, body, seeds=GENERATION_SEEDS, runner=run_many):
     """Tables I / III: every training mixture with every seed, its FK estimate, success set
     and effect."""
-    motions = [generate_motion(models, scenario.primitives, (c, 1.0 - c), body, seed)
-               for seed in seeds for c in TRAINING_COEFFICIENTS]
     runs = []
-    for motion, (results, found) in zip(motions, success_sets(scene, motions, runner),
-                                        strict=True):
-        estimate = estimate_grasp(body, motion.trajectory, motion.times)
-        runs.append(TrainingRun(motion, estimate, results, tuple(found),
-                                effect_of(found, fk_value(scenario.quantity, estimate)),
-                                len(results), len(scene.values)))
+    for seed in seeds:
+        for c in TRAINING_COEFFICIENTS:
+            motion = generate_motion(models, scenario.primitives, (c, 1.0 - c), body, seed)
+            estimate = estimate_grasp(body, motion.trajectory, motion.times)
+            value = fk_value(scenario.quantity, estimate)
+            found = success_set(lambda v, motion=motion: trial_job(scene, motion, v),
+                                scene.value_range, value, resolution=RESOLUTION,
+                                coarse=COARSE, run_many=runner)
+            runs.append(TrainingRun(motion, estimate, found.results, found.runs,
+                                    effect_of(found.runs, value), found.trials,
+                                    found.blind_trials))
     return tuple(runs)
 
 
@@ -523,6 +481,10 @@ class Variant:
     meaning: str = ""
 
 
+#: Passive damping of the arm joints in the "arm damping" variant, N m s / rad: a
+#: moderate value against the arm servos' kp of 60 N m / rad (a 1 rad/s joint speed
+#: costs as much torque as a 1/60 rad error).
+ARM_DAMPING = 1.0
 #: The variants every final row is re-run under, fixed before the results.
 VARIANTS = (
     Variant("noslip 0", (("noslip_iterations", 0),),
@@ -534,6 +496,12 @@ VARIANTS = (
             meaning="another friction-cone model: a failure says the outcome hangs on it"),
     Variant("1 ms step", (("timestep", 0.001),),
             meaning="half the time step: a failure says the outcome is a discretisation effect"),
+    Variant("arm damping", (("arm_damping", ARM_DAMPING),),
+            meaning="damped arm joints: a failure says the grasp needs the undamped servo's "
+                    "overshoot"),
+    Variant("non-arm joints as servos", (("held_joints", "servo"),),
+            meaning="torso, legs, head and wrists held by stiff servos instead of welds: a "
+                    "failure says the grasp needs a perfectly rigid body"),
     Variant("box mass x2", mass_factor=2.0,
             meaning="a heavier box: a failure says the squeeze holds the nominal box only"),
     Variant("friction x0.5", friction_factor=0.5,

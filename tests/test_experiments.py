@@ -112,24 +112,27 @@ def _result(success, value=0.0):
                        0.0, 0.0)
 
 
-def test_success_set_finds_both_runs_of_a_synthetic_motion(scenes):
+def test_training_runs_every_seed_in_one_scene_and_takes_the_widest_run(models, body, scenes):
+    scenario = ex.Scenario("test", ("a", "b"), "size", (1, 2))
     scene = scenes["size"]
-    motion = SimpleNamespace(trajectory=np.zeros((2, 8)), times=np.arange(2.0))
+    jobs = []
 
-    def lifts(width):  # two runs: 6.0-8.5 cm and 15.0-22.0 cm
-        return 0.06 - 1e-9 <= width <= 0.085 + 1e-9 or 0.15 - 1e-9 <= width <= 0.22 + 1e-9
+    def runner(batch, desc=""):  # a synthetic motion: lifts 6.0-8.5 cm and 15.0-22.0 cm
+        jobs.extend(batch)
+        return [_result(0.06 - 1e-9 <= j[2].width <= 0.085 + 1e-9
+                        or 0.15 - 1e-9 <= j[2].width <= 0.22 + 1e-9) for j in batch]
 
-    calls = []
-
-    def runner(jobs, desc=""):
-        calls.extend(jobs)  # both motions' trials in each batch
-        return [_result(lifts(job[2].width)) for job in jobs]
-
-    (results, runs), (_, again) = ex.success_sets(scene, [motion, motion], runner)
-    assert runs == [(0.06, 0.085), (0.15, 0.22)]
-    assert 2 * len(results) == len(calls) and len(results) < len(scene.values) / 2
-    assert again == runs
-    assert ex.effect_of(runs, 0.1) == pytest.approx(0.185)  # the wider run's centre
+    runs = ex.run_training(scenario, scene, models, body, seeds=(0, 1), runner=runner)
+    assert len(runs) == 2 * len(ex.TRAINING_COEFFICIENTS)
+    assert [r.motion.seed for r in runs] == [0] * 5 + [1] * 5
+    assert not np.array_equal(runs[0].motion.trajectory, runs[5].motion.trajectory)
+    for run in runs:
+        assert run.runs == ((0.06, 0.085), (0.15, 0.22))
+        assert run.effect == pytest.approx(0.185)  # the wider run's centre
+        assert run.trials == len(run.results) < run.blind_trials == len(scene.values)
+    # Every trial in the scenario's one scene: one box centre, one stand.
+    assert {tuple(j[3]) for j in jobs} == {tuple(scene.centre)}
+    assert {j[4] for j in jobs} == {scene.stand(scene.centre)}
 
 
 def test_effect_is_the_centre_of_the_widest_run():
