@@ -370,6 +370,12 @@ def mapped_targets(scenario: Scenario, trained: tuple[float, float]):
 
 # --- MuJoCo: trials, success sets, the scenario end to end ----------------------------
 
+#: What the cached experiments depend on: this module and every project module it
+#: imports (robot, mimesis, ...), the demonstrations and the paper's tables.
+CACHE_DEPENDS = ("replication.experiments",)
+CACHE_DATA = ("data/demonstrations", "data/paper")
+
+
 def trial_job(scene: ScenarioScene, motion: Motion, value, settings=TRIAL_SETTINGS) -> tuple:
     """The arguments of one MuJoCo trial (:func:`robot.grasp.trial`) of ``motion`` in ``scene``
     at a width or height ``value`` (metres).
@@ -418,8 +424,7 @@ def run_testing(scenario, scene, models, body, effect: EffectModel, trained,
                  for (t, p, motion), result in zip(planned, trials, strict=True))
 
 
-@cached(depends=("replication.experiments", *ROBOT_MODULES, "mimesis"),
-        data=("data/demonstrations",))
+@cached(depends=CACHE_DEPENDS, data=CACHE_DATA)
 def run_scenario(name, seeds=GENERATION_SEEDS) -> ScenarioResult:
     """Train, learn and test one scenario (``"size"`` or ``"height"``) end to end, every seed.
 
@@ -441,8 +446,7 @@ def run_scenario(name, seeds=GENERATION_SEEDS) -> ScenarioResult:
 # --- Success maps: coefficient x width (height) ----------------------------------------
 
 
-@cached(depends=("replication.experiments", *ROBOT_MODULES, "mimesis"),
-        data=("data/demonstrations",))
+@cached(depends=CACHE_DEPENDS, data=CACHE_DATA)
 def success_map(name, coefficients=MAP_COEFFICIENTS, seed=GENERATION_SEEDS[0],
                 step=COARSE_STEP):
     """Every cell of c_2 (``coefficients``) x the scenario's grid every ``step`` metres.
@@ -511,11 +515,11 @@ VARIANTS = (
 
 def variant_job(job: tuple, variant: Variant) -> tuple:
     """A trial's arguments (:func:`trial_job`) under ``variant``."""
-    trajectory, times, box, centre, settings = job
+    trajectory, times, box, centre, stand, settings = job
     box = replace(box, mass=box.mass * variant.mass_factor,
                   friction=box.friction * variant.friction_factor)
     settings = replace(settings, physics=replace(settings.physics, **dict(variant.physics)))
-    return trajectory, times, box, centre, settings
+    return trajectory, times, box, centre, stand, settings
 
 
 @dataclass(frozen=True)
@@ -544,8 +548,7 @@ def final_rows(result: ScenarioResult):
     return rows
 
 
-@cached(depends=("replication.experiments", *ROBOT_MODULES, "mimesis"),
-        data=("data/demonstrations",))
+@cached(depends=CACHE_DEPENDS, data=CACHE_DATA)
 def robustness(name, seeds=GENERATION_SEEDS, variants=VARIANTS) -> list[RobustnessTrial]:
     """Every final row of a scenario re-run under every variant (plus the nominal physics)."""
     rows = final_rows(run_scenario(name, seeds))

@@ -1,5 +1,6 @@
 """The experiment glue: seeds, the scene rule, the success set, the statistic, the line, targets."""
 
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -7,7 +8,7 @@ import pytest
 
 from mimesis import LeftToRightHMM, generate
 from replication import experiments as ex
-from robot.grasp import TrialResult
+from robot.grasp import failure
 from robot.icub import load_icub
 
 
@@ -75,7 +76,7 @@ def test_the_scene_does_not_depend_on_the_motion(models, body, scenes):
         first, second = ex.trial_job(scene, one, value), ex.trial_job(scene, two, value)
         assert first[2] == second[2]  # the same box
         np.testing.assert_array_equal(first[3], second[3])  # at the same place
-        assert first[4] == second[4]  # on the same stand, with the same physics
+        assert first[4] == second[4] and first[5] == second[5]  # same stand and physics
         assert not np.array_equal(first[0][:10], second[0][:10])  # only the motion differs
 
 
@@ -101,15 +102,8 @@ def test_the_scene_rule(scenes):
     assert size.centre[1] == height.centre[1] == 0.0
 
 
-def test_grid_ends_on_both_values():
-    np.testing.assert_allclose(ex.grid((0.02, 0.04)), [0.02, 0.025, 0.03, 0.035, 0.04])
-    with pytest.raises(ValueError, match="hi > lo"):
-        ex.grid((0.04, 0.02))
-
-
-def _result(success, value=0.0):
-    return TrialResult(success, "lifted" if success else "no contact", 0.0, 0.0, 0.0, 0.0,
-                       0.0, 0.0)
+def _result(success):
+    return replace(failure("lifted" if success else "no contact"), success=success)
 
 
 def test_training_runs_every_seed_in_one_scene_and_takes_the_widest_run(models, body, scenes):
@@ -190,10 +184,14 @@ def test_variants_change_only_what_they_name(scenes, models, body):
     job = ex.trial_job(scenes["size"], motion, 0.1)
     by_name = {v.name: v for v in ex.VARIANTS}
     heavy = ex.variant_job(job, by_name["box mass x2"])
-    assert heavy[2].mass == 2 * job[2].mass and heavy[4] == job[4]
+    assert heavy[2].mass == 2 * job[2].mass and heavy[5] == job[5]
+    assert heavy[2].friction == job[2].friction and heavy[4] == job[4]
     loose = ex.variant_job(job, by_name["noslip 0"])
-    assert loose[4].physics.noslip_iterations == 0 and loose[2] == job[2]
-    assert loose[4].physics.stand_radius == job[4].physics.stand_radius
+    assert loose[5].physics.noslip_iterations == 0 and loose[2] == job[2]
+    assert replace(loose[5].physics, noslip_iterations=job[5].physics.noslip_iterations) == (
+        job[5].physics)
+    servo = ex.variant_job(job, by_name["non-arm joints as servos"])
+    assert servo[5].physics.held_joints == "servo"
 
 
 def test_unknown_scenario_is_named():

@@ -2,6 +2,7 @@
 aggregated, counts, the CSV columns, the paper's line and self-check."""
 
 import csv
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -10,11 +11,11 @@ import pytest
 from replication import results as rs
 from replication.experiments import SCENARIOS, RobustnessTrial
 from replication.paper import paper_table
-from robot.grasp import TrialResult
+from robot.grasp import failure
 
 
 def outcome(reason, lift=0.03):
-    return TrialResult(reason == "lifted", reason, lift, 0.0, 0.0, 0.0, 0.0, 0.0)
+    return replace(failure(reason), success=reason == "lifted", lift=lift)
 
 
 def motion(c2, seed, violations=()):
@@ -96,8 +97,7 @@ def test_scenario_facts_count_runs_mixtures_and_targets(result):
 
 
 def test_robustness_and_map_rows_have_the_issue_columns(tmp_path):
-    trial = outcome("slipped")
-    trial = SimpleNamespace(**vars(trial), hand_stand=False, arm_stand=True)
+    trial = replace(outcome("slipped"), arm_stand=True)
     rows = rs.robustness_rows([RobustnessTrial("noslip 0", 2, 1, 0, 0.07, trial)])
     assert rows == [{"variant": "noslip 0", "table": 2, "row": 1, "seed": 0, "target_cm": 7.0,
                      "outcome": "slipped", "hand_stand_contact": False,
