@@ -310,13 +310,14 @@ class TestingRun:
 
 @dataclass(frozen=True)
 class ScenarioResult:
-    """Everything one scenario computes (every seed)."""
+    """Everything one scenario computes (every seed); ``effect`` is None (and ``testing``
+    empty) when the training runs gave no line (:func:`learn`)."""
 
     scenario: Scenario
     scene: ScenarioScene
     seeds: tuple[int, ...]
     training: tuple[TrainingRun, ...]
-    effect: EffectModel
+    effect: EffectModel | None
     testing: tuple[TestingRun, ...]
 
 
@@ -332,6 +333,15 @@ def fit_effect(runs) -> EffectModel:
                          "MuJoCo; a line needs at least 3")
     return EffectModel().fit(np.array([r.motion.coefficients for r in held]),
                              np.array([r.effect for r in held]))
+
+
+def learn(runs) -> EffectModel | None:
+    """The learned line, or None when the runs cannot give one: fewer than three effects,
+    or effects of one mixture only (the book then says that nothing could be learned)."""
+    held = [r for r in runs if r.effect is not None]
+    if len(held) < 3 or len({round(float(r.motion.coefficients[1]), 6) for r in held}) < 2:
+        return None
+    return fit_effect(runs)
 
 
 def trained_range(runs) -> tuple[float, float]:
@@ -438,8 +448,9 @@ def run_scenario(name, seeds=GENERATION_SEEDS) -> ScenarioResult:
     body = load_icub()
     scene = scenario_scene(scenario, body)
     training = run_training(scenario, scene, models, body, seeds)
-    effect = fit_effect(training)
-    testing = run_testing(scenario, scene, models, body, effect, trained_range(training), seeds)
+    effect = learn(training)
+    testing = (() if effect is None else
+               run_testing(scenario, scene, models, body, effect, trained_range(training), seeds))
     return ScenarioResult(scenario, scene, seeds, training, effect, testing)
 
 
@@ -588,8 +599,7 @@ def rejudged(result: ScenarioResult, settings: TrialSettings) -> ScenarioResult:
                                 effect=effect_of(found, fk_value(result.scenario.quantity,
                                                                  run.estimate))))
     testing = tuple(replace(run, trial=_rejudge(run.trial, settings)) for run in result.testing)
-    held = [r for r in training if r.effect is not None]
-    effect = fit_effect(training) if len(held) >= 3 else None
+    effect = learn(training)
     return replace(result, training=tuple(training), effect=effect, testing=testing)
 
 

@@ -8,26 +8,30 @@ import numpy as np
 from replication.experiments import (
     GENERATION_SEEDS,
     SCENARIOS,
+    TRIAL_SETTINGS,
     ScenarioResult,
     effects_by_mixture,
     fk_value,
     map_estimates,
     run_scenario,
     success_map,
-    trial_settings,
 )
 from replication.paper import paper_effect, paper_table
 from replication.results import CM
-from robot.grasp import REASONS
 from robot.render import key_times, render_keyframes
 
 KEY_FRAME_TITLES = ("start", "reach", "grasp", "hold")
 #: One colour per trial outcome in the success maps.
-REASON_COLOURS = dict(zip(REASONS, ("C2", "0.85", "C3", "C1", "C4", "k", "C5", "C7"),
-                          strict=False))
+REASON_COLOURS = {
+    "lifted": "C2", "no contact": "0.9", "knocked off": "C3", "slipped": "C1",
+    "dropped": "C4", "unstable": "k", "penetrates at start": "C5", "out of reach": "0.6",
+    "hit the stand": "C6", "not in the palms": "C9", "tilted": "C8", "not raised": "C0",
+}
 
 
 def _line(ax, effect, scale, **style):
+    if effect is None:  # no line was learned
+        return
     c = np.linspace(0.0, 1.0, 2)
     ax.plot(c, scale * (effect.intercept_ + effect.coef_ * c), **style)
 
@@ -107,7 +111,7 @@ def success_map_figure(cells, result: ScenarioResult, fk_estimates):
         label = None if trial.reason in seen else trial.reason
         seen.add(trial.reason)
         ax.add_patch(plt.Rectangle((c2 - width / 2, value * CM - height / 2), width, height,
-                                   color=REASON_COLOURS.get(trial.reason, "C9"), label=label))
+                                   color=REASON_COLOURS[trial.reason], label=label))
     _line(ax, result.effect, CM, color="C0", lw=2, label="learned line (all seeds)")
     c = sorted(fk_estimates)
     ax.plot(c, [fk_estimates[k] * CM for k in c], "x--", color="k", lw=1, label="FK estimate")
@@ -124,18 +128,19 @@ def keyframe_figure(result: ScenarioResult, width=320, height=240, camera="close
     """Fig. 7 / 10: each test target's first-seed motion on its box at four key instants."""
     seed = result.seeds[0]
     rows = sorted((r for r in result.testing if r.motion.seed == seed), key=lambda r: r.target)
-    settings = trial_settings(result.scene)
     fig, axes = plt.subplots(len(rows), 4, figsize=(10, 2.0 * len(rows)), squeeze=False)
     unit = "size" if result.scenario.quantity == "size" else "height"
     for axes_row, row in zip(axes, rows, strict=True):
         motion = row.motion
         box, centre = result.scene.placement(row.target)
         images = render_keyframes(motion.trajectory, motion.times, box, centre,
-                                  key_times(row.estimate, motion.times, settings),
-                                  width=width, height=height, camera=camera, settings=settings)
+                                  key_times(row.estimate, motion.times, TRIAL_SETTINGS),
+                                  width=width, height=height, camera=camera,
+                                  settings=TRIAL_SETTINGS, stand=result.scene.stand(centre))
         for k, ax in enumerate(axes_row):
             ax.set_axis_off()
-            ax.imshow(images[k])
+            if k < len(images):  # a trial stopped early (the box fell) has fewer pictures
+                ax.imshow(images[k])
             if k == 0:
                 ax.set_title(f"box {unit} {row.target * CM:.1f} cm, seed {seed}: "
                              f"{row.trial.reason}", fontsize=8, loc="left")

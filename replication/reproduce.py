@@ -15,7 +15,7 @@ import matplotlib
 
 from replication.experiments import GENERATION_SEEDS
 from replication.learning_figures import result_figures
-from replication.results import result_tables, write_csv
+from replication.results import CSV_COLUMNS, result_tables, write_csv
 
 RESULTS_DIR = Path(__file__).resolve().parents[1] / "data" / "results"
 
@@ -28,7 +28,8 @@ def reproduce(out_dir=RESULTS_DIR, renders=True, progress=True, seeds=GENERATION
     """
     matplotlib.use("Agg")
     out_dir = Path(out_dir)
-    written = [write_csv(out_dir / name, rows) for name, rows in result_tables(seeds).items()]
+    written = [write_csv(out_dir / name, rows, CSV_COLUMNS.get(name))
+               for name, rows in result_tables(seeds).items()]
     for name, figure in result_figures(seeds, renders).items():
         path = out_dir / name
         figure.savefig(path, dpi=100, metadata={"Software": None})

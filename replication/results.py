@@ -120,6 +120,13 @@ def testing_rows(result: ScenarioResult) -> list[dict]:
     scenario = result.scenario
     first, second = scenario.primitives
     paper = paper_table(scenario.tables[1])
+    if not result.testing:  # no line was learned: nothing to test
+        return [{"paper_target_cm": float(value), "target_cm": None,
+                 f"c_{first}": None, f"c_{second}": None,
+                 f"paper_c_{first}": float(c[0]), f"paper_c_{second}": float(c[1]),
+                 "seeds_lifted": 0, "n_seeds": 0, "outcomes": "not tested: no line learned",
+                 "lift_median_cm": None, "seeds_with_excursions": 0}
+                for value, c in zip(paper.values_cm, paper.coefficients, strict=True)]
     targets = sorted({t.target for t in result.testing})
     rows = []
     for target, paper_c in zip(targets, paper.coefficients, strict=True):
@@ -155,6 +162,9 @@ def paper_effect_summary(scenario_name: str) -> dict:
 
 
 def _line_summary(name, regressor, effect, to_cm):
+    if effect is None:
+        return {"scenario": name, "regressor": regressor, "points": 0, "intercept_cm": None,
+                "slope_cm": None, "r2": None, "loo_rmse_cm": None}
     return {
         "scenario": name,
         "regressor": regressor,
@@ -191,6 +201,11 @@ def paper_self_check(scenario_name: str) -> list[dict]:
     return rows
 
 
+#: The columns of ``robustness.csv``.
+ROBUSTNESS_COLUMNS = ("variant", "table", "row", "seed", "target_cm", "outcome",
+                      "hand_stand_contact", "arm_stand_contact")
+
+
 def robustness_rows(robustness) -> list[dict]:
     """``robustness.csv``: one row per variant, table, row and seed, with the outcome.
 
@@ -200,6 +215,12 @@ def robustness_rows(robustness) -> list[dict]:
              "target_cm": _cm(r.value), "outcome": r.trial.reason,
              "hand_stand_contact": r.trial.hand_stand, "arm_stand_contact": r.trial.arm_stand}
             for r in robustness]
+
+
+#: The columns of ``robustness_counts.csv``.
+COUNTS_COLUMNS = ("variant", "table", "lifted", "trials", "failures")
+#: The header of every results file that may have no rows (nothing lifted, nothing re-run).
+CSV_COLUMNS = {"robustness.csv": ROBUSTNESS_COLUMNS, "robustness_counts.csv": COUNTS_COLUMNS}
 
 
 def robustness_counts(robustness) -> list[dict]:
@@ -290,11 +311,16 @@ def markdown_rows(rows: list[dict], keys=None) -> str:
                           decimals=[_decimals(k) for k in keys])
 
 
-def write_csv(path, rows: list[dict]) -> Path:
-    """Write ``rows`` (dicts with the same keys) to ``path`` as CSV; returns the path."""
-    if not rows:
+def write_csv(path, rows: list[dict], columns=None) -> Path:
+    """Write ``rows`` (dicts with the same keys) to ``path`` as CSV; returns the path.
+
+    ``columns`` names the header when there may be no rows (a header-only file).
+    """
+    if not rows and columns is None:
         raise ValueError(f"no rows to write to {path}")
-    keys = list(rows[0])
+    keys = list(rows[0]) if rows else list(columns)
+    if columns is not None and list(columns) != keys:
+        raise ValueError(f"{path}: columns {list(columns)} are not the rows' {keys}")
     for number, row in enumerate(rows):
         if list(row) != keys:
             raise ValueError(f"{path}: row {number} has columns {list(row)}, not {keys}")
@@ -344,7 +370,8 @@ def scenario_facts(result: ScenarioResult) -> dict:
 def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
     """Every CSV of ``data/results/`` by file name, from the cached experiments."""
     tables: dict[str, list[dict]] = {"seeds.csv": [], "robustness.csv": [],
-                                     "thresholds.csv": []}
+                                     "robustness_counts.csv": [], "thresholds.csv": [],
+                                     "claims.csv": []}
     lines = []
     for name, scenario in SCENARIOS.items():
         result = run_scenario(name, seeds)
@@ -355,6 +382,8 @@ def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
         tables[f"success_map_{name}.csv"] = map_rows(success_map(name), scenario.quantity)
         tables["seeds.csv"] += seeds_rows(result)
         tables["robustness.csv"] += robustness_rows(robustness(name, seeds))
+        tables["robustness_counts.csv"] += robustness_counts(robustness(name, seeds))
+        tables["claims.csv"] += paper_claims(result, robustness(name, seeds))
         tables["thresholds.csv"] += threshold_summary(result)
         lines.append(effect_summary(result))
     tables["effect_lines.csv"] = lines
@@ -385,11 +414,15 @@ def paper_claims(result: ScenarioResult, robust) -> list[dict]:
         ("every training mixture lifts a box", facts["held"], facts["n_training"],
          f"{facts['held']} of {facts['n_training']} runs (mixture x seed)"),
         ("the effect is monotone in the coefficient, in the paper's direction",
-         int(facts["monotone"] and np.sign(result.effect.coef_) == np.sign(paper_slope)), 1,
+         int(result.effect is not None and facts["monotone"]
+             and np.sign(result.effect.coef_) == np.sign(paper_slope)), 1,
+         "no line learned" if result.effect is None else
          f"medians {'monotone' if facts['monotone'] else 'not monotone'}, slope "
          f"{result.effect.coef_ * CM:+.1f} cm (paper {paper_slope:+.1f} cm)"),
         ("the motions from the inverted line lift the untrained boxes", facts["lifted"],
-         facts["n_testing"], f"{facts['lifted']} of {facts['n_testing']} runs (target x seed)"),
+         max(facts["n_testing"], 1),
+         "not tested: no line learned" if not facts["n_testing"] else
+         f"{facts['lifted']} of {facts['n_testing']} runs (target x seed)"),
     ]
     for table in (training, testing):
         trials = [r.trial for r in variants if r.table == table]

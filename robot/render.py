@@ -19,7 +19,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from robot.estimate import GraspEstimate  # noqa: E402
-from robot.grasp import Box, TrialSettings, run_trial, scene_for  # noqa: E402
+from robot.grasp import Box, Stand, TrialSettings, run_trial, scene_for  # noqa: E402
 
 
 def _gl_context(width, height):
@@ -73,7 +73,8 @@ class Camera:
         self._context.free()
 
 
-def _record(trajectory, times, box, centre, at_times, camera, width, height, settings):
+def _record(trajectory, times, box, centre, at_times, camera, width, height, settings,
+            stand=None):
     """Run a trial, rendering the first recorded sample at or after each of ``at_times``."""
     settings = settings or TrialSettings()
     at_times = np.sort(np.asarray(at_times, dtype=float))
@@ -87,8 +88,8 @@ def _record(trajectory, times, box, centre, at_times, camera, width, height, set
             frames.append(view(scene.data))
 
     try:
-        result = run_trial(trajectory, times, box, centre, settings=settings, scene=scene,
-                           observer=observe)
+        result = run_trial(trajectory, times, box, centre, stand=stand, settings=settings,
+                           scene=scene, observer=observe)
     finally:
         view.close()
     return frames, result
@@ -106,14 +107,16 @@ def key_times(estimate: GraspEstimate, times, settings: TrialSettings | None = N
 
 
 def render_keyframes(trajectory, times, box: Box, centre, at_times, width=640, height=480,
-                     camera="front", settings: TrialSettings | None = None) -> list[np.ndarray]:
+                     camera="front", settings: TrialSettings | None = None,
+                     stand: Stand | None = None) -> list[np.ndarray]:
     """RGB uint8 pictures ``(height, width, 3)`` of a trial at ``at_times`` (seconds).
 
     The trial is :func:`robot.grasp.run_trial` with the same arguments; times
     past its end (trajectory plus hold) get no picture. ``camera`` is "front",
     "side" or "close" (an oblique view of the hands and the box).
     """
-    return _record(trajectory, times, box, centre, at_times, camera, width, height, settings)[0]
+    return _record(trajectory, times, box, centre, at_times, camera, width, height, settings,
+                   stand)[0]
 
 
 def write_animation(path, trajectory, times, box: Box, centre, fps=10, width=320, height=240,

@@ -148,3 +148,11 @@ def test_paper_self_check_is_the_same_line_as_polyfit():
 def test_runs_text_lists_every_run():
     assert rs.runs_text([(0.06, 0.085), (0.15, 0.22)]) == "6.0-8.5; 15.0-22.0"
     assert rs.runs_text([]) == "none"
+
+
+def test_every_outcome_has_its_colour_in_the_success_maps():
+    from replication.learning_figures import REASON_COLOURS
+    from robot.grasp import REASONS
+
+    assert set(REASON_COLOURS) == set(REASONS)
+    assert len(set(REASON_COLOURS.values())) == len(REASON_COLOURS)
