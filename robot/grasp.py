@@ -81,7 +81,6 @@ FORCE_PAIRS = (
     ("stand", "left hand"), ("stand", "right hand"), ("stand", "left arm"),
     ("stand", "right arm"), ("stand", "body"),
 )
-_PAIR_CODES = GraspScene.pair_codes(FORCE_PAIRS)
 _COLUMN = {pair: k for k, pair in enumerate(FORCE_PAIRS)}
 _ROBOT = ("left hand", "right hand", "left arm", "right arm", "body")
 
@@ -198,7 +197,7 @@ class TrialSettings:
     min_hold: float = 1.0  #: seconds the box must be held raised at the end
     knock_distance: float = 0.02  #: metres below its start that count as fallen off
     max_box_speed: float = 5.0  #: metres per second; faster means the simulation blew up
-    record_every: int = 10  #: simulation steps between recorded samples (judging uses them)
+    record_every: int = 20  #: steps between recorded samples (40 ms), one control block
     clip: bool = False  #: clip joint angles beyond the limits instead of raising
 
     def __post_init__(self):
@@ -395,27 +394,31 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     velocities = np.diff(setpoints, axis=0) / (dt * every)  # intvelocity servos integrate these
 
     samples = []
-    forces = scene.contact_forces(_PAIR_CODES)
+    table = scene.pair_table(FORCE_PAIRS)
+    forces = scene.contact_forces(table, len(FORCE_PAIRS))
     penetrates = bool(forces[[_COLUMN["box", c] for c in _ROBOT]].any())
     stopped = None
-    n_arm = len(trajectory.T)
     floor = _COLUMN["box", "floor"]
-    warning = d.warning[mujoco.mjtWarning.mjWARN_BADQACC]
-    box_speed = slice(scene.box_dof, scene.box_dof + 3)
+    # MuJoCo resets a state that went non-finite and counts it in these warnings.
+    bad = [d.warning[w] for w in (mujoco.mjtWarning.mjWARN_BADQPOS,
+                                  mujoco.mjtWarning.mjWARN_BADQVEL,
+                                  mujoco.mjtWarning.mjWARN_BADQACC)]
+    box_speed = d.qvel[scene.box_dof:scene.box_dof + 3]
     limit = settings.max_box_speed ** 2
+    ctrl, xpos, xmat, site_xpos = d.ctrl[:len(trajectory.T)], d.xpos, d.xmat, d.site_xpos
     box_body, palm_sites = scene.box_body, scene.palm_sites
     if not penetrates:
         with _mujoco_warnings() as messages:
-            for k in range(n_blocks):
-                d.ctrl[:n_arm] = velocities[k]
+            for velocity in velocities:
+                ctrl[:] = velocity
                 mujoco.mj_step(m, d, every)
-                speed = d.qvel[box_speed]
-                if warning.number or not speed @ speed <= limit:  # False for nan too
+                if bad[0].number or bad[1].number or bad[2].number or not (
+                        box_speed @ box_speed <= limit):  # False for nan too
                     stopped = "unstable"
                     break
-                force = scene.contact_forces(_PAIR_CODES)
-                samples.append((d.time - dt, d.xpos[box_body].copy(), d.xmat[box_body].copy(),
-                                d.site_xpos[palm_sites].copy(), force))
+                force = scene.contact_forces(table, len(FORCE_PAIRS))
+                samples.append((d.time - dt, xpos[box_body].copy(), xmat[box_body].copy(),
+                                site_xpos[palm_sites], force))
                 if observer is not None:
                     observer(d.time, scene)
                 if force[floor] > 0:
@@ -454,10 +457,13 @@ def grip_index(record: TrialRecord) -> int | None:
 def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialResult:
     """Decide a recorded trial's outcome with ``settings``' thresholds (module docstring).
 
-    Every threshold can be re-judged from the same record, for any value,
-    except ``min_hold`` beyond the simulated hold (raises: simulate longer);
-    a trial that stopped early (box on the floor, unstable) fails for every
-    threshold value.
+    ``min_lift``, ``max_slip``, ``max_tilt``, ``min_hold`` and ``knock_distance``
+    can be re-judged from the same record, for any value, except ``min_hold``
+    beyond the simulated hold (raises: simulate longer). A trial that stopped
+    early fails for every value: a box on the floor cannot be raised above its
+    start, and an unstable one has no physics to judge. ``physics``,
+    ``hold_time``, ``max_box_speed``, ``record_every`` and ``clip`` act in
+    :func:`simulate` and are ignored here.
     """
     s = settings or TrialSettings()
     hold_length = record.planned_end - record.trajectory_end
