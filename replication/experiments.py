@@ -50,7 +50,7 @@ N_SAMPLES = 30
 GENERATION_SEEDS = (0, 1, 2, 3, 4)
 #: Coefficients of the first primitive in the training rows (Tables I and III).
 TRAINING_COEFFICIENTS = (0.0, 0.2, 0.5, 0.8, 1.0)
-#: Coefficients of the second primitive in the success maps (11 values, step 0.1).
+#: Coefficients of the second primitive in the success maps.
 MAP_COEFFICIENTS = tuple(round(0.1 * k, 1) for k in range(11))
 #: Every MuJoCo trial of the experiments. A generated motion may pass a joint limit
 #: (the paper warns of it for extrapolation); the robot's position control cannot
@@ -463,8 +463,7 @@ def success_map(name, coefficients=MAP_COEFFICIENTS, seed=GENERATION_SEEDS[0],
     """Every cell of c_2 (``coefficients``) x the scenario's grid every ``step`` metres.
 
     One trial per cell of the motion generated with ``seed``; returns a list of
-    ``(c_2, value, TrialResult)``. The cells of the training coefficients are the
-    coarse scans of their success sets (the same trials, from the cache).
+    ``(c_2, value, TrialResult)`` (without the records: the maps are not re-judged).
     """
     scenario = get_scenario(name)
     models = train_models(scenario.primitives)
@@ -475,7 +474,8 @@ def success_map(name, coefficients=MAP_COEFFICIENTS, seed=GENERATION_SEEDS[0],
                for c2 in coefficients}
     cells = [(float(c2), float(v), motions[c2]) for c2 in coefficients for v in values]
     trials = run_many([trial_job(scene, motion, v) for _, v, motion in cells], "success map")
-    return [(c2, v, result) for (c2, v, _), result in zip(cells, trials, strict=True)]
+    return [(c2, v, replace(result, record=None))
+            for (c2, v, _), result in zip(cells, trials, strict=True)]
 
 
 # --- Physics robustness of the final rows ---------------------------------------------
@@ -566,7 +566,7 @@ def robustness(name, seeds=GENERATION_SEEDS, variants=VARIANTS) -> list[Robustne
     plan = [(Variant("nominal"), row) for row in rows]
     plan += [(variant, row) for variant in variants for row in rows]
     trials = run_many([variant_job(row[4], variant) for variant, row in plan], "robustness")
-    return [RobustnessTrial(variant.name, table, row, seed, value, result)
+    return [RobustnessTrial(variant.name, table, row, seed, value, replace(result, record=None))
             for (variant, (table, row, seed, value, _)), result in zip(plan, trials, strict=True)]
 
 
