@@ -128,6 +128,12 @@ def keyframe_figure(result: ScenarioResult, width=320, height=240, camera="close
     """Fig. 7 / 10: each test target's first-seed motion on its box at four key instants."""
     seed = result.seeds[0]
     rows = sorted((r for r in result.testing if r.motion.seed == seed), key=lambda r: r.target)
+    if not rows:  # no line was learned, so no test motion exists
+        fig, ax = plt.subplots(figsize=(10, 1.0))
+        ax.set_axis_off()
+        ax.text(0.5, 0.5, "no test motions: no line was learned from the training runs",
+                ha="center", va="center")
+        return fig
     fig, axes = plt.subplots(len(rows), 4, figsize=(10, 2.0 * len(rows)), squeeze=False)
     unit = "size" if result.scenario.quantity == "size" else "height"
     for axes_row, row in zip(axes, rows, strict=True):

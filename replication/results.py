@@ -433,3 +433,66 @@ def paper_claims(result: ScenarioResult, robust) -> list[dict]:
                          f"{k} of {len(trials)} (row x seed x {len(names)} variants)"))
     return [{"scenario": result.scenario.name, "claim": claim, "ours": text,
              "verdict": verdict(k, n)} for claim, k, n, text in rows]
+
+
+def _span(values, unit="cm"):
+    return f"{min(values):.1f} to {max(values):.1f} {unit}"
+
+
+def training_text(result: ScenarioResult) -> str:
+    """The book's paragraph on a training table: counts and ranges, computed."""
+    quantity = result.scenario.quantity
+    rows = training_rows(result)
+    held = [r for r in result.training if r.effect is not None]
+    lifted_everywhere = sum(r["seeds_lifted"] == r["n_seeds"] for r in rows)
+    several = sum(len(r.runs) > 1 for r in result.training)
+    paper = [r["paper_cm"] for r in rows]
+    text = (f"{len(held)} of {len(result.training)} training runs (mixture x seed) lifted a "
+            f"box; {lifted_everywhere} of {len(rows)} mixtures did in every seed. ")
+    medians = [r["effect_median_cm"] for r in rows if r["effect_median_cm"] is not None]
+    if medians:
+        text += (f"The median {'sizes' if quantity == 'size' else 'heights'} run from "
+                 f"{_span(medians)} (the paper's from {_span(paper)}). ")
+        gap = [(r.effect - fk_value(quantity, r.estimate)) * CM for r in held]
+        text += f"The effect lies {min(gap):+.1f} to {max(gap):+.1f} cm from the FK estimate. "
+    else:
+        text += f"No mixture lifted a box in any seed (the paper's lifted {_span(paper)}). "
+    if several:
+        text += f"{several} motions lift more than one separate run of values. "
+    reasons = Counter(t.reason for r in result.training for t in r.results.values()
+                      if not t.success)
+    text += ("Failures over all trials: "
+             + ", ".join(f"{reason} {n}" for reason, n in reasons.most_common()) + ". ")
+    text += (f"The searches used {sum(r['trials'] for r in rows)} MuJoCo trials where blind "
+             f"scans of the fine grid would have used {sum(r['blind_trials'] for r in rows)}.")
+    if result.effect is None:
+        text += (" With fewer than three effects (or effects of one mixture only) no line "
+                 "can be fitted: nothing is learned, and there is nothing to test.")
+    return text
+
+
+def testing_text(result: ScenarioResult) -> str:
+    """The book's paragraph on a testing table: seeds that lifted each target, computed."""
+    rows = testing_rows(result)
+    if not result.testing:
+        return (f"No line was learned, so none of the paper's {len(rows)} targets could be "
+                "turned into coefficients and tried. The paper reports all of them lifted.")
+    lifted = sum(r["seeds_lifted"] for r in rows)
+    runs = sum(r["n_seeds"] for r in rows)
+    everywhere = sum(r["seeds_lifted"] == r["n_seeds"] for r in rows)
+    return (f"{lifted} of {runs} test runs (target x seed) lifted the box of their target; "
+            f"{everywhere} of {len(rows)} targets were lifted in every seed. The paper "
+            f"reports each of its {len(rows)} targets lifted, once.")
+
+
+def map_text(cells) -> str:
+    """The book's sentence on a success map: cells lifted and the outcomes, computed."""
+    reasons = Counter(trial.reason for _, _, trial in cells)
+    lifted = [(c, v) for c, v, trial in cells if trial.success]
+    text = (f"{len(lifted)} of {len(cells)} cells lifted the box. Outcomes: "
+            + ", ".join(f"{reason} {n}" for reason, n in reasons.most_common()) + ".")
+    if lifted:
+        coefficients = sorted({c for c, _ in lifted})
+        text += (f" Lifts occur for c_2 from {coefficients[0]:.1f} to {coefficients[-1]:.1f} "
+                 f"and values from {_span([v * CM for _, v in lifted])}.")
+    return text

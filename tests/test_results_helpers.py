@@ -156,3 +156,41 @@ def test_every_outcome_has_its_colour_in_the_success_maps():
 
     assert set(REASON_COLOURS) == set(REASONS)
     assert len(set(REASON_COLOURS.values())) == len(REASON_COLOURS)
+
+
+def test_threshold_summary_rejudges_recorded_trials(monkeypatch):
+    """A fake judge: lifted when the recorded lift reaches min_lift. Moving the threshold
+    changes the success sets, the effects, the line and the test counts, with no simulation."""
+    from replication import experiments as ex
+
+    monkeypatch.setattr(ex, "judge", lambda record, settings: replace(
+        failure("not raised"), success=record.lift >= settings.min_lift,
+        reason="lifted" if record.lift >= settings.min_lift else "not raised"))
+
+    def recorded(lift):
+        return replace(failure("?"), record=SimpleNamespace(lift=lift))
+
+    nominal = ex.TRIAL_SETTINGS.min_lift
+    training = []
+    for c2, top in ((0.0, 0.06), (0.5, 0.10), (1.0, 0.14)):
+        # lifts 1.2 x min_lift at the run's two ends' inner values, 2 x in its middle
+        results = {top - 0.01: recorded(0), top: recorded(1.2 * nominal),
+                   top + 0.01: recorded(2 * nominal), top + 0.02: recorded(1.2 * nominal),
+                   top + 0.03: recorded(0)}
+        training.append(ex.TrainingRun(motion(c2, 0), SimpleNamespace(box_size=top), results,
+                                       (), None, 5, 9))
+    testing = (ex.TestingRun(0.1, 0.27, motion(0.5, 0), None, recorded(1.2 * nominal)),)
+    result = ex.ScenarioResult(SCENARIOS["size"], None, (0,), tuple(training), None, testing)
+    rows = {(r["threshold"], r["factor"]): r for r in rs.threshold_summary(result)}
+    assert rows["nominal", 1.0]["training_lifted"] == 3
+    assert rows["nominal", 1.0]["median_effects_cm"] == "7.0; 11.0; 15.0"
+    assert rows["nominal", 1.0]["slope_cm"] == pytest.approx(8.0)
+    assert rows["nominal", 1.0]["testing_lifted"] == 1
+    # min_lift x 1.5: only the 2 x min_lift middle value of each run lifts.
+    strict = rows["min_lift", 1.5]
+    assert strict["value"] == pytest.approx(1.5 * nominal)
+    assert strict["median_effects_cm"] == "7.0; 11.0; 15.0" and strict["testing_lifted"] == 0
+    # min_lift x 0.5: the failures at zero lift still fail; the same sets.
+    assert rows["min_lift", 0.5]["training_lifted"] == 3
+    # max_slip is not what the fake judge reads: the same as nominal.
+    assert rows["max_slip", 0.5]["training_lifted"] == 3
