@@ -5,7 +5,7 @@ import shutil
 import numpy as np
 import pytest
 
-from replication.paper import PAPER_TABLES, paper_table, read_paper_tables
+from replication.paper import PAPER_TABLES, paper_effect, paper_table, read_paper_tables
 
 
 def test_table_one_as_printed():
@@ -75,3 +75,14 @@ def test_round_trip_of_a_copy(tmp_path):
     shutil.copy(PAPER_TABLES, copy)
     for number, table in read_paper_tables(copy).items():
         np.testing.assert_array_equal(table.values_cm, paper_table(number).values_cm)
+
+
+def test_paper_effect_is_the_least_squares_line_of_a_training_table():
+    for number in (1, 3):
+        table = paper_table(number)
+        slope, intercept = np.polyfit(table.coefficients[:, 1], table.values_cm, 1)
+        effect = paper_effect(number)
+        assert effect.coef_ == pytest.approx(slope) and effect.intercept_ == pytest.approx(
+            intercept)
+    with pytest.raises(ValueError, match="Table II is a testing table"):
+        paper_effect(2)
