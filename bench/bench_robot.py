@@ -9,12 +9,13 @@ success depends on box mass and friction.
 """
 
 import os
+import time
 import timeit
 
 import mujoco
 import numpy as np
 
-from robot.confirmation import SIZE_RANGE, sensitivity, success_set
+from robot.confirmation import HEIGHT_RANGE, SIZE_RANGE, sensitivity, success_set
 from robot.estimate import estimate_grasp
 from robot.grasp import Box, Stand, TrialSettings, run_trial, scene_for
 from robot.icub import load_icub
@@ -60,33 +61,47 @@ def main():
     scene = scene_for()
     box = Box.of_width(WIDTH)
     bare, n_steps = bare_loop(scene, trajectory, times, settings)
-    trial_times, bare_times = [], []
+    wall_times = {"trial": [], "bare": []}
+    cpu_times = {"trial": [], "bare": []}
+
+    def trial():
+        run_trial(trajectory, times, box, CENTRE, stand=STAND)
+
     for _ in range(REPEATS):  # interleaved, so that both see the same load
-        trial_times.append(min(timeit.repeat(
-            lambda: run_trial(trajectory, times, box, CENTRE, stand=STAND), repeat=1, number=1)))
-        scene.reset(trajectory[0])
-        bare_times.append(min(timeit.repeat(bare, repeat=1, number=1)))
-    wall, physics = min(trial_times), min(bare_times)
-    paired = np.median(np.array(trial_times) / np.array(bare_times))
+        for name, run in (("trial", trial), ("bare", bare)):
+            scene.reset(trajectory[0])
+            wall, cpu = time.perf_counter(), time.process_time()
+            run()
+            wall_times[name].append(time.perf_counter() - wall)
+            cpu_times[name].append(time.process_time() - cpu)
     simulated = n_steps * scene.model.opt.timestep
+    wall = min(wall_times["trial"])
     print(f"grasp trial: {n_steps} steps ({simulated:.1f} s simulated) in {wall:.3f} s, "
-          f"{simulated / wall:.0f}x real time; bare mj_step loop {physics:.3f} s; "
-          f"ratio {wall / physics:.3f} best of {REPEATS} each, {paired:.3f} median of "
-          f"{REPEATS} back-to-back pairs (target <= 1.1)")
+          f"{simulated / wall:.0f}x real time; bare mj_step loop {min(wall_times['bare']):.3f} s")
+    for kind, measured in (("wall", wall_times), ("CPU", cpu_times)):
+        best = min(measured["trial"]) / min(measured["bare"])
+        paired = np.median(np.array(measured["trial"]) / np.array(measured["bare"]))
+        print(f"  trial / bare, {kind} time: {best:.3f} best of {REPEATS} each, {paired:.3f} "
+              f"median of back-to-back pairs (target <= 1.1)")
 
     estimate = estimate_grasp(body, trajectory, times)
 
-    def job_at(width):
-        return trajectory, times, Box.of_width(width), CENTRE, STAND, settings
-
-    start = timeit.default_timer()
-    found = success_set(job_at, SIZE_RANGE, estimate.box_size)
-    seconds = timeit.default_timer() - start
-    runs = ", ".join(f"{lo * 100:.1f}-{hi * 100:.1f} cm" for lo, hi in found.runs) or "none"
-    print(f"success set of the scripted grasp over {SIZE_RANGE[0] * 100:.0f}-"
-          f"{SIZE_RANGE[1] * 100:.0f} cm: {runs}; {found.trials} trials against "
-          f"{found.blind_trials} blind ({found.blind_trials / found.trials:.1f}x fewer), "
-          f"{seconds:.1f} s in one process")
+    searches = {
+        "width": (SIZE_RANGE, estimate.box_size,
+                  lambda w: (trajectory, times, Box.of_width(w), CENTRE, STAND, settings)),
+        "height": (HEIGHT_RANGE, estimate.box_height,
+                   lambda h: (trajectory, times, Box.of_width(WIDTH), np.r_[CENTRE[:2], h],
+                              STAND, settings)),
+    }
+    for name, (value_range, seed, job_at) in searches.items():
+        start = timeit.default_timer()
+        found = success_set(job_at, value_range, seed)
+        seconds = timeit.default_timer() - start
+        runs = ", ".join(f"{lo * 100:.1f}-{hi * 100:.1f} cm" for lo, hi in found.runs)
+        print(f"success set of the scripted grasp, box {name} {value_range[0] * 100:.0f}-"
+              f"{value_range[1] * 100:.0f} cm: {runs or 'none'}; {found.trials} trials "
+              f"against {found.blind_trials} blind ({found.blind_trials / found.trials:.1f}x "
+              f"fewer), {seconds:.1f} s in one process")
 
     table = sensitivity(trajectory, times, WIDTH, CENTRE, MASSES, FRICTIONS, stand=STAND)
     print(f"outcome by box mass (rows, kg) and friction (columns), {WIDTH * 100:.0f} cm box:")
