@@ -303,8 +303,11 @@ def _decimals(key):
     return 1
 
 
-def markdown_rows(rows: list[dict], keys=None) -> str:
-    """``rows`` (dicts) as a Markdown table of their ``keys`` (default all), with book titles."""
+def markdown_rows(rows: list[dict], keys=None, empty="(no rows)") -> str:
+    """``rows`` (dicts) as a Markdown table of their ``keys`` (default all), with book titles;
+    the text ``empty`` when there are no rows."""
+    if not rows:
+        return empty
     keys = list(rows[0]) if keys is None else list(keys)
     return markdown_table([HEADERS.get(k, k.replace("_", " ")) for k in keys],
                           table_cells([{k: r[k] for k in keys} for r in rows]),
@@ -483,6 +486,20 @@ def testing_text(result: ScenarioResult) -> str:
     return (f"{lifted} of {runs} test runs (target x seed) lifted the box of their target; "
             f"{everywhere} of {len(rows)} targets were lifted in every seed. The paper "
             f"reports each of its {len(rows)} targets lifted, once.")
+
+
+def robustness_text(robust) -> str:
+    """The book's sentence on the robustness re-runs: rows, variants, lifts, computed."""
+    nominal = [r for r in robust if r.variant == "nominal"]
+    variants = [r for r in robust if r.variant != "nominal"]
+    if not nominal:
+        return ("No final row to re-run: no training run lifted a box, so no effect and no "
+                "test target exists.")
+    names = sorted({r.variant for r in variants})
+    return (f"{len(nominal)} final rows (table row x seed), re-run at exactly their reported "
+            f"value: {sum(r.trial.success for r in nominal)} lift with the nominal physics, "
+            f"{sum(r.trial.success for r in variants)} of {len(variants)} under the "
+            f"{len(names)} variants.")
 
 
 def map_text(cells) -> str:
