@@ -194,3 +194,31 @@ def test_threshold_summary_rejudges_recorded_trials(monkeypatch):
     assert rows["min_lift", 0.5]["training_lifted"] == 3
     # max_slip is not what the fake judge reads: the same as nominal.
     assert rows["max_slip", 0.5]["training_lifted"] == 3
+
+
+def test_verdict_rule():
+    assert rs.verdict(5, 5) == "holds"
+    assert rs.verdict(3, 6) == "partly (3 of 6)"
+    assert rs.verdict(2, 6) == "does not hold (2 of 6)"
+    with pytest.raises(ValueError, match="at least one case"):
+        rs.verdict(0, 0)
+
+
+def test_a_scenario_without_a_line_is_reported_not_crashed():
+    training = tuple(make_training_run(c2, 0, None, 0.1) for c2 in (1.0, 0.8, 0.5, 0.2, 0.0))
+    for run in training:
+        run.results = {0.1: outcome("knocked off")}
+    result = SimpleNamespace(scenario=SCENARIOS["size"], seeds=(0,), training=training,
+                             testing=(), effect=None)
+    rows = rs.testing_rows(result)
+    assert [r["paper_target_cm"] for r in rows] == list(paper_table(2).values_cm)
+    assert {r["outcomes"] for r in rows} == {"not tested: no line learned"}
+    assert rs.effect_summary(result)["slope_cm"] is None
+    assert "no line can be fitted" in rs.training_text(result)
+    assert "knocked off 5" in rs.training_text(result)
+    claims = rs.paper_claims(result, [])
+    assert [c["verdict"] for c in claims] == ["does not hold (0 of 5)", "does not hold (0 of 1)",
+                                              "does not hold (0 of 1)"]
+    assert "no line learned" in claims[1]["ours"]
+    assert rs.robustness_text([]).startswith("No final row")
+    assert rs.markdown_rows([], empty="nothing") == "nothing"
