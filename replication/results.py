@@ -462,6 +462,12 @@ def training_text(result: ScenarioResult) -> str:
         text += f"No mixture lifted a box in any seed (the paper's lifted {_span(paper)}). "
     if several:
         text += f"{several} motions lift more than one separate run of values. "
+    if quantity == "height":
+        separations = [r.estimate.box_size * CM for r in result.training]
+        text += (f"At the FK grasp instant the motions have closed the palms to "
+                 f"{_span(separations)} apart, against a box {result.scene.width * CM:.1f} cm "
+                 "wide: the iCub's shorter arms, driven by the human's angles, close further "
+                 "than the box. ")
     reasons = Counter(t.reason for r in result.training for t in r.results.values()
                       if not t.success)
     text += ("Failures over all trials: "
@@ -512,4 +518,34 @@ def map_text(cells) -> str:
         coefficients = sorted({c for c, _ in lifted})
         text += (f" Lifts occur for c_2 from {coefficients[0]:.1f} to {coefficients[-1]:.1f} "
                  f"and values from {_span([v * CM for _, v in lifted])}.")
+    return text
+
+
+def line_text(result: ScenarioResult) -> str:
+    """The book's sentence comparing our line with the paper's, computed."""
+    ours, theirs = effect_summary(result), paper_effect_summary(result.scenario.name)
+    name = result.scenario.name
+    if ours["slope_cm"] is None:
+        return (f"Box {name}: no line was learned (fewer than three effects, or one mixture "
+                f"only), against the paper's slope {theirs['slope_cm']:+.2f} cm with R^2 "
+                f"{theirs['r2']:.3f}.")
+    sign = "the same sign" if (ours["slope_cm"] > 0) == (theirs["slope_cm"] > 0) else (
+        "opposite signs")
+    return (f"Box {name}: our slope {ours['slope_cm']:+.2f} cm against the paper's "
+            f"{theirs['slope_cm']:+.2f} cm ({sign}), R^2 {ours['r2']:.3f} against "
+            f"{theirs['r2']:.3f}, leave-one-out error {ours['loo_rmse_cm']:.2f} cm against "
+            f"{theirs['loo_rmse_cm']:.2f} cm, on {ours['points']} points against "
+            f"{theirs['points']}.")
+
+
+def claims_text(claims) -> str:
+    """The book's closing sentence: which of the paper's claims hold, computed."""
+    held = [c for c in claims if c["verdict"] == "holds"]
+    others = [c for c in claims if c["verdict"] != "holds"]
+    text = (f"{len(held)} of {len(claims)} claims hold in every case counted"
+            + (": " + "; ".join(f"{c['scenario']}: {c['claim']}" for c in held) if held else "")
+            + ".")
+    if others:
+        text += (" The others: " + "; ".join(f"{c['scenario']}: {c['claim']}, {c['verdict']}"
+                                             for c in others) + ".")
     return text
