@@ -222,3 +222,12 @@ def test_a_scenario_without_a_line_is_reported_not_crashed():
     assert "no line learned" in claims[1]["ours"]
     assert rs.robustness_text([]).startswith("No final row")
     assert rs.markdown_rows([], empty="nothing") == "nothing"
+
+
+def test_reproduce_refuses_zero_seeds(capsys):
+    from replication.__main__ import main
+
+    with pytest.raises(SystemExit) as stop:
+        main(["reproduce", "--seeds", "0"])
+    assert stop.value.code == 2
+    assert "--seeds must be at least 1; got 0" in capsys.readouterr().err
