@@ -1,9 +1,13 @@
-"""Command line: ``python -m replication reproduce [--out DIR] [--no-renders] [--seeds N]``."""
+"""Command line: ``python -m replication reproduce [--out DIR] [--no-renders] [--seeds N]
+[--scheduler URL]``.
+"""
 
 import argparse
+import sys
 
+from replication.compute import connect, use_scheduler
 from replication.experiments import GENERATION_SEEDS
-from replication.reproduce import RESULTS_DIR, reproduce
+from replication.reproduce import RESULTS_DIR, check_out_dir, reproduce
 
 
 def main(argv=None):
@@ -14,10 +18,24 @@ def main(argv=None):
     run.add_argument("--no-renders", action="store_true", help="skip the MuJoCo renders")
     run.add_argument("--seeds", type=int, default=len(GENERATION_SEEDS),
                      help=f"generation seeds 0..N-1 (default {len(GENERATION_SEEDS)})")
+    run.add_argument("--scheduler", metavar="URL",
+                     help="run the sweeps on the Dask scheduler at URL (e.g. tcp://host:8786; "
+                          "default: env MIMESIS_SCHEDULER, else both local cores)")
     args = parser.parse_args(argv)
     if args.seeds < 1:
         parser.error(f"--seeds must be at least 1; got {args.seeds}")
-    for path in reproduce(args.out, renders=not args.no_renders, seeds=tuple(range(args.seeds))):
+    try:  # both checked before any computing
+        out = check_out_dir(args.out)
+    except ValueError as error:
+        parser.error(f"--out: {error}")
+    try:
+        if args.scheduler:
+            use_scheduler(args.scheduler)
+        connect()
+    except (ConnectionError, ValueError) as error:
+        parser.error(f"--scheduler: {error}")
+    for path in reproduce(out, renders=not args.no_renders, progress=sys.stderr.isatty(),
+                          seeds=tuple(range(args.seeds))):
         print(path)
 
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from mimesis import EffectModel, LeftToRightHMM, generate, interpolate
-from mimesis.demonstrations import PRIMITIVES, load_primitive, load_scenes
+from mimesis.demonstrations import DATA_DIR, PRIMITIVES, load_primitive, load_scenes
 from replication.compute import cached, parallel_map
 from replication.paper import paper_table
 from robot.confirmation import grid, success_set
@@ -214,6 +214,7 @@ class Motion:
     violations: tuple[LimitViolation, ...]
 
 
+@cached(depends=("mimesis",), data=(DATA_DIR,), data_args=("data_dir",))
 def train_models(primitives=PRIMITIVES, n_states=N_STATES, data_dir=None):
     """One proto symbol per primitive, fitted on its 15 filtered demonstrations."""
     return {
