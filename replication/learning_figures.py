@@ -75,9 +75,11 @@ def regression_figure(result: ScenarioResult):
                       xytext=(6, -10), fontsize=8, color="C2")
     ours.plot([], [], ".", color="C0", label="training: one seed's effect")
     ours.plot([], [], "o", color="C0", mfc="white", label="median over seeds (bar: range)")
-    ours.plot([], [], "x", color="C3", label="nothing lifted (at its FK estimate)")
-    ours.plot([], [], "s", color="C2", mfc="none",
-              label="test target: seeds that lifted it (filled: all)")
+    if any(run.effect is None for run in result.training):
+        ours.plot([], [], "x", color="C3", label="nothing lifted (at its FK estimate)")
+    if result.testing:
+        ours.plot([], [], "s", color="C2", mfc="none",
+                  label="test target: seeds that lifted it (filled: all)")
     ours.set(title="this replication (iCub in MuJoCo)", xlabel=f"c_{second}",
              ylabel=f"{_quantity(result)} (cm)")
     ours.legend(fontsize=7)
