@@ -26,20 +26,11 @@ from pathlib import Path
 
 import matplotlib
 
-from replication.experiments import SCENARIOS, run_scenario, train_models, trial_executor
-from replication.learning_figures import keyframe_figure, regression_figure
-from replication.results import (
-    effect_summary,
-    paper_self_check,
-    testing_rows,
-    training_rows,
-    write_csv,
-)
-from robot.icub import load_icub
+from replication.experiments import GENERATION_SEEDS
+from replication.learning_figures import result_figures
+from replication.results import CSV_COLUMNS, result_tables, write_csv
 
 RESULTS_DIR = Path(__file__).resolve().parents[1] / "data" / "results"
-#: The paper's figure numbers of each scenario: (regression, renders).
-FIGURES = {"size": (6, 7), "height": (9, 10)}
 
 #: A results writer: writes one file at the path it is given.
 Writer = Callable[[Path], object]
@@ -109,34 +100,26 @@ def _figure_writer(figure) -> Writer:
     return lambda path: figure.savefig(path, dpi=100, metadata={"Software": None})
 
 
-def _csv_writer(rows) -> Writer:
-    return lambda path: write_csv(path, rows)
+def _csv_writer(rows, columns=None) -> Writer:
+    return lambda path: write_csv(path, rows, columns)
 
 
-def results_set(renders=True, progress=True) -> dict[str, Writer]:
-    """Compute Tables I-IV, the effect lines and the figures; returns their writers by file name."""
+def results_set(renders=True, seeds=GENERATION_SEEDS) -> dict[str, Writer]:
+    """Compute (or read from the cache) every table and figure; their writers by file name."""
     matplotlib.use("Agg")
-    models = train_models()
-    body = load_icub()
-    writers = {}
-    effects = []
-    pool = trial_executor()
-    for name, scenario in SCENARIOS.items():
-        result = run_scenario(name, models=models, body=body, pool=pool, progress=progress)
-        training, testing = scenario.tables
-        writers[f"table{training}.csv"] = _csv_writer(training_rows(result))
-        writers[f"table{testing}.csv"] = _csv_writer(testing_rows(result))
-        writers[f"paper_check_table{testing}.csv"] = _csv_writer(paper_self_check(name))
-        effects.append(effect_summary(result))
-        regression, frames = FIGURES[name]
-        writers[f"fig{regression}.png"] = _figure_writer(regression_figure(result))
-        if renders:
-            writers[f"fig{frames}.png"] = _figure_writer(keyframe_figure(result))
-    writers["effect_lines.csv"] = _csv_writer(effects)
+    writers = {name: _csv_writer(rows, CSV_COLUMNS.get(name))
+               for name, rows in result_tables(seeds).items()}
+    writers.update({name: _figure_writer(figure)
+                    for name, figure in result_figures(seeds, renders).items()})
     return writers
 
 
-def reproduce(out_dir=RESULTS_DIR, renders=True, progress=True) -> list[Path]:
-    """Check ``out_dir``, compute everything, write it there whole; returns the files written."""
+def reproduce(out_dir=RESULTS_DIR, renders=True, progress=True, seeds=GENERATION_SEEDS
+              ) -> list[Path]:
+    """Check ``out_dir``, compute everything, write it there whole; returns the files written.
+
+    ``seeds`` are the generation seeds (default the book's five); ``progress`` is kept for
+    the callers (the sweeps show a progress bar only on a terminal).
+    """
     out_dir = check_out_dir(out_dir)
-    return write_results(out_dir, results_set(renders=renders, progress=progress))
+    return write_results(out_dir, results_set(renders=renders, seeds=seeds))

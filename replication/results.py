@@ -1,29 +1,35 @@
-"""Tables I-IV as rows: our values beside the paper's, for the book and for CSV files.
+"""Tables I-IV and their companions as rows: our values beside the paper's, for book and CSV.
 
-One function turns a :class:`~replication.experiments.ScenarioResult` into the
-rows of the paper's training or testing table; the notebooks show those rows as
-Markdown and :func:`write_csv` writes the same rows to ``data/results/``. Lengths
-are in centimetres, as in the paper.
+Each function turns what :mod:`replication.experiments` computes into the rows
+of one table; the notebooks show those rows as Markdown and :func:`write_csv`
+writes the same rows to ``data/results/``. Lengths are in centimetres, as in the
+paper. Over seeds, a training row gives the median and range of the effect, a
+testing row the number of seeds whose motion lifted the target box.
 """
 
 from __future__ import annotations
 
 import csv
-from functools import partial
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
 
-from mimesis import EffectModel
 from replication.experiments import (
+    GENERATION_SEEDS,
     SCENARIOS,
     TRIAL_SETTINGS,
     ScenarioResult,
+    effects_by_mixture,
     fk_value,
-    measured,
+    rejudged,
+    robustness,
+    run_scenario,
+    success_map,
+    threshold_variants,
 )
-from replication.paper import paper_table
-from robot.grasp import Box, check_placement, run_trial
+from replication.notebook import markdown_table
+from replication.paper import paper_effect, paper_table
 
 CM = 100.0  #: centimetres per metre
 
@@ -32,11 +38,9 @@ def _cm(value):
     return None if value is None else round(float(value) * CM, 1)
 
 
-def _interval(confirmation):
-    if confirmation is None or confirmation.interval is None:
-        return "none"
-    lo, hi = confirmation.interval
-    return f"{lo * CM:.1f}-{hi * CM:.1f}"
+def runs_text(runs) -> str:
+    """Every run of successes as text, e.g. ``"6.0-8.5; 10.0-17.5"`` cm, or ``"none"``."""
+    return "; ".join(f"{lo * CM:.1f}-{hi * CM:.1f}" for lo, hi in runs) or "none"
 
 
 def _mixture(primitives, coefficients):
@@ -50,78 +54,121 @@ def _excursions(motion):
     return "; ".join(str(v) for v in motion.violations) or "none"
 
 
-def _trials(row):
-    searches = [c for c in (row.size, row.height) if c is not None]
-    return sum(c.trials for c in searches), sum(c.blind_trials for c in searches)
+def seeds_rows(result: ScenarioResult) -> list[dict]:
+    """``seeds.csv``: one row per table, row and seed; effect (training) or outcome (testing)."""
+    scenario = result.scenario
+    training, testing = scenario.tables
+    rows = []
+    mixtures = list(effects_by_mixture(result.training))
+    for run in result.training:
+        rows.append({
+            "scenario": scenario.name, "table": training,
+            "row": mixtures.index(round(float(run.motion.coefficients[1]), 6)) + 1,
+            "seed": run.motion.seed,
+            **_mixture(("first", "second"), run.motion.coefficients),
+            "target_cm": None,
+            "fk_estimate_cm": _cm(fk_value(scenario.quantity, run.estimate)),
+            "runs_cm": runs_text(run.runs), "effect_cm": _cm(run.effect), "outcome": None,
+            "trials": run.trials, "blind_trials": run.blind_trials,
+            "limit_excursions": _excursions(run.motion),
+        })
+    targets = sorted({t.target for t in result.testing})
+    for run in result.testing:
+        rows.append({
+            "scenario": scenario.name, "table": testing, "row": targets.index(run.target) + 1,
+            "seed": run.motion.seed,
+            **_mixture(("first", "second"), run.motion.coefficients),
+            "target_cm": _cm(run.target),
+            "fk_estimate_cm": _cm(fk_value(scenario.quantity, run.estimate)),
+            "runs_cm": None, "effect_cm": None, "outcome": run.trial.reason,
+            "trials": 1, "blind_trials": 1, "limit_excursions": _excursions(run.motion),
+        })
+    return rows
 
 
 def training_rows(result: ScenarioResult) -> list[dict]:
-    """Table I (size) or III (height): one dict per training mixture."""
-    paper = paper_table(result.scenario.tables[0])
+    """Table I (size) or III (height): one dict per mixture, aggregated over the seeds."""
+    scenario = result.scenario
+    paper = paper_table(scenario.tables[0])
+    grouped = effects_by_mixture(result.training)
     rows = []
-    for row, paper_value in zip(result.training, paper.values_cm, strict=True):
-        trials, blind = _trials(row)
-        entry = {
-            **_mixture(result.scenario.primitives, row.motion.coefficients),
-            "fk_estimate_cm": _cm(fk_value(result.scenario.quantity, row.estimate)),
-            "width_interval_cm": _interval(row.size),
-        }
-        if result.scenario.quantity == "height":
-            entry["height_interval_cm"] = _interval(row.height)
-        entry.update({
-            "ours_cm": _cm(measured(row)),
+    for (c2, effects), paper_c, paper_value in zip(grouped.items(), paper.coefficients,
+                                                   paper.values_cm, strict=True):
+        runs = [r for r in result.training if round(float(r.motion.coefficients[1]), 6) == c2]
+        if not np.isclose(paper_c[1], c2):
+            raise ValueError(f"mixture c_2 = {c2} is not the paper's {paper_c[1]} of "
+                             f"{paper.name}")
+        fk = [fk_value(scenario.quantity, r.estimate) for r in runs]
+        rows.append({
+            **_mixture(scenario.primitives, (1 - c2, c2)),
+            "fk_median_cm": _cm(np.median(fk)),
+            "seeds_lifted": len(effects),
+            "n_seeds": len(runs),
+            "effect_median_cm": _cm(np.median(effects)) if effects else None,
+            "effect_min_cm": _cm(min(effects)) if effects else None,
+            "effect_max_cm": _cm(max(effects)) if effects else None,
             "paper_cm": float(paper_value),
-            "trials": trials,
-            "blind_trials": blind,
-            "limit_excursions": _excursions(row.motion),
+            "trials": sum(r.trials for r in runs),
+            "blind_trials": sum(r.blind_trials for r in runs),
+            "seeds_with_excursions": sum(bool(r.motion.violations) for r in runs),
         })
-        rows.append(entry)
     return rows
 
 
 def testing_rows(result: ScenarioResult) -> list[dict]:
-    """Table II (size) or IV (height): one dict per untrained target."""
-    first, second = result.scenario.primitives
-    paper = paper_table(result.scenario.tables[1])
+    """Table II (size) or IV (height): one dict per target, counted over the seeds."""
+    scenario = result.scenario
+    first, second = scenario.primitives
+    paper = paper_table(scenario.tables[1])
+    if not result.testing:  # no line was learned: nothing to test
+        return [{"paper_target_cm": float(value), "target_cm": None,
+                 f"c_{first}": None, f"c_{second}": None,
+                 f"paper_c_{first}": float(c[0]), f"paper_c_{second}": float(c[1]),
+                 "seeds_lifted": 0, "n_seeds": 0, "outcomes": "not tested: no line learned",
+                 "lift_median_cm": None, "seeds_with_excursions": 0}
+                for value, c in zip(paper.values_cm, paper.coefficients, strict=True)]
+    targets = sorted({t.target for t in result.testing})
     rows = []
-    for row, paper_c in zip(result.testing, paper.coefficients, strict=True):
-        trials, blind = _trials(row)
-        trial = row.trial
+    for target, paper_c in zip(targets, paper.coefficients, strict=True):
+        runs = [r for r in result.testing if r.target == target]
+        reasons = Counter(r.trial.reason for r in runs)
+        lifts = [r.trial.lift for r in runs if r.trial.success]
         rows.append({
-            "paper_target_cm": _cm(row.paper_target),
-            "target_cm": _cm(row.target),
-            **_mixture((first, second), row.motion.coefficients),
+            "paper_target_cm": _cm(runs[0].paper_target),
+            "target_cm": _cm(target),
+            **_mixture((first, second), runs[0].motion.coefficients),
             f"paper_c_{first}": float(paper_c[0]),
             f"paper_c_{second}": float(paper_c[1]),
-            "fk_estimate_cm": _cm(fk_value(result.scenario.quantity, row.estimate)),
-            "outcome": "no width held" if trial is None else trial.reason,
-            "lift_cm": None if trial is None or not np.isfinite(trial.lift) else _cm(trial.lift),
-            "interval_cm": _interval(row.size if result.scenario.quantity == "size"
-                                     else row.height),
-            "trials": trials + (trial is not None),
-            "blind_trials": blind,
-            "limit_excursions": _excursions(row.motion),
+            "seeds_lifted": reasons.get("lifted", 0),
+            "n_seeds": len(runs),
+            "outcomes": "; ".join(f"{reason} {n}" for reason, n in sorted(reasons.items())),
+            "lift_median_cm": _cm(np.median(lifts)) if lifts else None,
+            "seeds_with_excursions": sum(bool(r.motion.violations) for r in runs),
         })
     return rows
 
 
 def effect_summary(result: ScenarioResult) -> dict:
-    """The learned line (Fig. 6 / 9): effect = intercept + slope * c_second, in cm."""
+    """The learned line (Fig. 6 / 9) over every seed's points: effect = a + b c_second, in cm."""
     return _line_summary(result.scenario.name, f"c_{result.scenario.primitives[1]}",
                          result.effect, CM)
 
 
 def paper_effect_summary(scenario_name: str) -> dict:
     """The same line fitted to the paper's Table I (or III), as :func:`effect_summary`."""
-    training = paper_table(SCENARIOS[scenario_name].tables[0])
-    effect = EffectModel().fit(training.coefficients, training.values_cm)
-    return _line_summary(scenario_name, f"c_{training.labels[1]}", effect, 1.0)
+    number = SCENARIOS[scenario_name].tables[0]
+    return _line_summary(scenario_name, f"c_{paper_table(number).labels[1]}",
+                         paper_effect(number), 1.0)
 
 
-def _line_summary(name, regressor, effect: EffectModel, to_cm):
+def _line_summary(name, regressor, effect, to_cm):
+    if effect is None:
+        return {"scenario": name, "regressor": regressor, "points": 0, "intercept_cm": None,
+                "slope_cm": None, "r2": None, "loo_rmse_cm": None}
     return {
         "scenario": name,
         "regressor": regressor,
+        "points": len(effect.loo_predictions_),
         "intercept_cm": round(effect.intercept_ * to_cm, 2),
         "slope_cm": round(effect.coef_ * to_cm, 2),
         "r2": round(effect.r2_, 4),
@@ -129,29 +176,15 @@ def _line_summary(name, regressor, effect: EffectModel, to_cm):
     }
 
 
-def write_csv(path, rows: list[dict]) -> Path:
-    """Write ``rows`` (dicts with the same keys) to ``path`` as CSV; returns the path."""
-    if not rows:
-        raise ValueError(f"no rows to write to {path}")
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("w", newline="") as stream:
-        writer = csv.DictWriter(stream, fieldnames=list(rows[0]), lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-    return path
-
-
 def paper_self_check(scenario_name: str) -> list[dict]:
     """The paper checked against itself: its testing table recomputed from its training table.
 
-    The same :class:`~mimesis.EffectModel` the pipeline uses is fitted to the
-    paper's Table I (or III); its inverse query gives the coefficients for the
-    paper's Table II (or IV) targets, beside the coefficients the paper printed.
+    The paper's own line (:func:`~replication.paper.paper_effect`) inverted at its
+    printed targets gives coefficients, beside the coefficients the paper printed.
     """
     scenario = SCENARIOS[scenario_name]
     training, testing = (paper_table(n) for n in scenario.tables)
-    effect = EffectModel().fit(training.coefficients, training.values_cm)
+    effect = paper_effect(scenario.tables[0])
     first, second = training.labels
     rows = []
     for target, printed, recomputed in zip(testing.values_cm, testing.coefficients,
@@ -168,67 +201,351 @@ def paper_self_check(scenario_name: str) -> list[dict]:
     return rows
 
 
-def width_scan(row, widths, pool=None) -> list:
-    """The blind alternative to the search: one trial of a row's motion at every width (m).
+#: The columns of ``robustness.csv``.
+ROBUSTNESS_COLUMNS = ("variant", "table", "row", "seed", "target_cm", "outcome",
+                      "hand_stand_contact", "arm_stand_contact")
 
-    The box is centred at the row's FK ``estimate.box_centre`` with the trial settings
-    of the experiments; returns one :class:`~robot.grasp.TrialResult` per width. Widths
-    that cannot be placed there raise (see :func:`robot.grasp.check_placement`). Shows
-    whether the widths a motion lifts form one interval, as the search assumes.
+
+def robustness_rows(robustness) -> list[dict]:
+    """``robustness.csv``: one row per variant, table, row and seed, with the outcome.
+
+    ``robustness`` is what :func:`replication.experiments.robustness` returns.
     """
-    widths = np.asarray(widths, dtype=float)
-    centre = np.asarray(row.estimate.box_centre, dtype=float)
-    boxes = [Box.of_width(w) for w in widths]
-    for box in boxes:
-        check_placement(box, centre)
-    trial = partial(run_trial, settings=TRIAL_SETTINGS)
-    args = ([row.motion.trajectory] * len(boxes), [row.motion.times] * len(boxes), boxes,
-            [centre] * len(boxes))
-    return list(map(trial, *args) if pool is None else pool.map(trial, *args))
+    return [{"variant": r.variant, "table": r.table, "row": r.row, "seed": r.seed,
+             "target_cm": _cm(r.value), "outcome": r.trial.reason,
+             "hand_stand_contact": r.trial.hand_stand, "arm_stand_contact": r.trial.arm_stand}
+            for r in robustness]
 
 
-def success_runs(values, results) -> list[tuple[float, float]]:
-    """The maximal runs of consecutive successes: ``(first, last)`` values of each run.
+#: The columns of ``robustness_counts.csv``.
+COUNTS_COLUMNS = ("variant", "table", "lifted", "trials", "failures")
+#: The header of every results file that may have no rows (nothing lifted, nothing re-run).
+CSV_COLUMNS = {"robustness.csv": ROBUSTNESS_COLUMNS, "robustness_counts.csv": COUNTS_COLUMNS}
 
-    ``values`` are sorted grid values and ``results`` their trial results; one run means
-    the successes form one interval.
+
+def robustness_counts(robustness) -> list[dict]:
+    """Per variant and table: how many of the rows (all seeds) succeed, and the failure reasons."""
+    grouped: dict[tuple, list] = {}
+    for r in robustness:
+        grouped.setdefault((r.variant, r.table), []).append(r.trial)
+    rows = []
+    for (variant, table), trials in grouped.items():
+        reasons = Counter(t.reason for t in trials if not t.success)
+        rows.append({"variant": variant, "table": table,
+                     "lifted": sum(t.success for t in trials), "trials": len(trials),
+                     "failures": "; ".join(f"{k} {n}" for k, n in sorted(reasons.items()))
+                     or "none"})
+    return rows
+
+
+def map_rows(success_map, quantity) -> list[dict]:
+    """``success_map_size.csv`` / ``success_map_height.csv``: one row per map cell."""
+    column = "width_cm" if quantity == "size" else "height_cm"
+    return [{"coefficient": round(float(c), 3), column: _cm(value),
+             "outcome": "lifted" if trial.success else "not lifted", "reason": trial.reason}
+            for c, value, trial in success_map]
+
+
+def threshold_summary(result: ScenarioResult) -> list[dict]:
+    """Every table under each success threshold moved by each factor (recorded trials re-judged).
+
+    One row per (threshold, factor), the nominal thresholds first: training runs
+    that lifted a box, the median effect per mixture, the refitted line's slope
+    and R^2, and the test runs that lifted their target.
     """
-    runs = []
-    start = None
-    for k, (value, result) in enumerate(zip(values, results, strict=True)):
-        if result.success and start is None:
-            start = value
-        if start is not None and (not result.success or k == len(values) - 1):
-            runs.append((float(start), float(value if result.success else values[k - 1])))
-            start = None
-    return runs
+    studies = [("nominal", 1.0, TRIAL_SETTINGS), *threshold_variants()]
+    rows = []
+    for threshold, factor, settings in studies:
+        judged = rejudged(result, settings)
+        grouped = effects_by_mixture(judged.training)
+        rows.append({
+            "scenario": result.scenario.name,
+            "threshold": threshold,
+            "factor": factor,
+            "value": (None if threshold == "nominal"
+                      else round(float(getattr(settings, threshold)), 4)),
+            "training_lifted": sum(r.effect is not None for r in judged.training),
+            "n_training": len(judged.training),
+            "median_effects_cm": "; ".join("-" if not e else f"{np.median(e) * CM:.1f}"
+                                           for e in grouped.values()),
+            "slope_cm": None if judged.effect is None else round(judged.effect.coef_ * CM, 2),
+            "r2": None if judged.effect is None else round(judged.effect.r2_, 3),
+            "testing_lifted": sum(r.trial.success for r in judged.testing),
+            "n_testing": len(judged.testing),
+        })
+    return rows
+
+
+def table_cells(rows: list[dict]) -> list[list]:
+    """The values of each row dict as a list, ``"-"`` where there is none (nothing lifted)."""
+    return [["-" if v is None else v for v in row.values()] for row in rows]
+
+
+#: The book's column titles of the CSV columns (the others are shown as they are).
+HEADERS = {
+    "fk_median_cm": "FK estimate, median (cm)", "seeds_lifted": "seeds lifted",
+    "n_seeds": "seeds", "effect_median_cm": "ours, median (cm)",
+    "effect_min_cm": "ours, min (cm)", "effect_max_cm": "ours, max (cm)",
+    "paper_cm": "paper (cm)", "trials": "trials", "blind_trials": "blind trials",
+    "seeds_with_excursions": "seeds with joint-limit excursions",
+    "paper_target_cm": "paper target (cm)", "target_cm": "our target (cm)",
+    "outcomes": "outcomes over seeds", "lift_median_cm": "lift, median (cm)",
+    "fk_estimate_cm": "FK estimate (cm)", "runs_cm": "every run of successes (cm)",
+    "effect_cm": "effect (cm)", "limit_excursions": "joint-limit excursions",
+}
+
+
+def _decimals(key):
+    if key.startswith("paper_c_"):
+        return 2
+    if key.startswith("c_") or key in ("r2", "factor", "value"):
+        return 3
+    return 1
+
+
+def markdown_rows(rows: list[dict], keys=None, empty="(no rows)") -> str:
+    """``rows`` (dicts) as a Markdown table of their ``keys`` (default all), with book titles;
+    the text ``empty`` when there are no rows."""
+    if not rows:
+        return empty
+    keys = list(rows[0]) if keys is None else list(keys)
+    return markdown_table([HEADERS.get(k, k.replace("_", " ")) for k in keys],
+                          table_cells([{k: r[k] for k in keys} for r in rows]),
+                          decimals=[_decimals(k) for k in keys])
+
+
+def write_csv(path, rows: list[dict], columns=None) -> Path:
+    """Write ``rows`` (dicts with the same keys) to ``path`` as CSV; returns the path.
+
+    ``columns`` names the header when there may be no rows (a header-only file).
+    """
+    if not rows and columns is None:
+        raise ValueError(f"no rows to write to {path}")
+    keys = list(rows[0]) if rows else list(columns)
+    if columns is not None and list(columns) != keys:
+        raise ValueError(f"{path}: columns {list(columns)} are not the rows' {keys}")
+    for number, row in enumerate(rows):
+        if list(row) != keys:
+            raise ValueError(f"{path}: row {number} has columns {list(row)}, not {keys}")
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as stream:
+        writer = csv.DictWriter(stream, fieldnames=keys, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+    return path
 
 
 def scenario_facts(result: ScenarioResult) -> dict:
     """The numbers chapter 8's summary states about one scenario (lengths in cm).
 
-    ``held``: training motions with a confirmed effect, of ``n_training``;
-    ``monotone``: the confirmed effects change monotonically with c_2 (held rows only);
-    ``lifted``: test motions that lifted their target box, of ``n_testing``;
-    ``fk_shortfall_cm``: mean of confirmed minus FK estimate over the held training rows;
-    ``test_error_cm``: largest |confirmed - target| over the test rows with a confirmation.
+    ``held``: training runs (mixture x seed) with an effect, of ``n_training``;
+    ``mixtures_held``: mixtures that lifted a box in every seed, of ``n_mixtures``;
+    ``monotone``: the per-mixture medians change monotonically with c_2;
+    ``lifted``: test runs (target x seed) that lifted their target box, of ``n_testing``;
+    ``targets_all_seeds``: targets lifted in every seed, of ``n_targets``;
+    ``fk_gap_cm``: median of effect minus FK estimate over the held training runs.
     """
     quantity = result.scenario.quantity
-    held = [r for r in result.training if measured(r) is not None]
-    c2 = np.array([r.motion.coefficients[1] for r in held])
-    effect = np.array([measured(r) for r in held])[np.argsort(c2)]
-    steps = np.diff(effect)
-    fk = np.array([fk_value(quantity, r.estimate) for r in held])
-    confirmed_tests = [(measured(r), r.target) for r in result.testing if measured(r) is not None]
+    grouped = effects_by_mixture(result.training)
+    medians = [np.median(e) for e in grouped.values() if e]
+    steps = np.diff(medians)
+    held = [r for r in result.training if r.effect is not None]
+    n_seeds = len(result.seeds)
+    targets = sorted({t.target for t in result.testing})
+    per_target = [sum(r.trial.success for r in result.testing if r.target == t) for t in targets]
     return {
         "scenario": result.scenario.name,
         "n_training": len(result.training),
         "held": len(held),
-        "monotone": bool(np.all(steps >= 0) or np.all(steps <= 0)),
+        "n_mixtures": len(grouped),
+        "mixtures_held": sum(len(e) == n_seeds for e in grouped.values()),
+        "monotone": bool(len(steps) and (np.all(steps >= 0) or np.all(steps <= 0))),
         "n_testing": len(result.testing),
-        "lifted": sum(r.trial is not None and r.trial.success for r in result.testing),
-        "fk_shortfall_cm": round(float(np.mean(np.array([measured(r) for r in held]) - fk))
-                                 * CM, 1),
-        "test_error_cm": (None if not confirmed_tests else
-                          round(max(abs(m - t) for m, t in confirmed_tests) * CM, 1)),
+        "lifted": sum(r.trial.success for r in result.testing),
+        "n_targets": len(targets),
+        "targets_all_seeds": sum(n == n_seeds for n in per_target),
+        "fk_gap_cm": (None if not held else round(float(np.median(
+            [r.effect - fk_value(quantity, r.estimate) for r in held])) * CM, 1)),
     }
+
+
+def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
+    """Every CSV of ``data/results/`` by file name, from the cached experiments."""
+    tables: dict[str, list[dict]] = {"seeds.csv": [], "robustness.csv": [],
+                                     "robustness_counts.csv": [], "thresholds.csv": [],
+                                     "claims.csv": []}
+    lines = []
+    for name, scenario in SCENARIOS.items():
+        result = run_scenario(name, seeds)
+        training, testing = scenario.tables
+        tables[f"table{training}.csv"] = training_rows(result)
+        tables[f"table{testing}.csv"] = testing_rows(result)
+        tables[f"paper_check_table{testing}.csv"] = paper_self_check(name)
+        tables[f"success_map_{name}.csv"] = map_rows(success_map(name), scenario.quantity)
+        tables["seeds.csv"] += seeds_rows(result)
+        tables["robustness.csv"] += robustness_rows(robustness(name, seeds))
+        tables["robustness_counts.csv"] += robustness_counts(robustness(name, seeds))
+        tables["claims.csv"] += paper_claims(result, robustness(name, seeds))
+        tables["thresholds.csv"] += threshold_summary(result)
+        lines.append(effect_summary(result))
+    tables["effect_lines.csv"] = lines
+    return tables
+
+
+def verdict(k: int, n: int) -> str:
+    """The rule, fixed before the results: a claim holds if it holds in every case counted,
+    partly if in at least half of them, else not."""
+    if n == 0:
+        raise ValueError("a verdict needs at least one case")
+    if k == n:
+        return "holds"
+    return f"partly ({k} of {n})" if 2 * k >= n else f"does not hold ({k} of {n})"
+
+
+def paper_claims(result: ScenarioResult, robust) -> list[dict]:
+    """The paper's claims about one scenario, with our counts and :func:`verdict`.
+
+    ``robust`` is :func:`replication.experiments.robustness` of the same scenario.
+    """
+    facts = scenario_facts(result)
+    training, testing = result.scenario.tables
+    paper_slope = paper_effect_summary(result.scenario.name)["slope_cm"]
+    variants = [r for r in robust if r.variant != "nominal"]
+    names = sorted({r.variant for r in variants})
+    rows = [
+        ("every training mixture lifts a box", facts["held"], facts["n_training"],
+         f"{facts['held']} of {facts['n_training']} runs (mixture x seed)"),
+        ("the effect is monotone in the coefficient, in the paper's direction",
+         int(result.effect is not None and facts["monotone"]
+             and np.sign(result.effect.coef_) == np.sign(paper_slope)), 1,
+         "no line learned" if result.effect is None else
+         f"medians {'monotone' if facts['monotone'] else 'not monotone'}, slope "
+         f"{result.effect.coef_ * CM:+.1f} cm (paper {paper_slope:+.1f} cm)"),
+        ("the motions from the inverted line lift the untrained boxes", facts["lifted"],
+         max(facts["n_testing"], 1),
+         "not tested: no line learned" if not facts["n_testing"] else
+         f"{facts['lifted']} of {facts['n_testing']} runs (target x seed)"),
+    ]
+    for table in (training, testing):
+        trials = [r.trial for r in variants if r.table == table]
+        if trials:
+            k = sum(t.success for t in trials)
+            rows.append((f"Table {('I', 'II', 'III', 'IV')[table - 1]}'s final rows lift under "
+                         "the physics variants", k, len(trials),
+                         f"{k} of {len(trials)} (row x seed x {len(names)} variants)"))
+    return [{"scenario": result.scenario.name, "claim": claim, "ours": text,
+             "verdict": verdict(k, n)} for claim, k, n, text in rows]
+
+
+def _span(values, unit="cm"):
+    return f"{min(values):.1f} to {max(values):.1f} {unit}"
+
+
+def training_text(result: ScenarioResult) -> str:
+    """The book's paragraph on a training table: counts and ranges, computed."""
+    quantity = result.scenario.quantity
+    rows = training_rows(result)
+    held = [r for r in result.training if r.effect is not None]
+    lifted_everywhere = sum(r["seeds_lifted"] == r["n_seeds"] for r in rows)
+    several = sum(len(r.runs) > 1 for r in result.training)
+    paper = [r["paper_cm"] for r in rows]
+    text = (f"{len(held)} of {len(result.training)} training runs (mixture x seed) lifted a "
+            f"box; {lifted_everywhere} of {len(rows)} mixtures did in every seed. ")
+    medians = [r["effect_median_cm"] for r in rows if r["effect_median_cm"] is not None]
+    if medians:
+        text += (f"The median {'sizes' if quantity == 'size' else 'heights'} run from "
+                 f"{_span(medians)} (the paper's from {_span(paper)}). ")
+        gap = [(r.effect - fk_value(quantity, r.estimate)) * CM for r in held]
+        text += f"The effect lies {min(gap):+.1f} to {max(gap):+.1f} cm from the FK estimate. "
+    else:
+        text += f"No mixture lifted a box in any seed (the paper's lifted {_span(paper)}). "
+    if several:
+        text += f"{several} motions lift more than one separate run of values. "
+    if quantity == "height":
+        separations = [r.estimate.box_size * CM for r in result.training]
+        text += (f"At the FK grasp instant the motions have closed the palms to "
+                 f"{_span(separations)} apart, against a box {result.scene.width * CM:.1f} cm "
+                 "wide: the iCub's shorter arms, driven by the human's angles, close further "
+                 "than the box. ")
+    reasons = Counter(t.reason for r in result.training for t in r.results.values()
+                      if not t.success)
+    text += ("Failures over all trials: "
+             + ", ".join(f"{reason} {n}" for reason, n in reasons.most_common()) + ". ")
+    text += (f"The searches used {sum(r['trials'] for r in rows)} MuJoCo trials where blind "
+             f"scans of the fine grid would have used {sum(r['blind_trials'] for r in rows)}.")
+    if result.effect is None:
+        text += (" With fewer than three effects (or effects of one mixture only) no line "
+                 "can be fitted: nothing is learned, and there is nothing to test.")
+    return text
+
+
+def testing_text(result: ScenarioResult) -> str:
+    """The book's paragraph on a testing table: seeds that lifted each target, computed."""
+    rows = testing_rows(result)
+    if not result.testing:
+        return (f"No line was learned, so none of the paper's {len(rows)} targets could be "
+                "turned into coefficients and tried. The paper reports all of them lifted.")
+    lifted = sum(r["seeds_lifted"] for r in rows)
+    runs = sum(r["n_seeds"] for r in rows)
+    everywhere = sum(r["seeds_lifted"] == r["n_seeds"] for r in rows)
+    return (f"{lifted} of {runs} test runs (target x seed) lifted the box of their target; "
+            f"{everywhere} of {len(rows)} targets were lifted in every seed. The paper "
+            f"reports each of its {len(rows)} targets lifted, once.")
+
+
+def robustness_text(robust) -> str:
+    """The book's sentence on the robustness re-runs: rows, variants, lifts, computed."""
+    nominal = [r for r in robust if r.variant == "nominal"]
+    variants = [r for r in robust if r.variant != "nominal"]
+    if not nominal:
+        return ("No final row to re-run: no training run lifted a box, so no effect and no "
+                "test target exists.")
+    names = sorted({r.variant for r in variants})
+    return (f"{len(nominal)} final rows (table row x seed), re-run at exactly their reported "
+            f"value: {sum(r.trial.success for r in nominal)} lift with the nominal physics, "
+            f"{sum(r.trial.success for r in variants)} of {len(variants)} under the "
+            f"{len(names)} variants.")
+
+
+def map_text(cells) -> str:
+    """The book's sentence on a success map: cells lifted and the outcomes, computed."""
+    reasons = Counter(trial.reason for _, _, trial in cells)
+    lifted = [(c, v) for c, v, trial in cells if trial.success]
+    text = (f"{len(lifted)} of {len(cells)} cells lifted the box. Outcomes: "
+            + ", ".join(f"{reason} {n}" for reason, n in reasons.most_common()) + ".")
+    if lifted:
+        coefficients = sorted({c for c, _ in lifted})
+        text += (f" Lifts occur for c_2 from {coefficients[0]:.1f} to {coefficients[-1]:.1f} "
+                 f"and values from {_span([v * CM for _, v in lifted])}.")
+    return text
+
+
+def line_text(result: ScenarioResult) -> str:
+    """The book's sentence comparing our line with the paper's, computed."""
+    ours, theirs = effect_summary(result), paper_effect_summary(result.scenario.name)
+    name = result.scenario.name
+    if ours["slope_cm"] is None:
+        return (f"Box {name}: no line was learned (fewer than three effects, or one mixture "
+                f"only), against the paper's slope {theirs['slope_cm']:+.2f} cm with R^2 "
+                f"{theirs['r2']:.3f}.")
+    sign = "the same sign" if (ours["slope_cm"] > 0) == (theirs["slope_cm"] > 0) else (
+        "opposite signs")
+    return (f"Box {name}: our slope {ours['slope_cm']:+.2f} cm against the paper's "
+            f"{theirs['slope_cm']:+.2f} cm ({sign}), R^2 {ours['r2']:.3f} against "
+            f"{theirs['r2']:.3f}, leave-one-out error {ours['loo_rmse_cm']:.2f} cm against "
+            f"{theirs['loo_rmse_cm']:.2f} cm, on {ours['points']} points against "
+            f"{theirs['points']}.")
+
+
+def claims_text(claims) -> str:
+    """The book's closing sentence: which of the paper's claims hold, computed."""
+    held = [c for c in claims if c["verdict"] == "holds"]
+    others = [c for c in claims if c["verdict"] != "holds"]
+    text = (f"{len(held)} of {len(claims)} claims hold in every case counted"
+            + (": " + "; ".join(f"{c['scenario']}: {c['claim']}" for c in held) if held else "")
+            + ".")
+    if others:
+        text += (" The others: " + "; ".join(f"{c['scenario']}: {c['claim']}, {c['verdict']}"
+                                             for c in others) + ".")
+    return text
