@@ -25,10 +25,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from mimesis import EffectModel, LeftToRightHMM, generate, interpolate
-from mimesis.demonstrations import DATA_DIR, PRIMITIVES, load_primitive, load_scenes
 from replication.compute import cached, parallel_map
 from replication.paper import paper_table
 from robot.confirmation import grid, success_set
+from robot.demonstrations import DATA_DIR, PRIMITIVES, load_primitive, load_scenes
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import Box, Stand, TrialSettings, arm_reach, judge, trial
 from robot.human import ANTHROPOMETRY, BODY_HEIGHT
