@@ -37,11 +37,12 @@ from mimesis.development import JointLimit, Judge, develop
 from mimesis.discrete import fit_proto_symbols, generation_error, mean_motion
 from mimesis.elements import MixtureCHMM
 from mimesis.genetic import GeneticSettings, generate_by_ga
+from replication.compute import cached
 from replication.inamura.generation_study import Learned, learn, load_split, motion_length
 from replication.inamura.recognition import N_NODES
 from replication.inamura.results import RESULTS_DIR
 from replication.results import write_csv
-from robot.whole_body import STEP, WHOLE_BODY_JOINTS, joint_limits
+from robot.whole_body import DATA_DIR, STEP, WHOLE_BODY_JOINTS, joint_limits
 
 #: The experiment's knee limit: flexion up to this many degrees (iCub sign: knee >= -40 deg).
 KNEE_LIMIT_DEG = 40.0
@@ -117,6 +118,7 @@ def max_knee_deg(motion):
     return float(-np.rad2deg(np.asarray(motion)[:, KNEES].min()))
 
 
+@cached(depends=("replication.inamura.development_study",), data=(DATA_DIR,))
 def run(n_loops=N_LOOPS, limit_deg=KNEE_LIMIT_DEG, rule="below", target=STEP, seed=SEED,
         start=None):
     """The loop end to end; returns ``(development, setup)``, setup a dict of what it used.

@@ -5,14 +5,13 @@ best path and by averaging, on the synthetic whole-body behaviours.
 ``data/results/inamura/generation.csv``: per behaviour, the exact best path
 (``dp``), the GA for each seed (``ga``), a GA allowed five times the generations
 for the first seed (``ga_long``) and sampling-and-averaging for each seed
-(``averaging``),
-with the likelihood reached, its gaps to the DP path and to the upper bound,
-E_theta against the mean demonstration and the CPU time.
+(``averaging``), with the likelihood reached, its gaps to the DP path and to the
+upper bound, E_theta against the mean demonstration and the GA generations run
+(the time each method takes is measured by ``bench/bench_genetic.py``).
 """
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,6 +19,7 @@ import numpy as np
 from mimesis.discrete import fit_proto_symbols, generate_by_averaging, generation_error, mean_motion
 from mimesis.elements import MotionElements
 from mimesis.genetic import GeneticSettings, best_path, generate_by_ga
+from replication.compute import cached
 from replication.inamura.recognition import ELEMENT_PARAMS, N_NODES
 from replication.inamura.results import RESULTS_DIR
 from replication.results import write_csv
@@ -71,16 +71,17 @@ def motion_length(sequences):
 
 
 def _row(behaviour, method, seed, log_likelihood, motion, proto_symbol, reference, best,
-         generations, seconds):
+         generations):
     return {"behaviour": behaviour, "method": method, "seed": seed,
             "log_likelihood": round(float(log_likelihood), 3),
             "gap_to_dp": round(float(log_likelihood - best.log_likelihood), 3),
             "gap_to_bound": round(float(best.upper_bound - log_likelihood), 3),
             "requantised_log_likelihood": round(float(proto_symbol.score(motion)), 3),
             "e_theta": round(generation_error(reference, motion), 4),
-            "generations": generations, "seconds": round(seconds, 3)}
+            "generations": generations}
 
 
+@cached(depends=("replication.inamura.generation_study",))
 def generation_rows(learned: Learned, train, seeds=SEEDS, settings: GeneticSettings | None = None,
                     behaviours=BEHAVIOURS):
     """The rows of ``generation.csv`` (see the module docstring), one dict per run.
@@ -89,8 +90,9 @@ def generation_rows(learned: Learned, train, seeds=SEEDS, settings: GeneticSetti
     generated label sequence (for averaging, of the averaged motion's Eq. 4
     labels); ``requantised_log_likelihood`` that of the decoded motion quantised
     again; ``e_theta`` (rad) against the time-normalised mean of the
-    behaviour's training recordings; ``seconds`` CPU time of the generation
-    (the only column that changes between runs).
+    behaviour's training recordings; ``generations`` the GA generations run.
+    Timings are measured by ``bench/bench_genetic.py``, not here: every column
+    is the same on every run.
     """
     rows = []
     for behaviour in behaviours:
@@ -98,25 +100,18 @@ def generation_rows(learned: Learned, train, seeds=SEEDS, settings: GeneticSetti
         dhmm = proto.dhmm
         reference = mean_motion(train[behaviour])
         length = motion_length(train[behaviour])
-        start = time.process_time()
         best = best_path(dhmm.self_transition_, dhmm.emission_, length)
-        elapsed = time.process_time() - start
         rows.append(_row(behaviour, "dp", "", best.log_likelihood,
-                         learned.elements.decode(best.labels), proto, reference, best, "",
-                         elapsed))
+                         learned.elements.decode(best.labels), proto, reference, best, ""))
         runs = [("ga", seed, settings) for seed in seeds] + [("ga_long", seeds[0], LONG_SETTINGS)]
         for method, seed, ga_settings in runs:
-            start = time.process_time()
             motion, result = generate_by_ga(proto, length, ga_settings, random_state=seed)
-            elapsed = time.process_time() - start
             rows.append(_row(behaviour, method, seed, result.log_likelihood, motion, proto,
-                             reference, best, len(result.history) - 1, elapsed))
+                             reference, best, len(result.history) - 1))
         for seed in seeds:
-            start = time.process_time()
             motion = generate_by_averaging(proto, N_AVERAGED, random_state=seed)
-            elapsed = time.process_time() - start
             rows.append(_row(behaviour, "averaging", seed, proto.score(motion), motion, proto,
-                             reference, best, "", elapsed))
+                             reference, best, ""))
     return rows
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from mimesis import select_n_states
 from mimesis.discrete import ProtoSymbol, generate_by_averaging, generation_error, mean_motion
 from mimesis.elements import MotionElements
+from replication.compute import cached
 from replication.inamura.recognition import CODEBOOKS, ELEMENT_PARAMS
 
 NODES = tuple(range(10, 41))
@@ -35,6 +36,7 @@ def generated(elements, sequences, n_nodes, seed, n_samples=N_SAMPLES):
     return generate_by_averaging(ProtoSymbol.fit(elements, sequences, n_nodes), n_samples, seed)
 
 
+@cached(depends=("replication.inamura.nodes",))
 def node_errors(data, elements, nodes=NODES, seeds=SEEDS, behaviour=BEHAVIOUR):
     """Rows ``{nodes, seed, e_theta}`` (E_theta in radians) for every N and seed."""
     sequences = data[behaviour]
@@ -49,6 +51,7 @@ def node_errors(data, elements, nodes=NODES, seeds=SEEDS, behaviour=BEHAVIOUR):
     return rows
 
 
+@cached(depends=("replication.inamura.nodes",))
 def cross_validated_states(data, candidates=(5, 10, 15, 20, 25, 30, 35, 40),
                            behaviour=BEHAVIOUR):
     """Chapter 3's choice for the same swings: grouped 5-fold CV of a continuous HMM."""
