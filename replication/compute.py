@@ -398,26 +398,6 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
         bar.close()
 
 
-class SweepExecutor:
-    """An executor (``map``, ``shutdown``) whose ``map`` is :func:`parallel_map`.
-
-    For code that takes an executor (``pool=``): every ``map`` call is one
-    sweep, cached per job under ``cache_depends`` as in :func:`parallel_map`;
-    no progress bar of its own (the caller's shows).
-    """
-
-    def __init__(self, *, desc: str, cache_depends=None, cache_data=()):
-        self.desc, self.cache_depends, self.cache_data = desc, cache_depends, cache_data
-
-    def map(self, function, *iterables):
-        jobs = list(zip(*iterables, strict=True))
-        return iter(parallel_map(function, jobs, desc=self.desc, cache_depends=self.cache_depends,
-                                 cache_data=self.cache_data, progress=False))
-
-    def shutdown(self, wait=True, *, cancel_futures=False):
-        """Nothing to release: the loky workers are joblib's, reused across sweeps."""
-
-
 if __name__ == "__main__":  # python -m replication.compute guard-notebook-cache FOLDER
     if len(sys.argv) != 3 or sys.argv[1] != "guard-notebook-cache":
         sys.exit("usage: python -m replication.compute guard-notebook-cache FOLDER")

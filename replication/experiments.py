@@ -398,9 +398,15 @@ def trial_job(scene: ScenarioScene, motion: Motion, value, settings=TRIAL_SETTIN
     return (motion.trajectory, motion.times, box, centre, scene.stand(centre), settings)
 
 
+#: What a trial's outcome depends on: robot.grasp and the robot modules it imports.
+TRIAL_DEPENDS = ("robot.grasp",)
+
+
 def run_many(jobs, desc="trials") -> list:
-    """Every trial of ``jobs`` (:func:`trial_job` tuples) over both cores."""
-    return parallel_map(trial, jobs, desc=desc)
+    """Every trial of ``jobs`` (:func:`trial_job` tuples) over both cores, each kept in the
+    results cache under :data:`TRIAL_DEPENDS`: an edit of the experiments reuses the trials,
+    an edit of the robot reruns them."""
+    return parallel_map(trial, jobs, desc=desc, cache_depends=TRIAL_DEPENDS)
 
 
 def run_training(scenario, scene, models, body, seeds=GENERATION_SEEDS, runner=run_many):

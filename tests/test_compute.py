@@ -151,14 +151,6 @@ def test_an_edit_of_grasp_py_invalidates_the_trials_and_not_the_training(monkeyp
     assert after[1] == before[1], "the trained models must be kept"
 
 
-def test_sweep_executor_maps_like_map(cache):
-    pool = compute.SweepExecutor(desc="executor", cache_depends=())
-    bases, exponents = [1, 2, 3], [3, 2, 1]
-    assert ([r["value"] for r in pool.map(power, bases, exponents)]
-            == [b ** e for b, e in zip(bases, exponents, strict=True)])
-    pool.shutdown()
-
-
 def test_a_partial_shares_the_entries_of_its_function(cache):
     from functools import partial
 

@@ -13,7 +13,9 @@ from robot.icub import load_icub
 
 
 def _model(offset):
-    means = np.linspace(0.0, 1.0, 4)[:, None] * np.ones(8) * 0.3 + offset
+    """Four states that close the palms: both shoulder rolls fall by 20 degrees."""
+    closing = np.deg2rad([0.0, -20.0, 0.0, 0.0] * 2)
+    means = np.linspace(0.0, 1.0, 4)[:, None] * closing + offset
     return LeftToRightHMM.from_parameters(means, np.full((4, 8), 1e-4), np.full(4, 0.8))
 
 
