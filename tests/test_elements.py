@@ -69,6 +69,48 @@ def test_mixture_score_is_the_brute_force_sum_over_paths_with_the_exit():
     assert model.score(x) == pytest.approx(logsumexp(total), rel=1e-10)
 
 
+def test_one_em_step_is_the_brute_force_reestimate():
+    """Means, variances, weights and a_ii after one M-step, from path enumeration (Eq. 7)."""
+    rng = np.random.default_rng(1)
+    seqs = [np.cumsum(rng.normal(size=(6, 2)), axis=0) for _ in range(3)]
+    start = MixtureCHMM(n_states=2, n_mix=2, random_state=0)
+    stay = start._initialise(seqs)
+    model = MixtureCHMM(n_states=2, n_mix=2, n_iter=1, random_state=0).fit(seqs)
+    occupancy, first, second = np.zeros((2, 2)), np.zeros((2, 2, 2)), np.zeros((2, 2, 2))
+    stays, leaves = np.zeros(2), np.zeros(2)
+    for x in seqs:
+        comp = np.array([[[start.weights_[i, j] * multivariate_normal(
+            start.means_[i, j], np.diag(start.variances_[i, j])).pdf(o) for j in range(2)]
+            for i in range(2)] for o in x])  # c_ij N_ij(x_t): (T, N, m)
+        weighted = []
+        for q in itertools.product(range(2), repeat=len(x)):
+            q = np.array(q)
+            if q[0] != 0 or q[-1] != 1 or not set(np.diff(q)) <= {0, 1}:
+                continue
+            moves = np.diff(q) == 1
+            weighted.append((q, np.prod(comp.sum(axis=2)[np.arange(len(x)), q])
+                             * np.prod(np.where(moves, 1 - stay[q[:-1]], stay[q[:-1]]))
+                             * (1 - stay[-1])))
+        total = sum(w for _, w in weighted)
+        for q, w in weighted:
+            r = w / total * comp[np.arange(len(x)), q] / comp[np.arange(len(x)), q].sum(
+                axis=1, keepdims=True)  # P(path) x P(component | state, frame): (T, m)
+            np.add.at(occupancy, q, r)
+            np.add.at(first, q, r[:, :, None] * x[:, None])
+            np.add.at(second, q, r[:, :, None] * x[:, None] ** 2)
+            np.add.at(stays, q[:-1][~(np.diff(q) == 1)], w / total)
+            np.add.at(leaves, q[:-1][np.diff(q) == 1], w / total)
+        leaves[-1] += 1.0  # the exit
+    means = first / occupancy[..., None]
+    np.testing.assert_allclose(model.means_, means, rtol=1e-10)
+    np.testing.assert_allclose(model.variances_,
+                               np.maximum(second / occupancy[..., None] - means**2, 1e-4),
+                               rtol=1e-9)
+    np.testing.assert_allclose(model.weights_, occupancy / occupancy.sum(axis=1, keepdims=True),
+                               rtol=1e-10)
+    np.testing.assert_allclose(model.self_transition_, stays / (stays + leaves), rtol=1e-10)
+
+
 def test_em_never_decreases_the_likelihood():
     model = MixtureCHMM(n_states=4, n_mix=3, random_state=0).fit(toy_behaviours()["down"])
     assert np.all(np.diff(model.history_) > -1e-8)
