@@ -98,3 +98,21 @@ def test_the_texts_reading_crawling_unknown(data):
     assert list(fold.proto_symbols) == list(KNOWN[:5])
     assert list(fold.labels[:5]) == list(KNOWN[:5])
     assert fold.R[5] * 10 < fold.R[:5].min()  # crawling, now unknown, is far below
+
+
+def test_held_out_acceptance_judges_each_fold_by_the_others_threshold():
+    def made(holdout, labels, R):
+        inputs = ("swing", "walk", UNKNOWN)
+        return recognition.Fold(holdout, inputs, ("swing", "walk"), np.zeros((3, 2)),
+                                tuple(labels), np.array(R, dtype=float))
+
+    folds = [made(1, ("swing", "walk", "walk"), (100, 40, 30)),
+             made(2, ("swing", "walk", "swing"), (200, 300, 60)),
+             made(3, ("swing", "swing", "walk"), (90, 5, 10))]
+    # in sample: half of 40 accepts every correct known input of every fold
+    assert recognition.threshold(folds) == 20.0
+    # fold 1 by 90 / 2 (walk's 40 now fails), folds 2 and 3 by 40 / 2; fold 3's walk is
+    # mislabelled; the unknown's 60 in fold 2 passes
+    assert recognition.held_out_acceptance(folds) == (4, 6, 2, 3)
+    with pytest.raises(ValueError, match="at least 2 folds, got 1"):
+        recognition.held_out_acceptance(folds[:1])

@@ -135,3 +135,27 @@ def threshold(folds):
     if not known.size:
         raise ValueError("no known input was recognised: no threshold can be set")
     return float(known.min() / 2.0)
+
+
+def held_out_acceptance(folds):
+    """The threshold rule without its own fold: each fold judged by :func:`threshold` of the others.
+
+    :func:`threshold` on all folds accepts every correctly recognised known input
+    by construction. Here fold f's inputs are accepted when R >= the threshold
+    set from every fold but f. Returns ``(known accepted, known, unknown rejected,
+    unknown)`` counts over all folds; a known input counts as accepted only if it
+    is also recognised as itself.
+    """
+    if len(folds) < 2:
+        raise ValueError(f"held_out_acceptance needs at least 2 folds, got {len(folds)}")
+    accepted = known = rejected = unknown = 0
+    for k, f in enumerate(folds):
+        r_min = threshold(folds[:k] + folds[k + 1:])
+        for b, label, r in zip(f.inputs, f.labels, f.R, strict=True):
+            if b in KNOWN:
+                known += 1
+                accepted += int(label == b and r >= r_min)
+            elif b == UNKNOWN:
+                unknown += 1
+                rejected += int(r < r_min)
+    return accepted, known, rejected, unknown
