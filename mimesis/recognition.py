@@ -48,7 +48,10 @@ def recognize(sequence, models):
     """Recognise a sequence among ``models`` (a dict label -> fitted model with ``score``).
 
     At least two models are required: R compares the best with the second best,
-    and with one model there is nothing to tell it from.
+    and with one model there is nothing to tell it from. R is ``inf`` when only one
+    model gives the sequence a non-zero likelihood; when none does (for example a
+    sequence shorter than every model's states) there is no recognition and a
+    ``ValueError`` names the scores (rather than a NaN R).
     """
     if not isinstance(models, dict):
         raise TypeError(f"models must be a dict label -> model, got {type(models).__name__}")
@@ -59,6 +62,9 @@ def recognize(sequence, models):
         _check_scorer(label, model)
     scores = {label: float(model.score(sequence)) for label, model in models.items()}
     values = np.array(list(scores.values()))
+    if not np.isfinite(values.max()):
+        raise ValueError(f"no model gives the sequence a finite log-likelihood: {scores} "
+                         "(a sequence shorter than every model's states has none)")
     order = np.argsort(values)[::-1]
     labels = list(scores)
     return Recognition(log_likelihoods=scores, label=labels[order[0]],

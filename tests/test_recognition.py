@@ -56,3 +56,9 @@ def test_any_model_with_score_and_named_errors():
         recognize(np.zeros((4, 2)), {"a": _Scorer(0.0), "b": "not a model"})
     with pytest.raises(TypeError, match="models must be a dict"):
         recognize(np.zeros((4, 2)), [_Scorer(0.0), _Scorer(1.0)])
+    # no finite score: an error naming the scores, not a NaN R; one finite score: R = inf
+    with pytest.raises(ValueError, match=r"no model gives the sequence a finite log-likelihood"
+                                         r": \{'a': -inf, 'b': -inf\}"):
+        recognize(np.zeros((4, 2)), {"a": _Scorer(-np.inf), "b": _Scorer(-np.inf)})
+    result = recognize(np.zeros((4, 2)), {"a": _Scorer(-np.inf), "b": _Scorer(0.0)})
+    assert result.label == "b" and result.margin == np.inf
