@@ -2,7 +2,8 @@
 
 Fold r holds out repetition r of every behaviour. The motion elements are
 learned from the other repetitions of every *observed* behaviour (the six known
-ones and the unknown one: a humanoid forms elements from all it perceives) or,
+ones and the unknown one: a humanoid forms elements from all it perceives; chosen
+after seeing the known-only results, under which the unknown one is not rejected) or,
 as a variant, of the six known ones only; the six proto-symbols (DHMMs) from the
 other repetitions of the six known behaviours. The held-out repetitions, the
 unknown one included, are then scored under every proto-symbol. For
