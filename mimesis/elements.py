@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 from hmmlearn.stats import log_multivariate_normal_density
-from scipy.cluster.vq import kmeans2
+from scipy.cluster.vq import ClusterError, kmeans2
 
 from .hmm import check_positive_integer, check_sequences
 from .left_to_right import forward_backward_many, log_likelihood
@@ -130,7 +130,15 @@ class MixtureCHMM:
             if len(frames) < m:
                 raise ValueError(f"state {i} starts with {len(frames)} frames, fewer than the "
                                  f"{m} Gaussians of its mixture")
-            _, labels = kmeans2(frames, m, iter=20, minit="++", missing="raise", seed=rng)
+            distinct = len(np.unique(frames, axis=0))
+            try:
+                if distinct < m:
+                    raise ClusterError
+                _, labels = kmeans2(frames, m, iter=20, minit="++", missing="raise", seed=rng)
+            except ClusterError:
+                raise ValueError(f"state {i}: k-means left one of the {m} Gaussians without "
+                                 f"frames ({len(frames)} frames, {distinct} distinct); use "
+                                 "fewer Gaussians or states, or more varied sequences") from None
             for j in range(m):
                 mine = frames[labels == j]
                 means[i, j] = mine.mean(axis=0)

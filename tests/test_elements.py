@@ -139,6 +139,10 @@ def test_bad_input_is_named(elements):
         MotionElements(n_states=2).fit({"a": [np.zeros((10, 3))], "b": [np.zeros((10, 4))]})
     with pytest.raises(ValueError, match="fewer than the 4 states"):
         MixtureCHMM(n_states=4).fit([np.zeros((3, 2))])
+    # a segment of identical frames cannot start three Gaussians: named, not scipy's error
+    with pytest.raises(ValueError, match=r"state 0: k-means left one of the 3 Gaussians "
+                                         r"without frames \(30 frames, 1 distinct\)"):
+        MixtureCHMM(n_states=2, n_mix=3).fit([np.zeros((20, 3))] * 3)
 
 
 def test_quantize_remembers_only_the_same_bytes(elements):
