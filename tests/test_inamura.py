@@ -56,10 +56,13 @@ def test_table1_csv_is_what_the_pipeline_computes(last_fold):
             assert old[key] == str(value), (new["input"], key)
 
 
-def test_continuous_rows_of_the_folds_file_are_what_the_pipeline_computes(data):
-    fresh = fold_rows(recognition.fold(data, N_REPETITIONS, model="continuous"))
-    committed = [r for r in _committed("table1_folds.csv")
-                 if r["model"] == "continuous" and r["holdout"] == str(N_REPETITIONS)]
+@pytest.mark.parametrize(("model", "codebook"), [("continuous", "none"), ("discrete", "known")])
+def test_other_variants_rows_of_the_folds_file_are_what_the_pipeline_computes(data, model,
+                                                                            codebook):
+    fresh = fold_rows(recognition.fold(data, N_REPETITIONS, model=model,
+                                       codebook="observed" if codebook == "none" else codebook))
+    committed = [r for r in _committed("table1_folds.csv") if r["model"] == model
+                 and r["codebook"] == codebook and r["holdout"] == str(N_REPETITIONS)]
     assert len(committed) == len(fresh) == 7
     for old, new in zip(committed, fresh, strict=True):
         for key, value in new.items():
