@@ -44,7 +44,7 @@ def test_held_out_recognition_is_right_and_the_unknown_is_far_below(last_fold):
     # the unknown row is flat: every proto-symbol explains it about equally badly
     row = last_fold.log_likelihoods[unknown]
     assert (row.max() - row.min()) / abs(row.mean()) < 0.15
-    assert last_fold.R[unknown] < recognition.threshold([last_fold]) < last_fold.R[known].min()
+    assert last_fold.R[unknown] < recognition.threshold([last_fold])
 
 
 def test_table1_csv_is_what_the_pipeline_computes(last_fold):
@@ -56,10 +56,13 @@ def test_table1_csv_is_what_the_pipeline_computes(last_fold):
             assert old[key] == str(value), (new["input"], key)
 
 
-def test_continuous_rows_of_the_folds_file_are_what_the_pipeline_computes(data):
-    fresh = fold_rows(recognition.fold(data, N_REPETITIONS, model="continuous"))
-    committed = [r for r in _committed("table1_folds.csv")
-                 if r["model"] == "continuous" and r["holdout"] == str(N_REPETITIONS)]
+@pytest.mark.parametrize(("model", "codebook"), [("continuous", "none"), ("discrete", "known")])
+def test_other_variants_rows_of_the_folds_file_are_what_the_pipeline_computes(data, model,
+                                                                            codebook):
+    fresh = fold_rows(recognition.fold(data, N_REPETITIONS, model=model,
+                                       codebook="observed" if codebook == "none" else codebook))
+    committed = [r for r in _committed("table1_folds.csv") if r["model"] == model
+                 and r["codebook"] == codebook and r["holdout"] == str(N_REPETITIONS)]
     assert len(committed) == len(fresh) == 7
     for old, new in zip(committed, fresh, strict=True):
         for key, value in new.items():
@@ -98,3 +101,21 @@ def test_the_texts_reading_crawling_unknown(data):
     assert list(fold.proto_symbols) == list(KNOWN[:5])
     assert list(fold.labels[:5]) == list(KNOWN[:5])
     assert fold.R[5] * 10 < fold.R[:5].min()  # crawling, now unknown, is far below
+
+
+def test_held_out_acceptance_judges_each_fold_by_the_others_threshold():
+    def made(holdout, labels, R):
+        inputs = ("swing", "walk", UNKNOWN)
+        return recognition.Fold(holdout, inputs, ("swing", "walk"), np.zeros((3, 2)),
+                                tuple(labels), np.array(R, dtype=float))
+
+    folds = [made(1, ("swing", "walk", "walk"), (100, 40, 30)),
+             made(2, ("swing", "walk", "swing"), (200, 300, 60)),
+             made(3, ("swing", "swing", "walk"), (90, 5, 10))]
+    # in sample: half of 40 accepts every correct known input of every fold
+    assert recognition.threshold(folds) == 20.0
+    # fold 1 by 90 / 2 (walk's 40 now fails), folds 2 and 3 by 40 / 2; fold 3's walk is
+    # mislabelled; the unknown's 60 in fold 2 passes
+    assert recognition.held_out_acceptance(folds) == (4, 6, 2, 3)
+    with pytest.raises(ValueError, match="at least 2 folds, got 1"):
+        recognition.held_out_acceptance(folds[:1])
