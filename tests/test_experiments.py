@@ -67,7 +67,7 @@ def test_measured_takes_the_height_search_for_heights():
 
 
 def test_paper_targets_keep_their_relative_position():
-    effect = EffectModel().fit([0.0, 0.5, 1.0], [0.05, 0.10, 0.20])
+    effect = EffectModel().fit([[1.0, 0.0], [0.5, 0.5], [0.0, 1.0]], [0.05, 0.10, 0.20])
     targets, paper = ex.mapped_targets(ex.SCENARIOS["size"], effect)
     np.testing.assert_allclose(paper, [0.27, 0.30, 0.36, 0.40])
     # Table I spans 25-43 cm: 27 cm sits 2/18 of the way up, so at 5 + 15 * 2/18 cm here.
