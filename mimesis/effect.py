@@ -141,7 +141,7 @@ class EffectModel(RegressorMixin, BaseEstimator):
     # -- fitting -------------------------------------------------------------------------
 
     def fit(self, coefficients, effects):
-        """Fit on ``(n, m)`` coefficient rows (or ``(n, 1)`` c_2) and ``(n,)`` / ``(n, k)`` effects."""
+        """Fit on 2-D coefficients (class docstring) and ``(n,)`` or ``(n, k)`` effects."""
         if self.regressor not in REGRESSORS:
             raise ValueError(f"unknown regressor {self.regressor!r}; choose one of {REGRESSORS}")
         family = Segment() if self.family is None else self.family
