@@ -4,30 +4,38 @@ Train one :class:`LeftToRightHMM` per primitive, measure their distances
 (Bhattacharyya, Huang 2013 Eq. 1-3), place them in a proto-symbol space (MDS,
 Eq. 4), interpolate new proto symbols (Eq. 5-11), generate motions from them
 (Sec. II-D), recognise motions (Inamura Eq. 5-6) and learn how a mixing
-coefficient maps to a physical effect (Sec. II-E). Body-agnostic: nothing here
+coefficient maps to a physical effect (Sec. II-E), over two or four proto
+symbols (:mod:`.family`), and instruct a mixture in words (:mod:`.instruction`). Body-agnostic: nothing here
 knows about robots.
 """
 
 from .distance import bhattacharyya, distance_matrix, hmm_distance
 from .effect import EffectModel
+from .family import BilinearSquare, Segment
 from .generation import generate
 from .hmm import LeftToRightHMM
+from .instruction import InstructionError, LabelledSpace, parse
 from .interpolation import interpolate
 from .model_selection import StateSelection, select_n_states
 from .proto_symbol import ProtoSymbolSpace
 from .recognition import Recognition, recognize
 
 __all__ = [
+    "BilinearSquare",
     "EffectModel",
+    "InstructionError",
+    "LabelledSpace",
     "LeftToRightHMM",
     "ProtoSymbolSpace",
     "Recognition",
+    "Segment",
     "StateSelection",
     "bhattacharyya",
     "distance_matrix",
     "generate",
     "hmm_distance",
     "interpolate",
+    "parse",
     "recognize",
     "select_n_states",
 ]
