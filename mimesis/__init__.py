@@ -5,8 +5,8 @@ Train one :class:`LeftToRightHMM` per primitive, measure their distances
 Eq. 4), interpolate new proto symbols (Eq. 5-11), generate motions from them
 (Sec. II-D), recognise motions (Inamura Eq. 5-6) and learn how a mixing
 coefficient maps to a physical effect (Sec. II-E), over two or four proto
-symbols (:mod:`.family`), and instruct a mixture in words (:mod:`.instruction`). Body-agnostic: nothing here
-knows about robots.
+symbols (:mod:`.family`), and instruct a mixture in words (:mod:`.instruction`).
+Body-agnostic: nothing here knows about robots.
 """
 
 from .distance import bhattacharyya, distance_matrix, hmm_distance
