@@ -1,4 +1,5 @@
-"""Command line: ``python -m replication reproduce [--out DIR] [--no-renders]``."""
+"""Command line: ``python -m replication reproduce [--out DIR] [--no-renders]``;
+``python -m replication instruct ...`` (see :func:`add_instruct`)."""
 
 import argparse
 
@@ -11,9 +12,43 @@ def main(argv=None):
     run = commands.add_parser("reproduce", help="regenerate Tables I-IV and Figures 6, 7, 9, 10")
     run.add_argument("--out", default=RESULTS_DIR, help=f"output directory (default {RESULTS_DIR})")
     run.add_argument("--no-renders", action="store_true", help="skip the MuJoCo renders")
+    add_instruct(commands)
     args = parser.parse_args(argv)
+    if args.command == "instruct":
+        return instruct_command(args)
     for path in reproduce(args.out, renders=not args.no_renders):
         print(path)
+
+
+def add_instruct(commands):
+    """The ``instruct`` subcommand: one instruction applied to a mixture, or ``--write``."""
+    from mimesis.effect import REGRESSORS
+
+    instruct = commands.add_parser(
+        "instruct", help="apply an instruction in words to a mixture ('go higher', ...), or "
+                         "--write the closed-loop sessions and the four-way grids")
+    instruct.add_argument("text", nargs="?", help='e.g. "not high enough, go higher to grasp"')
+    instruct.add_argument("--scenario", choices=("size", "height"), default="height")
+    instruct.add_argument("--from", dest="start", nargs=2, type=float, metavar=("C1", "C2"),
+                          help="the mixture to start from (default: the second primitive)")
+    instruct.add_argument("--regressor", choices=REGRESSORS, default="linear")
+    instruct.add_argument("--write", action="store_true",
+                          help="run both sessions and the four-way grids in MuJoCo and write "
+                               "instructions.csv and four_way.csv")
+    instruct.add_argument("--out", default=RESULTS_DIR, help="output directory for --write")
+
+
+def instruct_command(args):
+    from replication.instructions import instruct_once, write_results
+
+    if args.write:
+        for path in write_results(args.out):
+            print(path)
+        return 0
+    if not args.text:
+        raise SystemExit("give an instruction in quotes, or --write")
+    print(instruct_once(args.text, args.scenario, args.start, args.regressor))
+    return 0
 
 
 if __name__ == "__main__":

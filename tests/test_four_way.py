@@ -1,0 +1,90 @@
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from mimesis import LeftToRightHMM, interpolate
+from replication import four_way, instructions
+
+
+def _models(seed=0, n_states=4, dims=3):
+    rng = np.random.default_rng(seed)
+    return [LeftToRightHMM.from_parameters(rng.normal(size=(n_states, dims)),
+                                           rng.uniform(0.01, 0.1, size=(n_states, dims)),
+                                           rng.uniform(0.5, 0.95, size=n_states))
+            for _ in four_way.CORNERS]
+
+
+def test_four_way_mixture_with_one_coefficient_1_is_that_primitive():
+    models = _models()
+    for k, corner in enumerate(four_way.FAMILY.vertices):
+        c = four_way.FAMILY.coefficients(corner[None])[0]
+        np.testing.assert_array_equal(c, np.eye(4)[k])
+        mixed = interpolate(models, c)
+        np.testing.assert_allclose(mixed.means_, models[k].means_, atol=1e-12)
+        np.testing.assert_allclose(mixed.variances_, models[k].variances_, atol=1e-12)
+        np.testing.assert_allclose(mixed.self_transition_, models[k].self_transition_,
+                                   atol=1e-12)
+
+
+def test_the_papers_segments_are_edges_of_the_square():
+    u = np.linspace(0, 1, 5)
+    bottom = four_way.FAMILY.coefficients(np.column_stack([u, np.zeros(5)]))
+    top = four_way.FAMILY.coefficients(np.column_stack([u, np.ones(5)]))
+    small, big, high, low = (four_way.CORNERS.index(n) for n in
+                             ("small_box", "big_box", "high_box", "low_box"))
+    np.testing.assert_allclose(bottom[:, big], u)
+    np.testing.assert_allclose(bottom[:, small], 1 - u)
+    np.testing.assert_allclose(top[:, high], u)
+    np.testing.assert_allclose(top[:, low], 1 - u)
+
+
+def _rows(effect_of):
+    rows = []
+    for t in four_way.training_parameters():
+        c = four_way.FAMILY.coefficients(t[None])[0]
+        width, height = effect_of(t)
+        rows.append(four_way.GridRow(t, SimpleNamespace(coefficients=c), None,
+                                     SimpleNamespace(reported=width),
+                                     SimpleNamespace(reported=height)))
+    return rows
+
+
+@pytest.mark.parametrize("regressor", ["linear", "quadratic", "gp"])
+def test_two_output_inverse_round_trips_on_its_training_points(regressor):
+    rows = _rows(lambda t: (0.07 + 0.13 * t[0] + 0.02 * t[0] * t[1], 0.6 + 0.2 * t[1]))
+    effect = four_way.fit(rows, regressor)
+    c = np.array([r.motion.coefficients for r in rows])
+    back = effect.inverse(effect.predict(c))
+    np.testing.assert_allclose(back, c, atol=1e-4)
+
+
+def test_rows_that_held_nothing_are_left_out_and_untrained_boxes_sit_inside():
+    rows = _rows(lambda t: (0.07 + 0.13 * t[0], 0.6 + 0.2 * t[1]))
+    rows[4] = four_way.GridRow(rows[4].parameters, rows[4].motion, None, rows[4].size, None)
+    effect = four_way.fit(rows)
+    assert len(effect.loo_predictions_) == 8
+    boxes = four_way.untrained_boxes(effect)
+    assert boxes.shape == (9, 2)
+    np.testing.assert_allclose(sorted(set(np.round(boxes[:, 0], 6))),
+                               [0.07 + 0.13 * f for f in four_way.TEST_FRACTIONS])
+    written = four_way.csv_rows(rows, ())
+    assert [r["outcome"] for r in written].count("nothing held") == 1
+    assert {"split", "c_small_box", "c_big_box", "c_high_box", "c_low_box", "width_cm",
+            "height_cm", "outcome"} <= set(written[0])
+
+
+@pytest.mark.parametrize("gap, said", [
+    (0.15, "much higher"), (0.05, "not high enough, go higher to grasp"), (0.01, "a bit higher"),
+    (-0.03, "a bit lower"), (-0.06, "too high, go lower"), (-0.2, "much lower"),
+])
+def test_the_scripted_person_names_the_step_nearest_the_gap(gap, said):
+    assert instructions.person("height", gap) == said
+
+
+def test_every_phrase_of_the_person_parses_to_its_direction():
+    from mimesis.instruction import STEPS, parse
+    for (effect, sign), phrases in instructions.PHRASES.items():
+        for degree, text in phrases.items():
+            parsed = parse(text)
+            assert parsed.moves == {effect: sign} and parsed.step == STEPS[degree]
