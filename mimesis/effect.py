@@ -213,9 +213,13 @@ class EffectModel(RegressorMixin, BaseEstimator):
         check_is_fitted(self, "regression_")
         t = self._to_parameters(coefficients, self.family_)
         self._warn_outside(t)
-        return self._predict(t, return_std)
+        return self.predict_parameters(t, return_std)
 
-    def _predict(self, t, return_std=False):
+    def predict_parameters(self, t, return_std=False):
+        """Predicted effects at ``(n, d)`` family parameters, unchecked and without warnings.
+
+        For callers that search the family themselves (the inverse, instructions).
+        """
         if not return_std:
             return self.regression_.predict(t)
         if self.regressor != "gp":
@@ -275,8 +279,8 @@ class EffectModel(RegressorMixin, BaseEstimator):
         grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(low))
 
         def residual(t):
-            return ((self._predict(np.atleast_2d(t)).reshape(-1, self.n_outputs_) - target)
-                    / scale)
+            predicted = self.predict_parameters(np.atleast_2d(t)).reshape(-1, self.n_outputs_)
+            return (predicted - target) / scale
 
         start = grid[np.argmin((residual(grid) ** 2).sum(axis=1))]
         if np.any(high > low):
@@ -286,7 +290,7 @@ class EffectModel(RegressorMixin, BaseEstimator):
             fitted = start
         miss = np.abs(residual(fitted)).max()
         if miss > INVERSE_TOLERANCE:
-            nearest = self._predict(fitted[None]).ravel().tolist()
+            nearest = self.predict_parameters(fitted[None]).ravel().tolist()
             warnings.warn(f"effect {np.ravel(target).tolist()} is not reached inside the trained "
                           f"range: the nearest prediction is {nearest} at parameters "
                           f"{fitted.tolist()}", UserWarning, stacklevel=3)

@@ -46,7 +46,6 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 #: Effect words: the effect (an output name of the effect model) and the sign of the change.
 EFFECT_WORDS = {
@@ -76,6 +75,9 @@ UNSUPPORTED = frozenset("left right forward forwards backward backwards back fro
 JOINERS = frozenset({"and", "then"})
 #: How far past a proto symbol a move may go, in family parameters (extrapolation).
 EXTRAPOLATION_LIMIT = 0.5
+#: Points of each of the two scans that find how far a move goes (coarse, then the
+#: bracketing interval; the last gap is interpolated linearly).
+SCAN = 201
 
 
 class InstructionError(ValueError):
@@ -235,10 +237,7 @@ class LabelledSpace:
         return self.family.parameters(c[None])[0]
 
     def _predict(self, t):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
-            return self.effect.predict(self.family.coefficients(np.atleast_2d(t))).reshape(
-                -1, len(self.outputs))
+        return self.effect.predict_parameters(np.atleast_2d(t)).reshape(-1, len(self.outputs))
 
     def instruct(self, text, coefficients) -> Step:
         """Carry out ``text`` from the mixture ``coefficients`` ``(m,)`` (module docstring)."""
@@ -280,7 +279,7 @@ class LabelledSpace:
         def gain(s):
             return sign * (self._predict(t + np.multiply.outer(s, direction))[:, j] - start) - step
 
-        s = np.linspace(0.0, reach, 201)
+        s = np.linspace(0.0, reach, SCAN)
         g = gain(s)
         crossed = np.flatnonzero(g >= 0)
         if not crossed.size:
@@ -288,9 +287,11 @@ class LabelledSpace:
                 f"{text!r}: moving toward {name!r} changes the predicted {effect_name} by at "
                 f"most {100 * (g.max() + step):+.1f} cm in the asked direction, not the "
                 f"{100 * step:.0f} cm asked, within {EXTRAPOLATION_LIMIT} past it")
-        k = int(crossed[0])
-        distance = 0.0 if k == 0 else brentq(lambda x: float(gain(np.array([x]))[0]),
-                                             s[k - 1], s[k], xtol=1e-10)
+        k = int(crossed[0])  # >= 1: gain(0) = -step < 0
+        fine = np.linspace(s[k - 1], s[k], SCAN)  # the crossing, to 1/SCAN^2 of the reach
+        g = gain(fine)
+        j = max(int(np.flatnonzero(g >= 0)[0]), 1)
+        distance = np.interp(0.0, g[j - 1:j + 1], fine[j - 1:j + 1])
         return t + distance * direction
 
     def _check_feasible(self, text, coefficients):

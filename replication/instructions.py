@@ -11,11 +11,17 @@ until the box is lifted or :data:`MAX_ATTEMPTS` attempts have been made.
 
 Fixed before any session was run:
 
-- the boxes: the height session's box is the one the "grasp high box" motion
-  lifts in Table III (its confirmed width, at its confirmed height, at its FK
-  position), which the "grasp low box" motion starts from; the width session's
-  box is the one the "grasp big box" motion lifts in Table I, and it starts from
-  "grasp small box". The box stays where it is for every attempt.
+- the boxes: the width session's box is the one the "grasp big box" motion
+  lifts in Table I (its confirmed width at its FK centre), and the session
+  starts from "grasp small box". The height session starts from "grasp low
+  box"; its box is at the height the "grasp high box" motion lifts in Table III,
+  at that motion's FK position, and as wide as every Table III mixture that held
+  a box could hold (the middle of the intersection of their confirmed widths):
+  the session is about height, so the width should not decide it. (A first run
+  used the high-box motion's own confirmed width, 10.75 cm, which only that
+  motion holds; the loop then went back and forth at the right height without a
+  lift. The chapter shows that run too.) The box stays where it is for every
+  attempt.
 - the person: after a failure they look at where the hands closed (the FK grasp
   instant, :mod:`robot.estimate`) against the box: for height, the box centre
   minus the palm midpoint's height; for width, the box width minus the palm
@@ -87,12 +93,25 @@ def labelled_space(scenario: Scenario, training, models, regressor="linear") -> 
                          durations=np.stack([models[n].durations_ for n in names]))
 
 
-def session_box(scenario: Scenario, row: TrainingRow):
-    """The ``(box, centre)`` a training row's motion lifted: its confirmed width (and height)."""
+def common_width(training) -> float:
+    """The middle of the widths (metres) every training row that held a box could hold."""
+    intervals = [r.size.interval for r in training if measured(r) is not None]
+    low, high = max(i[0] for i in intervals), min(i[1] for i in intervals)
+    if low > high:
+        raise ValueError(f"no box width is held by every training mixture: the confirmed "
+                         f"widths {intervals} m do not overlap")
+    return (low + high) / 2
+
+
+def session_box(scenario: Scenario, row: TrainingRow, training, own_width=False):
+    """The session's ``(box, centre)`` from the training ``row`` whose box it is (module
+    docstring); ``own_width`` gives the height session that row's own confirmed width."""
     centre = np.array(row.estimate.box_centre, dtype=float)
+    width = row.size.reported
     if scenario.quantity == "height":
         centre[2] = row.height.reported
-    return Box.of_width(row.size.reported), centre
+        width = width if own_width else common_width(training)
+    return Box.of_width(width), centre
 
 
 def gap(effect: str, estimate: GraspEstimate, box: Box, centre) -> float:
@@ -181,10 +200,12 @@ def csv_rows(attempts) -> list[dict]:
     return rows
 
 
-def run_sessions(models, body, training, regressor="linear", max_attempts=MAX_ATTEMPTS):
+def run_sessions(models, body, training, regressor="linear", max_attempts=MAX_ATTEMPTS,
+                 own_width=False):
     """Both sessions (:data:`SESSIONS`); ``training`` maps scenario name -> its training rows.
 
-    Returns ``{session: (space, box, centre, attempts)}``.
+    Returns ``{session: (space, box, centre, attempts)}``; ``own_width`` as in
+    :func:`session_box` (the first run's box).
     """
     out = {}
     for name, (scenario_name, start, source) in SESSIONS.items():
@@ -192,7 +213,7 @@ def run_sessions(models, body, training, regressor="linear", max_attempts=MAX_AT
         rows = training[scenario_name]
         space = labelled_space(scenario, rows, models, regressor)
         row = next(r for r in rows if r.motion.coefficients[scenario.primitives.index(source)] == 1)
-        box, centre = session_box(scenario, row)
+        box, centre = session_box(scenario, row, rows, own_width)
         out[name] = (space, box, centre, run_session(name, space, scenario, models, body, box,
                                                      centre, start, max_attempts))
     return out
