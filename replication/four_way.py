@@ -12,16 +12,23 @@ it makes the paper's two segments edges of the square: v = 0 is Table I's
 small-big segment (u = c_big), v = 1 is Table III's low-high segment
 (u = c_high).
 
-Training: the mixtures of a :data:`TRAINING_GRID` x :data:`TRAINING_GRID` grid
-of (u, v), each generated, estimated by forward kinematics and confirmed in
-MuJoCo exactly as a Table III row (a width search at the FK centre, then a
-height search with the confirmed width). A two-output
-:class:`~mimesis.effect.EffectModel` maps (u, v) to (width, height).
-Testing: untrained boxes at :data:`TEST_FRACTIONS` of the trained width range
-times the same fractions of the trained height range (fixed before any result),
-each inverted to coefficients by each regressor, generated and tried once on a
-box of exactly that width with its centre at exactly that height (at the
-motion's FK position).
+The scene (:func:`four_way_scene`) follows the rule of
+:func:`replication.experiments.scenario_scene` over all four primitives: box
+depth and height the mean of the four demonstrated boxes scaled to the iCub,
+centre at the mean distance x of the FK box centres of all their recordings,
+on the midplane. Training: the mixtures of a :data:`TRAINING_GRID` x
+:data:`TRAINING_GRID` grid of (u, v), each generated with the first generation
+seed; the widths it lifts (success set over the size scenario's width grid) at
+the height where its hands close (FK), then the heights it lifts (over the
+height grid) with a box of the width found; each effect is the centre of the
+widest run of successes (:func:`replication.experiments.effect_of`). The width
+search's height is the one thing here that depends on the motion: a scene of
+fixed height cannot test widths for mixtures whose hands close 30 cm apart in
+height. A two-output :class:`~mimesis.effect.EffectModel` maps (u, v) to (width,
+height). Testing: untrained boxes at :data:`TEST_FRACTIONS` of the trained width
+range times the same fractions of the trained height range (fixed before any
+result), each inverted to coefficients by each regressor, generated and tried
+once on a box of exactly that width at exactly that height in the scene.
 """
 
 from __future__ import annotations
@@ -32,16 +39,29 @@ from dataclasses import dataclass
 import numpy as np
 
 from mimesis import BilinearSquare, EffectModel
+from mimesis.demonstrations import load_primitive, load_scenes
 from mimesis.effect import REGRESSORS
+from replication.compute import cached
 from replication.experiments import (
-    TRIAL_SETTINGS,
+    GENERATION_SEEDS,
+    HEIGHT_RANGE,
+    ROBOT_MODULES,
+    STAND_FRACTION,
+    WIDTH_RANGE,
     Motion,
-    confirm,
+    ScenarioScene,
+    body_scale,
+    effect_of,
     generate_motion,
+    grid,
+    run_many,
+    success_sets,
+    train_models,
+    trial_job,
 )
-from robot.confirmation import Confirmation, _trial
 from robot.estimate import GraspEstimate, estimate_grasp
-from robot.grasp import Box, TrialResult
+from robot.grasp import TrialResult
+from robot.icub import load_icub
 
 #: The proto symbols at the corners (0, 0), (1, 0), (1, 1), (0, 1) of the square.
 CORNERS = ("small_box", "big_box", "high_box", "low_box")
@@ -54,21 +74,63 @@ FAMILY = BilinearSquare()
 
 
 @dataclass(frozen=True)
+class FourWayScene:
+    """The box's depth and height (metres) and its centre's distance ``x`` (metres)."""
+
+    depth: float
+    height: float
+    x: float
+
+    def width_scene(self, z) -> ScenarioScene:
+        """Widths tested with the box centre at height ``z`` metres."""
+        narrowest = WIDTH_RANGE[0]
+        return ScenarioScene("size", self.depth, self.height, None, np.array([self.x, 0.0, z]),
+                             (STAND_FRACTION * self.depth, STAND_FRACTION * narrowest),
+                             grid(WIDTH_RANGE))
+
+    def height_scene(self, width) -> ScenarioScene:
+        """Heights tested with a box ``width`` metres wide."""
+        return ScenarioScene("height", self.depth, self.height, float(width),
+                             np.array([self.x, 0.0, 0.0]),
+                             (STAND_FRACTION * self.depth, STAND_FRACTION * width),
+                             grid(HEIGHT_RANGE))
+
+
+def four_way_scene(body, data_dir=None) -> FourWayScene:
+    """The scene rule of the module docstring (no trial involved)."""
+    demonstrated = load_scenes(data_dir)["primitives"]
+    boxes = np.array([demonstrated[p]["box_size_m"] for p in CORNERS]) * body_scale()
+    depth, _, height = boxes.mean(axis=0)
+    xs = []
+    for name in CORNERS:
+        demos = load_primitive(name, data_dir)
+        xs += [estimate_grasp(body, q, t).box_centre[0]
+               for q, t in zip(demos.sequences, demos.times, strict=True)]
+    return FourWayScene(float(depth), float(height), float(np.mean(xs)))
+
+
+@dataclass(frozen=True)
 class GridRow:
-    """One training mixture: its motion, FK estimate and MuJoCo confirmations."""
+    """One training mixture: its motion, FK estimate and success sets (value -> result)."""
 
     parameters: np.ndarray  #: (u, v)
     motion: Motion
     estimate: GraspEstimate
-    size: Confirmation
-    height: Confirmation | None
+    width_results: dict
+    width: float | None  #: metres, the effect of the width success set (None: nothing lifted)
+    height_results: dict
+    height: float | None  #: metres, the effect of the height success set
 
     @property
     def effect(self):
-        """(width, height) metres it lifted (centres of the confirmed intervals), or None."""
-        if self.height is None or self.height.reported is None:
+        """(width, height) metres it lifted, or None."""
+        if self.width is None or self.height is None:
             return None
-        return np.array([self.size.reported, self.height.reported])
+        return np.array([self.width, self.height])
+
+    @property
+    def trials(self):
+        return len(self.width_results) + len(self.height_results)
 
 
 @dataclass(frozen=True)
@@ -83,20 +145,38 @@ class BoxTrial:
     trial: TrialResult
 
 
+@dataclass(frozen=True)
+class FourWay:
+    """Everything the four-way experiment computes."""
+
+    scene: FourWayScene
+    training: tuple[GridRow, ...]
+    effects: dict  #: regressor name -> fitted two-output EffectModel
+    tests: tuple[BoxTrial, ...]
+
+
 def training_parameters():
     """The ``(n, 2)`` (u, v) of the training grid."""
     return np.array([(u, v) for v in TRAINING_GRID for u in TRAINING_GRID])
 
 
-def run_training(models, body, pool):
-    """Every training mixture generated, estimated and confirmed (module docstring)."""
+def _effect(found, estimate_value):
+    return effect_of(found[0][1], estimate_value)
+
+
+def run_training(scene: FourWayScene, models, body, runner=run_many):
+    """Every training mixture generated, estimated and its success sets found."""
     rows = []
     for t in training_parameters():
         coefficients = FAMILY.coefficients(t[None])[0]
-        motion = generate_motion(models, CORNERS, coefficients, body)
+        motion = generate_motion(models, CORNERS, coefficients, body, GENERATION_SEEDS[0])
         estimate = estimate_grasp(body, motion.trajectory, motion.times)
-        size, height = confirm("height", motion, estimate, pool)
-        rows.append(GridRow(t, motion, estimate, size, height))
+        widths = success_sets(scene.width_scene(estimate.box_height), [motion], runner)
+        width = _effect(widths, estimate.box_size)
+        heights = ({}, ()) if width is None else success_sets(scene.height_scene(width),
+                                                             [motion], runner)[0]
+        height = None if width is None else effect_of(heights[1], estimate.box_height)
+        rows.append(GridRow(t, motion, estimate, widths[0][0], width, heights[0], height))
     return tuple(rows)
 
 
@@ -114,34 +194,39 @@ def untrained_boxes(effect: EffectModel):
                      for b in TEST_FRACTIONS for a in TEST_FRACTIONS])
 
 
-def run_testing(models, body, effects: dict, targets, pool):
+def run_testing(scene: FourWayScene, models, body, effects: dict, targets, runner=run_many):
     """Each regressor's inverse for each target, generated and tried once in MuJoCo.
 
-    ``effects`` maps regressor name -> fitted EffectModel.
+    ``effects`` maps regressor name -> fitted EffectModel. A target a model cannot
+    reach inside its trained range gets the nearest mixture (the inverse warns).
     """
     planned = []
     for regressor, effect in effects.items():
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)  # unreachable targets: nearest mixture
+            warnings.simplefilter("ignore", UserWarning)
             coefficients = effect.inverse(targets)
             predicted = effect.predict(coefficients)
         for target, c, p in zip(targets, coefficients, predicted, strict=True):
-            motion = generate_motion(models, CORNERS, c, body)
+            motion = generate_motion(models, CORNERS, c, body, GENERATION_SEEDS[0])
             planned.append((regressor, target, motion,
                             estimate_grasp(body, motion.trajectory, motion.times), p))
-    jobs = [(m.trajectory, m.times, Box.of_width(target[0]),
-             np.r_[estimate.box_centre[:2], target[1]], TRIAL_SETTINGS)
-            for _, target, m, estimate, _ in planned]
-    trials = list(pool.map(_trial, *zip(*jobs, strict=True)))
-    return tuple(BoxTrial(*p[:4], p[4], trial) for p, trial in zip(planned, trials, strict=True))
+    jobs = [trial_job(scene.height_scene(target[0]), motion, target[1])
+            for _, target, motion, _, _ in planned]
+    trials = runner(jobs, "four-way testing")
+    return tuple(BoxTrial(*p, trial) for p, trial in zip(planned, trials, strict=True))
 
 
-def run_four_way(models, body, pool, regressors=REGRESSORS):
-    """Training grid, one effect model per regressor, test grid: ``(rows, effects, tests)``."""
-    rows = run_training(models, body, pool)
+@cached(depends=("replication.four_way", "replication.experiments", *ROBOT_MODULES, "mimesis"),
+        data=("data/demonstrations",))
+def run_four_way(regressors=REGRESSORS) -> FourWay:
+    """Training grid, one effect model per regressor, test grid (module docstring)."""
+    models = train_models(CORNERS)
+    body = load_icub()
+    scene = four_way_scene(body)
+    rows = run_training(scene, models, body)
     effects = {name: fit(rows, name) for name in regressors}
-    tests = run_testing(models, body, effects, untrained_boxes(effects["linear"]), pool)
-    return rows, effects, tests
+    tests = run_testing(scene, models, body, effects, untrained_boxes(effects["linear"]))
+    return FourWay(scene, rows, effects, tests)
 
 
 def csv_rows(rows, tests) -> list[dict]:
@@ -156,7 +241,7 @@ def csv_rows(rows, tests) -> list[dict]:
         out.append({"split": "train", "regressor": "", **coefficients(r.motion.coefficients),
                     "width_cm": "" if effect is None else round(100 * effect[0], 2),
                     "height_cm": "" if effect is None else round(100 * effect[1], 2),
-                    "outcome": "lifted" if effect is not None else "nothing held",
+                    "outcome": "lifted" if effect is not None else "nothing lifted",
                     "predicted_width_cm": "", "predicted_height_cm": ""})
     for t in tests:
         out.append({"split": "test", "regressor": t.regressor,

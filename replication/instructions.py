@@ -3,7 +3,8 @@
 The paper's example: from the "grasp low box" motion, "not high enough, go
 higher to grasp" should give a motion closer to "grasp high box". Here each
 scenario's proto symbols carry their effect labels (:data:`LABELS`) and the
-effect model learned from its training mixtures (Table I or III), forming a
+effect model learned from its training mixtures (Table I or III, every seed:
+:func:`replication.experiments.run_scenario`), forming a
 :class:`mimesis.instruction.LabelledSpace`; a session starts from one
 demonstrated primitive with a box it misses, and a scripted person
 (:func:`person`) watches each failed attempt and says what a person would,
@@ -11,17 +12,13 @@ until the box is lifted or :data:`MAX_ATTEMPTS` attempts have been made.
 
 Fixed before any session was run:
 
-- the boxes: the width session's box is the one the "grasp big box" motion
-  lifts in Table I (its confirmed width at its FK centre), and the session
-  starts from "grasp small box". The height session starts from "grasp low
-  box"; its box is at the height the "grasp high box" motion lifts in Table III,
-  at that motion's FK position, and as wide as every Table III mixture that held
-  a box could hold (the middle of the intersection of their confirmed widths):
-  the session is about height, so the width should not decide it. (A first run
-  used the high-box motion's own confirmed width, 10.75 cm, which only that
-  motion holds; the loop then went back and forth at the right height without a
-  lift. The chapter shows that run too.) The box stays where it is for every
-  attempt.
+- the boxes: the scenario's own scene (:func:`replication.experiments.scenario_scene`,
+  the same box and stand as Tables I-IV), at the effect the *other* primitive
+  achieved in training (the median over seeds): the height session starts from
+  "grasp low box" with the box at the height "grasp high box" lifts; the width
+  session starts from "grasp small box" with a box as wide as "grasp big box"
+  lifts. The box stays where it is for every attempt; every motion is generated
+  with the first generation seed.
 - the person: after a failure they look at where the hands closed (the FK grasp
   instant, :mod:`robot.estimate`) against the box: for height, the box centre
   minus the palm midpoint's height; for width, the box width minus the palm
@@ -34,7 +31,7 @@ Fixed before any session was run:
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -42,22 +39,25 @@ import numpy as np
 from mimesis import EffectModel, LabelledSpace
 from mimesis.instruction import STEPS, InstructionError
 from replication import four_way
+from replication.compute import cached
 from replication.experiments import (
-    SCENARIOS,
-    TRIAL_SETTINGS,
+    GENERATION_SEEDS,
+    ROBOT_MODULES,
     Motion,
     Scenario,
-    TrainingRow,
+    ScenarioScene,
+    effects_by_mixture,
     generate_motion,
-    measured,
-    run_training,
+    get_scenario,
+    run_many,
+    run_scenario,
     train_models,
+    trial_job,
 )
 from replication.reproduce import RESULTS_DIR
 from replication.results import write_csv
-from robot.confirmation import _trial, trial_pool
 from robot.estimate import GraspEstimate, estimate_grasp
-from robot.grasp import Box, TrialResult
+from robot.grasp import TrialResult
 from robot.icub import load_icub
 
 #: Effect label of each proto symbol (Huang Sec. I: "grasp low box", "grasp high box").
@@ -79,46 +79,32 @@ SESSIONS = {"height": ("height", "low_box", "high_box"), "width": ("size", "smal
 
 
 def labelled_space(scenario: Scenario, training, models, regressor="linear") -> LabelledSpace:
-    """The scenario's proto symbols with their labels and an effect model of its training rows.
+    """The scenario's proto symbols with their labels and an effect model of its training runs.
 
-    Rows whose motion held nothing in MuJoCo are left out, as in
+    Runs whose motion lifted nothing are left out, as in
     :func:`replication.experiments.fit_effect`.
     """
-    grasped = [r for r in training if measured(r) is not None]
-    effect = EffectModel(regressor).fit(np.array([r.motion.coefficients for r in grasped]),
-                                        np.array([measured(r) for r in grasped]))
+    held = [r for r in training if r.effect is not None]
+    effect = EffectModel(regressor).fit(np.array([r.motion.coefficients for r in held]),
+                                        np.array([r.effect for r in held]))
     names = list(scenario.primitives)
     return LabelledSpace(names, {n: LABELS[n] for n in names}, effect,
                          [EFFECTS[scenario.quantity]],
                          durations=np.stack([models[n].durations_ for n in names]))
 
 
-def common_width(training) -> float:
-    """The middle of the widths (metres) every training row that held a box could hold."""
-    intervals = [r.size.interval for r in training if measured(r) is not None]
-    low, high = max(i[0] for i in intervals), min(i[1] for i in intervals)
-    if low > high:
-        raise ValueError(f"no box width is held by every training mixture: the confirmed "
-                         f"widths {intervals} m do not overlap")
-    return (low + high) / 2
+def session_value(scenario: Scenario, training, source) -> float:
+    """The box's width or height, metres: the median effect of ``source`` alone over seeds."""
+    c2 = 1.0 if scenario.primitives.index(source) == 1 else 0.0
+    effects = effects_by_mixture(training)[c2]
+    if not effects:
+        raise ValueError(f"{source!r} lifted nothing in training: no box to start a session with")
+    return float(np.median(effects))
 
 
-def session_box(scenario: Scenario, row: TrainingRow, training, own_width=False):
-    """The session's ``(box, centre)`` from the training ``row`` whose box it is (module
-    docstring); ``own_width`` gives the height session that row's own confirmed width."""
-    centre = np.array(row.estimate.box_centre, dtype=float)
-    width = row.size.reported
-    if scenario.quantity == "height":
-        centre[2] = row.height.reported
-        width = width if own_width else common_width(training)
-    return Box.of_width(width), centre
-
-
-def gap(effect: str, estimate: GraspEstimate, box: Box, centre) -> float:
+def gap(effect: str, estimate: GraspEstimate, value) -> float:
     """What the person sees, metres: the box's height (or width) minus the hands' at the grasp."""
-    if effect == "height":
-        return float(centre[2] - estimate.box_height)
-    return float(box.width - estimate.box_size)
+    return float(value - (estimate.box_height if effect == "height" else estimate.box_size))
 
 
 def person(effect: str, seen_gap: float) -> str:
@@ -146,25 +132,27 @@ class Attempt:
     note: str = ""  #: a refused instruction's reason, if any
 
 
-def run_session(name, space: LabelledSpace, scenario: Scenario, models, body, box: Box, centre,
-                start, max_attempts=MAX_ATTEMPTS):
-    """Attempts from the primitive ``start`` until the box is lifted (or ``max_attempts``).
+def run_session(name, space: LabelledSpace, scenario: Scenario, scene: ScenarioScene, models,
+                body, value, start, max_attempts=MAX_ATTEMPTS):
+    """Attempts from the primitive ``start`` until the box at ``value`` is lifted.
 
-    A refused instruction (:class:`~mimesis.instruction.InstructionError`) ends
-    the session with its reason in the last attempt's ``note``; nothing raises.
+    ``value`` is the box's width or height in ``scene`` (metres). A refused
+    instruction (:class:`~mimesis.instruction.InstructionError`) ends the session
+    with its reason in the last attempt's ``note``; nothing raises.
     """
     effect = EFFECTS[scenario.quantity]
     coefficients = np.eye(len(space.names))[space.names.index(start)]
     instruction = "start"
     attempts = []
     for k in range(1, max_attempts + 1):
-        motion = generate_motion(models, scenario.primitives, coefficients, body)
+        motion = generate_motion(models, scenario.primitives, coefficients, body,
+                                 GENERATION_SEEDS[0])
         estimate = estimate_grasp(body, motion.trajectory, motion.times)
-        trial = _trial(motion.trajectory, motion.times, box, centre, TRIAL_SETTINGS)
+        trial = run_many([trial_job(scene, motion, value)], f"session {name}")[0]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
             predicted = float(space.effect.predict(coefficients[None])[0])
-        seen = gap(effect, estimate, box, centre)
+        seen = gap(effect, estimate, value)
         attempts.append(Attempt(name, k, instruction, coefficients, predicted, motion, estimate,
                                 seen, trial))
         if trial.success:
@@ -175,7 +163,7 @@ def run_session(name, space: LabelledSpace, scenario: Scenario, models, body, bo
                 warnings.simplefilter("ignore", UserWarning)
                 coefficients = space.instruct(instruction, coefficients).after
         except InstructionError as error:
-            attempts[-1] = Attempt(**{**attempts[-1].__dict__, "note": str(error)})
+            attempts[-1] = replace(attempts[-1], note=str(error))
             break
     return attempts
 
@@ -184,7 +172,7 @@ def csv_rows(attempts) -> list[dict]:
     """``data/results/instructions.csv``: one row per attempt, one column per coefficient."""
     rows = []
     for a in attempts:
-        names = SCENARIOS[SESSIONS[a.session][0]].primitives
+        names = get_scenario(SESSIONS[a.session][0]).primitives
         row = {"session": a.session, "attempt": a.attempt, "instruction": a.instruction}
         for primitive in LABELS:
             row[f"c_{primitive}"] = (round(float(a.coefficients[names.index(primitive)]), 4)
@@ -200,40 +188,44 @@ def csv_rows(attempts) -> list[dict]:
     return rows
 
 
-def run_sessions(models, body, training, regressor="linear", max_attempts=MAX_ATTEMPTS,
-                 own_width=False):
-    """Both sessions (:data:`SESSIONS`); ``training`` maps scenario name -> its training rows.
+@dataclass(frozen=True)
+class Session:
+    """A session's labelled space, scene, box value (metres) and attempts."""
 
-    Returns ``{session: (space, box, centre, attempts)}``; ``own_width`` as in
-    :func:`session_box` (the first run's box).
-    """
+    space: LabelledSpace
+    scene: ScenarioScene
+    value: float
+    attempts: tuple[Attempt, ...]
+
+
+@cached(depends=("replication.instructions", "replication.experiments", *ROBOT_MODULES,
+                 "mimesis"), data=("data/demonstrations",))
+def run_sessions(regressor="linear", max_attempts=MAX_ATTEMPTS) -> dict:
+    """Both sessions of :data:`SESSIONS` in MuJoCo: ``{session name: Session}``."""
+    body = load_icub()
     out = {}
     for name, (scenario_name, start, source) in SESSIONS.items():
-        scenario = SCENARIOS[scenario_name]
-        rows = training[scenario_name]
-        space = labelled_space(scenario, rows, models, regressor)
-        row = next(r for r in rows if r.motion.coefficients[scenario.primitives.index(source)] == 1)
-        box, centre = session_box(scenario, row, rows, own_width)
-        out[name] = (space, box, centre, run_session(name, space, scenario, models, body, box,
-                                                     centre, start, max_attempts))
+        result = run_scenario(scenario_name)
+        scenario = result.scenario
+        models = train_models(scenario.primitives)
+        space = labelled_space(scenario, result.training, models, regressor)
+        value = session_value(scenario, result.training, source)
+        out[name] = Session(space, result.scene, value, tuple(run_session(
+            name, space, scenario, result.scene, models, body, value, start, max_attempts)))
     return out
 
 
 def instruct_once(text, scenario_name="height", start=None, regressor="linear") -> str:
     """``python -m replication instruct TEXT``: the mixture after one instruction, as text.
 
-    The effect model is learned from the scenario's training mixtures in MuJoCo
-    (Table I or III); ``start`` defaults to the scenario's second primitive alone.
+    The effect model is learned from the scenario's training runs in MuJoCo
+    (Table I or III, from the results cache once computed); ``start`` defaults
+    to the scenario's second primitive alone.
     """
-    scenario = SCENARIOS[scenario_name]
-    body = load_icub()
-    models = train_models(scenario.primitives)
-    pool = trial_pool()
-    try:
-        training = run_training(scenario, models, body, pool)
-    finally:
-        pool.shutdown()
-    space = labelled_space(scenario, training, models, regressor)
+    result = run_scenario(scenario_name)
+    scenario = result.scenario
+    space = labelled_space(scenario, result.training, train_models(scenario.primitives),
+                           regressor)
     start = np.eye(2)[1] if start is None else np.asarray(start, dtype=float)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", UserWarning)
@@ -257,18 +249,11 @@ def write_results(out_dir=RESULTS_DIR) -> list[Path]:
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    body = load_icub()
-    models = train_models()
-    pool = trial_pool()
-    try:
-        training = {name: run_training(s, models, body, pool) for name, s in SCENARIOS.items()}
-        sessions = run_sessions(models, body, training)
-        rows, _, tests = four_way.run_four_way(models, body, pool)
-    finally:
-        pool.shutdown()
-    attempts = [a for *_, session in sessions.values() for a in session]
+    sessions = run_sessions()
+    grid = four_way.run_four_way()
+    attempts = [a for session in sessions.values() for a in session.attempts]
     tables = {"instructions.csv": csv_rows(attempts),
-              "four_way.csv": four_way.csv_rows(rows, tests)}
+              "four_way.csv": four_way.csv_rows(grid.training, grid.tests)}
     temporary = {name: write_csv(out_dir / f".{name}.tmp", table)
                  for name, table in tables.items()}
     return [path.replace(out_dir / name) for name, path in temporary.items()]

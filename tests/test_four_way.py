@@ -44,9 +44,8 @@ def _rows(effect_of):
     for t in four_way.training_parameters():
         c = four_way.FAMILY.coefficients(t[None])[0]
         width, height = effect_of(t)
-        rows.append(four_way.GridRow(t, SimpleNamespace(coefficients=c), None,
-                                     SimpleNamespace(reported=width),
-                                     SimpleNamespace(reported=height)))
+        rows.append(four_way.GridRow(t, SimpleNamespace(coefficients=c), None, {}, width, {},
+                                     height))
     return rows
 
 
@@ -61,7 +60,8 @@ def test_two_output_inverse_round_trips_on_its_training_points(regressor):
 
 def test_rows_that_held_nothing_are_left_out_and_untrained_boxes_sit_inside():
     rows = _rows(lambda t: (0.07 + 0.13 * t[0], 0.6 + 0.2 * t[1]))
-    rows[4] = four_way.GridRow(rows[4].parameters, rows[4].motion, None, rows[4].size, None)
+    rows[4] = four_way.GridRow(rows[4].parameters, rows[4].motion, None, {}, rows[4].width, {},
+                               None)
     effect = four_way.fit(rows)
     assert len(effect.loo_predictions_) == 8
     boxes = four_way.untrained_boxes(effect)
@@ -69,7 +69,7 @@ def test_rows_that_held_nothing_are_left_out_and_untrained_boxes_sit_inside():
     np.testing.assert_allclose(sorted(set(np.round(boxes[:, 0], 6))),
                                [0.07 + 0.13 * f for f in four_way.TEST_FRACTIONS])
     written = four_way.csv_rows(rows, ())
-    assert [r["outcome"] for r in written].count("nothing held") == 1
+    assert [r["outcome"] for r in written].count("nothing lifted") == 1
     assert {"split", "c_small_box", "c_big_box", "c_high_box", "c_low_box", "width_cm",
             "height_cm", "outcome"} <= set(written[0])
 
