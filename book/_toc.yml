@@ -9,3 +9,4 @@ chapters:
   - file: notebooks/06_box_sizes
   - file: notebooks/07_box_heights
   - file: notebooks/08_results
+  - file: notebooks/13_beyond_the_paper

@@ -1,0 +1,69 @@
+"""Nonlinear effect models on Tables I and III (Huang 2013 Sec. IV: "higher order or nonlinear
+regression may need to be employed").
+
+For each scenario, each regressor of :data:`mimesis.effect.REGRESSORS` is fitted
+to the same training runs as the paper's line (every seed,
+:func:`replication.experiments.run_scenario`); its leave-one-out error is
+reported, and its inverse gives the coefficients for the same untrained targets
+as Tables II and IV, whose motions (one per seed) are tried on the same scene.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from mimesis import EffectModel
+from mimesis.effect import REGRESSORS
+from replication.compute import cached
+from replication.experiments import (
+    ROBOT_MODULES,
+    TestingRun,
+    run_scenario,
+    run_testing,
+    train_models,
+    trained_range,
+)
+from robot.icub import load_icub
+
+
+@dataclass(frozen=True)
+class RegressorResult:
+    """One regressor on one scenario: the fitted model and its test runs (every seed)."""
+
+    scenario: str
+    regressor: str
+    effect: EffectModel
+    testing: tuple[TestingRun, ...]
+
+    @property
+    def success_rate(self) -> float:
+        return float(np.mean([run.trial.success for run in self.testing]))
+
+
+def fit_regressor(training, regressor) -> EffectModel:
+    """``regressor``'s effect model of the training runs that lifted a box."""
+    held = [r for r in training if r.effect is not None]
+    return EffectModel(regressor).fit(np.array([r.motion.coefficients for r in held]),
+                                      np.array([r.effect for r in held]))
+
+
+@cached(depends=("replication.regressors", "replication.experiments", *ROBOT_MODULES,
+                 "mimesis"), data=("data/demonstrations",))
+def compare_regressors(scenario_name, regressors=REGRESSORS) -> tuple[RegressorResult, ...]:
+    """Every regressor on one scenario's training runs, and its inverse tried in MuJoCo.
+
+    The linear regressor's test runs are the scenario's own (Table II or IV).
+    """
+    result = run_scenario(scenario_name)
+    models = train_models(result.scenario.primitives)
+    body = load_icub()
+    out = []
+    for regressor in regressors:
+        effect = fit_regressor(result.training, regressor)
+        testing = (result.testing if regressor == "linear" else
+                   run_testing(result.scenario, result.scene, models, body, effect,
+                               trained_range(result.training), result.seeds))
+        out.append(RegressorResult(scenario_name, regressor, effect, testing))
+    return tuple(out)
