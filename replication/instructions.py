@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mimesis import EffectModel, LabelledSpace
+from mimesis import LabelledSpace
 from mimesis.instruction import STEPS, InstructionError
 from replication import four_way
 from replication.compute import cached
@@ -54,6 +54,7 @@ from replication.experiments import (
     train_models,
     trial_job,
 )
+from replication.regressors import fit_regressor
 from replication.reproduce import RESULTS_DIR
 from replication.results import write_csv
 from robot.estimate import GraspEstimate, estimate_grasp
@@ -84,9 +85,7 @@ def labelled_space(scenario: Scenario, training, models, regressor="linear") -> 
     Runs whose motion lifted nothing are left out, as in
     :func:`replication.experiments.fit_effect`.
     """
-    held = [r for r in training if r.effect is not None]
-    effect = EffectModel(regressor).fit(np.array([r.motion.coefficients for r in held]),
-                                        np.array([r.effect for r in held]))
+    effect = fit_regressor(training, regressor)
     names = list(scenario.primitives)
     return LabelledSpace(names, {n: LABELS[n] for n in names}, effect,
                          [EFFECTS[scenario.quantity]],
