@@ -7,7 +7,10 @@ searches) and test grid (3 x 3 boxes x 3 regressors, one trial each) together
 under 2 minutes of MuJoCo on 2 cores.
 """
 
-import time
+import os
+import subprocess
+import sys
+import tempfile
 import timeit
 import warnings
 
@@ -54,22 +57,28 @@ def _time_instructions(regressor):
 def main():
     for regressor in REGRESSORS:
         _time_instructions(regressor)
-    from replication import four_way
-    from replication.experiments import train_models
-    from robot.confirmation import trial_pool
-    from robot.icub import load_icub
+    _time_four_way()
 
-    models, body = train_models(), load_icub()
-    pool = trial_pool()
-    try:
-        start = time.perf_counter()
-        rows, _, tests = four_way.run_four_way(models, body, pool)
-        seconds = time.perf_counter() - start
-    finally:
-        pool.shutdown()
-    trials = sum(r.size.trials + (r.height.trials if r.height else 0) for r in rows) + len(tests)
-    print(f"four-way grids: {len(rows)} training mixtures and {len(tests)} test trials, {trials} "
-          f"MuJoCo trials, {seconds:.1f} s on 2 processes (target < 120 s)")
+
+FOUR_WAY = """
+import time
+from replication import four_way
+start = time.perf_counter()
+grid = four_way.run_four_way()
+seconds = time.perf_counter() - start
+trials = sum(r.trials for r in grid.training) + len(grid.tests)
+print(f"four-way grids: {len(grid.training)} training mixtures "
+      f"({len(four_way.TRAINING_GRID)} x {len(four_way.TRAINING_GRID)}) and {len(grid.tests)} "
+      f"test trials ({len(four_way.TEST_FRACTIONS) ** 2} boxes x {len(grid.effects)} "
+      f"regressors), {trials} MuJoCo trials: {seconds:.1f} s on 2 processes (target < 120 s)")
+"""
+
+
+def _time_four_way():
+    """The four-way grids from an empty results cache, in a fresh process."""
+    with tempfile.TemporaryDirectory() as cache:
+        subprocess.run([sys.executable, "-c", FOUR_WAY], check=True,
+                       env={**os.environ, "MIMESIS_CACHE": cache})
 
 
 if __name__ == "__main__":
