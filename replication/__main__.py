@@ -44,6 +44,7 @@ def add_instruct(commands):
 
 
 def instruct_command(args):
+    from mimesis import InstructionError
     from replication.instructions import instruct_once, write_results
 
     if args.write:
@@ -52,7 +53,10 @@ def instruct_command(args):
         return 0
     if not args.text:
         raise SystemExit("give an instruction in quotes, or --write")
-    print(instruct_once(args.text, args.scenario, args.start, args.regressor))
+    try:
+        print(instruct_once(args.text, args.scenario, args.start, args.regressor))
+    except InstructionError as error:
+        raise SystemExit(f"error: {error}") from None
     return 0
 
 

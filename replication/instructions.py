@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from mimesis import LabelledSpace
-from mimesis.instruction import STEPS, InstructionError
+from mimesis.instruction import STEPS, InstructionError, parse
 from replication import four_way
 from replication.compute import cached
 from replication.experiments import (
@@ -221,6 +221,7 @@ def instruct_once(text, scenario_name="height", start=None, regressor="linear") 
     (Table I or III, from the results cache once computed); ``start`` defaults
     to the scenario's second primitive alone.
     """
+    parse(text)  # a bad instruction fails before any computing
     result = run_scenario(scenario_name)
     scenario = result.scenario
     space = labelled_space(scenario, result.training, train_models(scenario.primitives),
