@@ -88,3 +88,11 @@ def test_every_phrase_of_the_person_parses_to_its_direction():
         for degree, text in phrases.items():
             parsed = parse(text)
             assert parsed.moves == {effect: sign} and parsed.step == STEPS[degree]
+
+
+def test_the_instruct_command_refuses_a_bad_instruction_before_computing():
+    from replication.__main__ import main
+    with pytest.raises(SystemExit, match=r"error: 'jump higher': unknown word 'jump'"):
+        main(["instruct", "jump higher"])
+    with pytest.raises(SystemExit, match="give an instruction in quotes, or --write"):
+        main(["instruct"])
