@@ -96,3 +96,14 @@ def test_the_instruct_command_refuses_a_bad_instruction_before_computing():
         main(["instruct", "jump higher"])
     with pytest.raises(SystemExit, match="give an instruction in quotes, or --write"):
         main(["instruct"])
+
+
+def test_the_four_way_scene_tests_widths_at_a_height_and_heights_with_a_width():
+    scene = four_way.FourWayScene(depth=0.1, height=0.08, x=-0.3)
+    box, centre = scene.width_scene(0.7).placement(0.12)
+    assert box.size == (0.1, 0.12, 0.08)
+    np.testing.assert_allclose(centre, [-0.3, 0.0, 0.7])
+    box, centre = scene.height_scene(0.09).placement(0.85)
+    assert box.size == (0.1, 0.09, 0.08)
+    np.testing.assert_allclose(centre, [-0.3, 0.0, 0.85])
+    assert min(scene.height_scene(0.09).stand_top) < 0.09
