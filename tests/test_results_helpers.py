@@ -2,6 +2,7 @@
 aggregated, counts, the CSV columns, the paper's line and self-check."""
 
 import csv
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -10,11 +11,11 @@ import pytest
 from replication import results as rs
 from replication.experiments import SCENARIOS, RobustnessTrial
 from replication.paper import paper_table
-from robot.grasp import TrialResult
+from robot.grasp import failure
 
 
 def outcome(reason, lift=0.03):
-    return TrialResult(reason == "lifted", reason, lift, 0.0, 0.0, 0.0, 0.0, 0.0)
+    return replace(failure(reason), success=reason == "lifted", lift=lift)
 
 
 def motion(c2, seed, violations=()):
@@ -96,8 +97,7 @@ def test_scenario_facts_count_runs_mixtures_and_targets(result):
 
 
 def test_robustness_and_map_rows_have_the_issue_columns(tmp_path):
-    trial = outcome("slipped")
-    trial = SimpleNamespace(**vars(trial), hand_stand=False, arm_stand=True)
+    trial = replace(outcome("slipped"), arm_stand=True)
     rows = rs.robustness_rows([RobustnessTrial("noslip 0", 2, 1, 0, 0.07, trial)])
     assert rows == [{"variant": "noslip 0", "table": 2, "row": 1, "seed": 0, "target_cm": 7.0,
                      "outcome": "slipped", "hand_stand_contact": False,
@@ -148,3 +148,11 @@ def test_paper_self_check_is_the_same_line_as_polyfit():
 def test_runs_text_lists_every_run():
     assert rs.runs_text([(0.06, 0.085), (0.15, 0.22)]) == "6.0-8.5; 15.0-22.0"
     assert rs.runs_text([]) == "none"
+
+
+def test_every_outcome_has_its_colour_in_the_success_maps():
+    from replication.learning_figures import REASON_COLOURS
+    from robot.grasp import REASONS
+
+    assert set(REASON_COLOURS) == set(REASONS)
+    assert len(set(REASON_COLOURS.values())) == len(REASON_COLOURS)
