@@ -43,9 +43,11 @@ from mimesis.demonstrations import load_primitive, load_scenes
 from mimesis.effect import REGRESSORS
 from replication.compute import cached
 from replication.experiments import (
+    CACHE_DATA,
+    COARSE,
     GENERATION_SEEDS,
     HEIGHT_RANGE,
-    ROBOT_MODULES,
+    RESOLUTION,
     STAND_FRACTION,
     WIDTH_RANGE,
     Motion,
@@ -53,12 +55,11 @@ from replication.experiments import (
     body_scale,
     effect_of,
     generate_motion,
-    grid,
     run_many,
-    success_sets,
     train_models,
     trial_job,
 )
+from robot.confirmation import success_set
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import TrialResult
 from robot.icub import load_icub
@@ -84,16 +85,17 @@ class FourWayScene:
     def width_scene(self, z) -> ScenarioScene:
         """Widths tested with the box centre at height ``z`` metres."""
         narrowest = WIDTH_RANGE[0]
-        return ScenarioScene("size", self.depth, self.height, None, np.array([self.x, 0.0, z]),
+        return ScenarioScene("size", self.depth, self.height, None,
+                             np.array([self.x, 0.0, float(z)]),
                              (STAND_FRACTION * self.depth, STAND_FRACTION * narrowest),
-                             grid(WIDTH_RANGE))
+                             WIDTH_RANGE)
 
     def height_scene(self, width) -> ScenarioScene:
         """Heights tested with a box ``width`` metres wide."""
         return ScenarioScene("height", self.depth, self.height, float(width),
                              np.array([self.x, 0.0, 0.0]),
-                             (STAND_FRACTION * self.depth, STAND_FRACTION * width),
-                             grid(HEIGHT_RANGE))
+                             (STAND_FRACTION * self.depth, STAND_FRACTION * float(width)),
+                             HEIGHT_RANGE)
 
 
 def four_way_scene(body, data_dir=None) -> FourWayScene:
@@ -160,8 +162,9 @@ def training_parameters():
     return np.array([(u, v) for v in TRAINING_GRID for u in TRAINING_GRID])
 
 
-def _effect(found, estimate_value):
-    return effect_of(found[0][1], estimate_value)
+def _success_set(scene: ScenarioScene, motion, estimate_value, runner):
+    return success_set(lambda v: trial_job(scene, motion, v), scene.value_range, estimate_value,
+                       resolution=RESOLUTION, coarse=COARSE, run_many=runner)
 
 
 def run_training(scene: FourWayScene, models, body, runner=run_many):
@@ -171,12 +174,14 @@ def run_training(scene: FourWayScene, models, body, runner=run_many):
         coefficients = FAMILY.coefficients(t[None])[0]
         motion = generate_motion(models, CORNERS, coefficients, body, GENERATION_SEEDS[0])
         estimate = estimate_grasp(body, motion.trajectory, motion.times)
-        widths = success_sets(scene.width_scene(estimate.box_height), [motion], runner)
-        width = _effect(widths, estimate.box_size)
-        heights = ({}, ()) if width is None else success_sets(scene.height_scene(width),
-                                                             [motion], runner)[0]
-        height = None if width is None else effect_of(heights[1], estimate.box_height)
-        rows.append(GridRow(t, motion, estimate, widths[0][0], width, heights[0], height))
+        widths = _success_set(scene.width_scene(estimate.box_height), motion, estimate.box_size,
+                              runner)
+        width = effect_of(widths.runs, estimate.box_size)
+        heights, height = {}, None
+        if width is not None:
+            found = _success_set(scene.height_scene(width), motion, estimate.box_height, runner)
+            heights, height = found.results, effect_of(found.runs, estimate.box_height)
+        rows.append(GridRow(t, motion, estimate, widths.results, width, heights, height))
     return tuple(rows)
 
 
@@ -216,8 +221,7 @@ def run_testing(scene: FourWayScene, models, body, effects: dict, targets, runne
     return tuple(BoxTrial(*p, trial) for p, trial in zip(planned, trials, strict=True))
 
 
-@cached(depends=("replication.four_way", "replication.experiments", *ROBOT_MODULES, "mimesis"),
-        data=("data/demonstrations",))
+@cached(depends=("replication.four_way",), data=CACHE_DATA)
 def run_four_way(regressors=REGRESSORS) -> FourWay:
     """Training grid, one effect model per regressor, test grid (module docstring)."""
     models = train_models(CORNERS)

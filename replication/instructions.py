@@ -41,8 +41,8 @@ from mimesis.instruction import STEPS, InstructionError, parse
 from replication import four_way
 from replication.compute import cached
 from replication.experiments import (
+    CACHE_DATA,
     GENERATION_SEEDS,
-    ROBOT_MODULES,
     Motion,
     Scenario,
     ScenarioScene,
@@ -197,8 +197,7 @@ class Session:
     attempts: tuple[Attempt, ...]
 
 
-@cached(depends=("replication.instructions", "replication.experiments", *ROBOT_MODULES,
-                 "mimesis"), data=("data/demonstrations",))
+@cached(depends=("replication.instructions",), data=CACHE_DATA)
 def run_sessions(regressor="linear", max_attempts=MAX_ATTEMPTS) -> dict:
     """Both sessions of :data:`SESSIONS` in MuJoCo: ``{session name: Session}``."""
     body = load_icub()

@@ -18,7 +18,7 @@ from mimesis import EffectModel
 from mimesis.effect import REGRESSORS
 from replication.compute import cached
 from replication.experiments import (
-    ROBOT_MODULES,
+    CACHE_DATA,
     TestingRun,
     run_scenario,
     run_testing,
@@ -49,8 +49,7 @@ def fit_regressor(training, regressor) -> EffectModel:
                                       np.array([r.effect for r in held]))
 
 
-@cached(depends=("replication.regressors", "replication.experiments", *ROBOT_MODULES,
-                 "mimesis"), data=("data/demonstrations",))
+@cached(depends=("replication.regressors",), data=CACHE_DATA)
 def compare_regressors(scenario_name, regressors=REGRESSORS) -> tuple[RegressorResult, ...]:
     """Every regressor on one scenario's training runs, and its inverse tried in MuJoCo.
 
