@@ -51,8 +51,8 @@ def _regression(name, n_parameters, random_state):
                                     random_state=random_state)
 
 
-def _min_points(name, n_parameters):
-    """Fewest training points for which every leave-one-out fit is determined."""
+def min_points(name, n_parameters):
+    """Fewest training points for which every leave-one-out fit of ``name`` is determined."""
     if name == "quadratic":
         return (n_parameters + 1) * (n_parameters + 2) // 2 + 1
     if name == "linear":
@@ -149,7 +149,7 @@ class EffectModel(RegressorMixin, BaseEstimator):
             raise ValueError(f"family must be a mimesis.family family, got {family!r}")
         t = self._to_parameters(coefficients, family)
         effects = self._check_effects(effects, len(t))
-        needed = _min_points(self.regressor, family.n_parameters)
+        needed = min_points(self.regressor, family.n_parameters)
         if len(t) < needed:
             raise ValueError(f"a {self.regressor} EffectModel over {family.n_parameters} "
                              f"parameter(s) needs at least {needed} points, got {len(t)}")

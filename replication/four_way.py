@@ -40,7 +40,7 @@ import numpy as np
 
 from mimesis import BilinearSquare, EffectModel
 from mimesis.demonstrations import load_primitive, load_scenes
-from mimesis.effect import REGRESSORS
+from mimesis.effect import REGRESSORS, min_points
 from replication.compute import cached
 from replication.experiments import (
     CACHE_DATA,
@@ -192,9 +192,22 @@ def fit(rows, regressor="linear") -> EffectModel:
         np.array([r.motion.coefficients for r in held]), np.array([r.effect for r in held]))
 
 
-def untrained_boxes(effect: EffectModel):
-    """The ``(9, 2)`` untrained (width, height) boxes, metres (:data:`TEST_FRACTIONS`)."""
-    (w0, w1), (h0, h1) = effect.effect_ranges_
+def learn(rows, regressors=REGRESSORS) -> dict:
+    """``{regressor: fit(rows, regressor)}`` for each regressor the lifted rows can determine.
+
+    A regressor needs :func:`mimesis.effect.min_points` lifted mixtures; with fewer,
+    it is left out (no model is a result, not a crash).
+    """
+    held = sum(r.effect is not None for r in rows)
+    return {name: fit(rows, name) for name in regressors
+            if held >= min_points(name, FAMILY.n_parameters)}
+
+
+def untrained_boxes(rows):
+    """The ``(9, 2)`` untrained (width, height) boxes, metres (:data:`TEST_FRACTIONS` of the
+    ranges the training rows lifted)."""
+    effects = np.array([r.effect for r in rows if r.effect is not None])
+    (w0, h0), (w1, h1) = effects.min(axis=0), effects.max(axis=0)
     return np.array([(w0 + a * (w1 - w0), h0 + b * (h1 - h0))
                      for b in TEST_FRACTIONS for a in TEST_FRACTIONS])
 
@@ -228,8 +241,9 @@ def run_four_way(regressors=REGRESSORS) -> FourWay:
     body = load_icub()
     scene = four_way_scene(body)
     rows = run_training(scene, models, body)
-    effects = {name: fit(rows, name) for name in regressors}
-    tests = run_testing(scene, models, body, effects, untrained_boxes(effects["linear"]))
+    effects = learn(rows, regressors)
+    tests = (run_testing(scene, models, body, effects, untrained_boxes(rows)) if effects
+             else ())
     return FourWay(scene, rows, effects, tests)
 
 

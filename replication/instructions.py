@@ -86,6 +86,9 @@ def labelled_space(scenario: Scenario, training, models, regressor="linear") -> 
     :func:`replication.experiments.fit_effect`.
     """
     effect = fit_regressor(training, regressor)
+    if effect is None:
+        raise ValueError(f"too few {scenario.name} training mixtures lifted a box for a "
+                         f"{regressor} effect model")
     names = list(scenario.primitives)
     return LabelledSpace(names, {n: LABELS[n] for n in names}, effect,
                          [EFFECTS[scenario.quantity]],
@@ -189,12 +192,14 @@ def csv_rows(attempts) -> list[dict]:
 
 @dataclass(frozen=True)
 class Session:
-    """A session's labelled space, scene, box value (metres) and attempts."""
+    """A session's labelled space, scene, box value (metres) and attempts; ``note`` says
+    why a session could not start (no effect model, or no box), with no attempts."""
 
-    space: LabelledSpace
+    space: LabelledSpace | None
     scene: ScenarioScene
-    value: float
+    value: float | None
     attempts: tuple[Attempt, ...]
+    note: str = ""
 
 
 @cached(depends=("replication.instructions",), data=CACHE_DATA)
@@ -206,8 +211,12 @@ def run_sessions(regressor="linear", max_attempts=MAX_ATTEMPTS) -> dict:
         result = run_scenario(scenario_name)
         scenario = result.scenario
         models = train_models(scenario.primitives)
-        space = labelled_space(scenario, result.training, models, regressor)
-        value = session_value(scenario, result.training, source)
+        try:
+            space = labelled_space(scenario, result.training, models, regressor)
+            value = session_value(scenario, result.training, source)
+        except ValueError as error:
+            out[name] = Session(None, result.scene, None, (), str(error))
+            continue
         out[name] = Session(space, result.scene, value, tuple(run_session(
             name, space, scenario, result.scene, models, body, value, start, max_attempts)))
     return out

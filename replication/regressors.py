@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mimesis import EffectModel
-from mimesis.effect import REGRESSORS
+from mimesis.effect import REGRESSORS, min_points
 from replication.compute import cached
 from replication.experiments import (
     CACHE_DATA,
@@ -39,12 +39,19 @@ class RegressorResult:
 
     @property
     def success_rate(self) -> float:
+        """Fraction of the test runs that lifted the box (nan: none was tried)."""
+        if not self.testing:
+            return float("nan")
         return float(np.mean([run.trial.success for run in self.testing]))
 
 
-def fit_regressor(training, regressor) -> EffectModel:
-    """``regressor``'s effect model of the training runs that lifted a box."""
+def fit_regressor(training, regressor) -> EffectModel | None:
+    """``regressor``'s effect model of the training runs that lifted a box; ``None`` when
+    too few lifted one (:func:`mimesis.effect.min_points`) or all at one mixture."""
     held = [r for r in training if r.effect is not None]
+    if (len(held) < min_points(regressor, 1)
+            or len({float(r.motion.coefficients[1]) for r in held}) < 2):
+        return None
     return EffectModel(regressor).fit(np.array([r.motion.coefficients for r in held]),
                                       np.array([r.effect for r in held]))
 
@@ -53,7 +60,8 @@ def fit_regressor(training, regressor) -> EffectModel:
 def compare_regressors(scenario_name, regressors=REGRESSORS) -> tuple[RegressorResult, ...]:
     """Every regressor on one scenario's training runs, and its inverse tried in MuJoCo.
 
-    The linear regressor's test runs are the scenario's own (Table II or IV).
+    The linear regressor's test runs are the scenario's own (Table II or IV). A
+    regressor the training runs cannot determine is left out.
     """
     result = run_scenario(scenario_name)
     models = train_models(result.scenario.primitives)
@@ -61,6 +69,8 @@ def compare_regressors(scenario_name, regressors=REGRESSORS) -> tuple[RegressorR
     out = []
     for regressor in regressors:
         effect = fit_regressor(result.training, regressor)
+        if effect is None:
+            continue
         testing = (result.testing if regressor == "linear" else
                    run_testing(result.scenario, result.scene, models, body, effect,
                                trained_range(result.training), result.seeds))

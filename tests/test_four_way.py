@@ -58,13 +58,22 @@ def test_two_output_inverse_round_trips_on_its_training_points(regressor):
     np.testing.assert_allclose(back, c, atol=1e-4)
 
 
+def test_regressors_without_enough_lifted_mixtures_are_left_out():
+    rows = _rows(lambda t: (0.07 + 0.13 * t[0], 0.6 + 0.2 * t[1]))
+    assert set(four_way.learn(rows)) == {"linear", "quadratic", "gp"}
+    for k in (0, 1, 2, 3):
+        rows[k] = four_way.GridRow(rows[k].parameters, rows[k].motion, None, {}, None, {}, None)
+    assert set(four_way.learn(rows)) == {"linear", "gp"}  # 5 lifted: a quadratic needs 7
+    assert four_way.learn(rows[:5]) == {}
+
+
 def test_rows_that_held_nothing_are_left_out_and_untrained_boxes_sit_inside():
     rows = _rows(lambda t: (0.07 + 0.13 * t[0], 0.6 + 0.2 * t[1]))
     rows[4] = four_way.GridRow(rows[4].parameters, rows[4].motion, None, {}, rows[4].width, {},
                                None)
     effect = four_way.fit(rows)
     assert len(effect.loo_predictions_) == 8
-    boxes = four_way.untrained_boxes(effect)
+    boxes = four_way.untrained_boxes(rows)
     assert boxes.shape == (9, 2)
     np.testing.assert_allclose(sorted(set(np.round(boxes[:, 0], 6))),
                                [0.07 + 0.13 * f for f in four_way.TEST_FRACTIONS])

@@ -27,3 +27,11 @@ def test_success_rate_counts_the_lifted_test_runs():
     testing = tuple(SimpleNamespace(trial=SimpleNamespace(success=s)) for s in
                     (True, False, True, True))
     assert RegressorResult("size", "gp", None, testing).success_rate == 0.75
+
+
+def test_too_few_lifted_runs_give_no_model():
+    c2 = np.array([0.0, 0.2, 0.5, 0.8, 1.0])
+    assert fit_regressor(_runs(c2, [0.7, None, None, 0.6, None]), "linear") is None
+    assert fit_regressor(_runs(c2, [0.7, 0.7, None, None, None]), "quadratic") is None
+    assert fit_regressor(_runs(c2, [0.7, 0.7, 0.6, None, None]), "linear") is not None
+    assert np.isnan(RegressorResult("size", "gp", None, ()).success_rate)
