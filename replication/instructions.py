@@ -249,6 +249,17 @@ def instruct_once(text, scenario_name="height", start=None, regressor="linear") 
     return "\n".join(lines)
 
 
+#: The header of each file :func:`write_results` writes (written even with no rows).
+COLUMNS = {
+    "instructions.csv": ("session", "attempt", "instruction",
+                         *(f"c_{name}" for name in LABELS), "predicted_cm", "seen_gap_cm",
+                         "outcome", "lift_cm", "note"),
+    "four_way.csv": ("split", "regressor", *(f"c_{name}" for name in four_way.CORNERS),
+                     "width_cm", "height_cm", "outcome", "predicted_width_cm",
+                     "predicted_height_cm"),
+}
+
+
 def write_results(out_dir=RESULTS_DIR) -> list[Path]:
     """Run both sessions and the four-way grids; write ``instructions.csv`` and ``four_way.csv``.
 
@@ -262,6 +273,6 @@ def write_results(out_dir=RESULTS_DIR) -> list[Path]:
     attempts = [a for session in sessions.values() for a in session.attempts]
     tables = {"instructions.csv": csv_rows(attempts),
               "four_way.csv": four_way.csv_rows(grid.training, grid.tests)}
-    temporary = {name: write_csv(out_dir / f".{name}.tmp", table)
+    temporary = {name: write_csv(out_dir / f".{name}.tmp", table, COLUMNS[name])
                  for name, table in tables.items()}
     return [path.replace(out_dir / name) for name, path in temporary.items()]

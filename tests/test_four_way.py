@@ -116,3 +116,13 @@ def test_the_four_way_scene_tests_widths_at_a_height_and_heights_with_a_width():
     assert box.size == (0.1, 0.09, 0.08)
     np.testing.assert_allclose(centre, [-0.3, 0.0, 0.85])
     assert min(scene.height_scene(0.09).stand_top) < 0.09
+
+
+def test_the_csv_columns_are_those_the_rows_have():
+    from replication.instructions import COLUMNS
+    rows = _rows(lambda t: (0.07 + 0.13 * t[0], 0.6 + 0.2 * t[1]))
+    assert tuple(four_way.csv_rows(rows, ())[0]) == COLUMNS["four_way.csv"]
+    c = np.array([0.25, 0.75])
+    attempt = instructions.Attempt("height", 1, "start", c, 0.7, None, None, 0.1,
+                                   SimpleNamespace(reason="slipped", lift=0.0))
+    assert tuple(instructions.csv_rows([attempt])[0]) == COLUMNS["instructions.csv"]
