@@ -126,3 +126,41 @@ def test_the_csv_columns_are_those_the_rows_have():
     attempt = instructions.Attempt("height", 1, "start", c, 0.7, None, None, 0.1,
                                    SimpleNamespace(reason="slipped", lift=0.0))
     assert tuple(instructions.csv_rows([attempt])[0]) == COLUMNS["instructions.csv"]
+
+
+def test_the_closed_loop_lifts_a_box_on_a_robot_that_does_what_the_model_predicts(monkeypatch):
+    # A stand-in robot: the hands close at the height the learned line predicts (the
+    # stand-in motion's "trajectory" is its coefficients), and the box is lifted when they
+    # close within 1 cm of its centre.
+    from mimesis import EffectModel, LabelledSpace
+
+    c2 = np.linspace(0, 1, 5)
+    line = EffectModel().fit(np.column_stack([1 - c2, c2]), 0.95 - 0.30 * c2)
+    space = LabelledSpace(["high_box", "low_box"], {"high_box": "high", "low_box": "low"}, line,
+                          ["height"])
+
+    def hands(c):
+        return float(line.predict(np.asarray(c)[None])[0])
+
+    monkeypatch.setattr(instructions, "generate_motion",
+                        lambda models, primitives, c, body, seed: SimpleNamespace(
+                            coefficients=np.asarray(c), trajectory=np.asarray(c), times=None))
+    monkeypatch.setattr(instructions, "estimate_grasp",
+                        lambda body, q, t: SimpleNamespace(box_height=hands(q), box_size=0.1))
+    monkeypatch.setattr(instructions, "trial_job", lambda scene, motion, value: (motion, value))
+
+    def run_many(jobs, desc):
+        (motion, value), = jobs
+        ok = abs(hands(motion.coefficients) - value) < 0.01
+        return [SimpleNamespace(success=ok, reason="lifted" if ok else "no contact", lift=0.03)]
+
+    monkeypatch.setattr(instructions, "run_many", run_many)
+    scenario = SimpleNamespace(quantity="height", primitives=("high_box", "low_box"))
+    attempts = instructions.run_session("height", space, scenario, None, None, None, 0.90,
+                                        "low_box")
+    # 0.65 m -> 25 cm short: much (10 cm) -> 15 cm: much -> 5 cm: plain (5 cm) -> at the box
+    assert [a.instruction for a in attempts] == [
+        "start", "much higher", "much higher", "not high enough, go higher to grasp"]
+    assert [a.trial.success for a in attempts] == [False, False, False, True]
+    np.testing.assert_allclose([a.gap for a in attempts], [0.25, 0.15, 0.05, 0.0], atol=1e-6)
+    assert attempts[-1].coefficients[0] == pytest.approx(5 / 6)
