@@ -274,13 +274,13 @@ class LabelledSpace:
         direction = direction / np.linalg.norm(direction)
         j = self.outputs.index(effect_name)
         reach = length + EXTRAPOLATION_LIMIT
-        start = self._predict(t)[0, j]
 
-        def gain(s):
-            return sign * (self._predict(t + np.multiply.outer(s, direction))[:, j] - start) - step
+        def gain(s, start=None):
+            values = self._predict(t + np.multiply.outer(s, direction))[:, j]
+            return sign * (values - (values[0] if start is None else start)) - step, values[0]
 
-        s = np.linspace(0.0, reach, SCAN)
-        g = gain(s)
+        s = np.linspace(0.0, reach, SCAN)  # s[0] = 0: the start's own prediction
+        g, start = gain(s)
         crossed = np.flatnonzero(g >= 0)
         if not crossed.size:
             raise InstructionError(
@@ -289,9 +289,9 @@ class LabelledSpace:
                 f"{100 * step:.0f} cm asked, within {EXTRAPOLATION_LIMIT} past it")
         k = int(crossed[0])  # >= 1: gain(0) = -step < 0
         fine = np.linspace(s[k - 1], s[k], SCAN)  # the crossing, to 1/SCAN^2 of the reach
-        g = gain(fine)
-        j = max(int(np.flatnonzero(g >= 0)[0]), 1)
-        distance = np.interp(0.0, g[j - 1:j + 1], fine[j - 1:j + 1])
+        g = gain(fine, start)[0]
+        i = max(int(np.flatnonzero(g >= 0)[0]), 1)
+        distance = np.interp(0.0, g[i - 1:i + 1], fine[i - 1:i + 1])
         return t + distance * direction
 
     def _check_feasible(self, text, coefficients):
