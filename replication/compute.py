@@ -21,13 +21,17 @@ logs).
 from __future__ import annotations
 
 import ast
+import contextlib
 import functools
 import hashlib
 import importlib.util
 import inspect
+import logging
 import os
+import shutil
 import sys
 import sysconfig
+import warnings
 from pathlib import Path
 
 import joblib
@@ -42,6 +46,10 @@ N_JOBS = 2
 ENVIRONMENT_FILES = (ROOT / "requirements.txt",)
 #: Seconds to wait for a Dask scheduler before giving up.
 CONNECT_TIMEOUT = 10
+
+#: joblib's bookkeeping messages (a function's cache cleared, slow argument persistence)
+#: would land in notebook outputs, which nbval compares: kept out of them.
+logging.getLogger("joblib").setLevel(logging.ERROR)
 
 _scheduler: str | None = os.environ.get("MIMESIS_SCHEDULER") or None
 _clients: dict = {}
@@ -69,8 +77,14 @@ def _module_files(name: str) -> list[Path]:
     return [Path(spec.origin)]
 
 
-def _imported(path: Path, package: str) -> set[str]:
+def _imported(path: Path, package: str) -> frozenset[str]:
     """Names of the modules ``path`` imports (absolute; ``from a import b`` yields a and a.b)."""
+    stat = path.stat()
+    return _parse_imports(path, stat.st_mtime_ns, stat.st_size, package)
+
+
+@functools.lru_cache(maxsize=1024)
+def _parse_imports(path: Path, mtime_ns: int, size: int, package: str) -> frozenset[str]:
     names = set()
     for node in ast.walk(ast.parse(path.read_bytes(), str(path))):
         if isinstance(node, ast.Import):
@@ -82,7 +96,7 @@ def _imported(path: Path, package: str) -> set[str]:
                 base = ".".join([*parts, base] if base else parts)
             names.add(base)
             names.update(f"{base}.{alias.name}" for alias in node.names)
-    return names
+    return frozenset(names)
 
 
 def project_sources(modules) -> list[Path]:
@@ -130,7 +144,7 @@ def _hash_file(path: Path) -> str:
 
 def _data_files(path) -> list[Path]:
     path = Path(path)
-    path = path if path.is_absolute() else ROOT / path
+    path = (path if path.is_absolute() else ROOT / path).resolve()
     if path.is_dir():
         return sorted(p for p in path.rglob("*") if p.is_file())
     if not path.is_file():
@@ -147,13 +161,52 @@ def code_key(function, depends=(), data=()) -> str:
     files = {Path(inspect.getsourcefile(function)).resolve(), *project_sources(tuple(depends)),
              *ENVIRONMENT_FILES}
     digest = hashlib.sha256(inspect.getsource(function).encode())
-    for path in sorted(files):
-        digest.update(f"{path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}"
-                      f"={_hash_file(path)}\n".encode())
-    for entry in data:
-        for path in _data_files(entry):
-            digest.update(f"{path.name}={_hash_file(path)}\n".encode())
+    paths = [*sorted(files), *(p for entry in data for p in _data_files(entry))]
+    for path in paths:  # named relative to the repository: keys do not depend on the clone's place
+        name = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+        digest.update(f"{name}={_hash_file(path)}\n".encode())
     return digest.hexdigest()
+
+
+#: What every notebook's outputs may depend on besides its own cells: the library, the
+#: data and the pinned environment (see :func:`guard_notebook_cache`).
+BOOK_SOURCES = ("mimesis", "robot", "replication", "data", "requirements.txt", "pyproject.toml")
+
+
+def sources_stamp(root=ROOT, sources=BOOK_SOURCES) -> str:
+    """A hash of every file under ``sources`` (paths relative to ``root``), by content."""
+    root = Path(root)
+    digest = hashlib.sha256()
+    for entry in sources:
+        path = root / entry
+        files = sorted(path.rglob("*")) if path.is_dir() else [path]
+        for file in files:
+            name = file.relative_to(root)
+            if file.is_file() and not any(p.startswith(".") or p == "__pycache__"
+                                          for p in name.parts):
+                digest.update(f"{name.as_posix()}={_hash_file(file)}\n".encode())
+    return digest.hexdigest()
+
+
+def guard_notebook_cache(folder, root=ROOT) -> bool:
+    """Empty the book's notebook cache (jupyter-cache in ``folder``) if the sources changed.
+
+    jupyter-cache keys a notebook by its own cells only; a notebook's outputs
+    also depend on the library, the data and the environment. The stamp of
+    those (:func:`sources_stamp`) is kept beside the cache; when it differs,
+    the cache is removed so that every notebook is executed again (reading
+    unchanged heavy results from this module's cache). Returns whether it was
+    emptied.
+    """
+    folder = Path(folder)
+    stamp = folder.with_name(folder.name + ".sources")
+    current = sources_stamp(root)
+    if stamp.is_file() and stamp.read_text() == current and folder.exists():
+        return False
+    shutil.rmtree(folder, ignore_errors=True)
+    stamp.parent.mkdir(parents=True, exist_ok=True)
+    stamp.write_text(current)
+    return True
 
 
 # -------------------------------------------------------------------------- cache
@@ -172,6 +225,15 @@ def _store(function):
     entry.__name__ = function.__name__
     entry.__qualname__ = function.__qualname__
     return joblib.Memory(CACHE_DIR, verbose=0).cache(entry, ignore=["compute"])
+
+
+@contextlib.contextmanager
+def _quiet():
+    """No joblib warnings about its own bookkeeping (the function's own warnings pass)."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", category=joblib.memory.JobLibCollisionWarning)
+        warnings.filterwarnings("ignore", message="Persisting input arguments")
+        yield
 
 
 def _normalise(signature, args, kwargs):
@@ -205,7 +267,8 @@ def cached(*, depends: tuple[str, ...] = (), data=(), data_args: tuple[str, ...]
             bound = signature.bind(*args, **kwargs).arguments
             extra = [bound[n] for n in data_args if bound.get(n) is not None]
             key = code_key(function, depends, (*data, *extra))
-            return _store(function)(key, args, kwargs, lambda: function(*args, **kwargs))
+            with _quiet():
+                return _store(function)(key, args, kwargs, lambda: function(*args, **kwargs))
 
         wrapper.uncached = function
         wrapper.depends = depends
@@ -233,9 +296,13 @@ def use_scheduler(address: str | None) -> None:
     _scheduler = address or None
 
 
-def scheduler() -> str | None:
-    """The Dask scheduler address in use, or ``None`` (loky on this machine)."""
-    return _scheduler
+def connect():
+    """The Dask client of the configured scheduler, connected now; ``None`` if none is set.
+
+    A ``ConnectionError`` naming the address if it cannot be reached, a
+    ``ValueError`` if it is malformed.
+    """
+    return None if _scheduler is None else _client(_scheduler)
 
 
 def _client(address: str):
@@ -280,16 +347,18 @@ def _run(function, jobs, bar):
     return results
 
 
-def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()) -> list:
+def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=(),
+                 progress=True) -> list:
     """``[function(*job) for job in jobs]`` over both cores or a Dask cluster; job order kept.
 
-    ``function`` must be a top-level (picklable) function and each job a tuple
-    of its positional arguments. With ``cache_depends`` (a tuple of module
+    ``function`` must be a top-level (picklable) function, or a
+    :func:`functools.partial` of one, and each job a tuple of its positional
+    arguments. With ``cache_depends`` (a tuple of module
     names, as for :func:`cached`; ``()`` for the function's own module only)
     each job's result is kept in the cache and only missing jobs run;
     ``cache_data`` lists data files read, as ``cached(data=...)``. ``desc``
-    names the sweep's progress bar. A :func:`cached` function is cached per job
-    under its own ``depends`` and ``data``.
+    names the sweep's progress bar (``progress=False``: none). A :func:`cached`
+    function is cached per job under its own ``depends`` and ``data``.
     """
     jobs = [tuple(job) for job in jobs]
     if hasattr(function, "uncached"):  # a @cached function: its declared dependencies
@@ -299,26 +368,58 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
             raise ValueError(f"parallel_map cannot key {function.__qualname__}'s data_args "
                              f"{function.data_args}; pass the data as cache_data")
         function = function.uncached
-    bar = _progress(len(jobs), desc)
+    bar = _progress(len(jobs) if progress else 0, desc)
     try:
         if cache_depends is None:
             return _run(function, jobs, bar)
-        store = _store(function)
-        key = code_key(function, tuple(cache_depends), tuple(cache_data))
-        signature = inspect.signature(function)
-        calls = [_normalise(signature, job, {}) for job in jobs]
+        base, bound, keywords = function, (), {}
+        if isinstance(function, functools.partial):  # keyed as a call of the function itself
+            base, bound, keywords = function.func, function.args, function.keywords
+        store = _store(base)
+        key = code_key(base, tuple(cache_depends), tuple(cache_data))
+        signature = inspect.signature(base)
+        calls = [_normalise(signature, (*bound, *job), keywords) for job in jobs]
         results = [None] * len(jobs)
         missing = []
-        for i, (args, kwargs) in enumerate(calls):
-            if store.check_call_in_cache(key, args, kwargs, None):
-                results[i] = store(key, args, kwargs, None)
-                bar.update()
-            else:
-                missing.append(i)
+        with _quiet():
+            for i, (args, kwargs) in enumerate(calls):
+                if store.check_call_in_cache(key, args, kwargs, None):
+                    results[i] = store(key, args, kwargs, None)
+                    bar.update()
+                else:
+                    missing.append(i)
         computed = _run(function, [jobs[i] for i in missing], bar)
-        for i, result in zip(missing, computed, strict=True):
-            args, kwargs = calls[i]
-            results[i] = store(key, args, kwargs, lambda result=result: result)
+        with _quiet():
+            for i, result in zip(missing, computed, strict=True):
+                args, kwargs = calls[i]
+                results[i] = store(key, args, kwargs, lambda result=result: result)
         return results
     finally:
         bar.close()
+
+
+class SweepExecutor:
+    """An executor (``map``, ``shutdown``) whose ``map`` is :func:`parallel_map`.
+
+    For code that takes an executor (``pool=``): every ``map`` call is one
+    sweep, cached per job under ``cache_depends`` as in :func:`parallel_map`;
+    no progress bar of its own (the caller's shows).
+    """
+
+    def __init__(self, *, desc: str, cache_depends=None, cache_data=()):
+        self.desc, self.cache_depends, self.cache_data = desc, cache_depends, cache_data
+
+    def map(self, function, *iterables):
+        jobs = list(zip(*iterables, strict=True))
+        return iter(parallel_map(function, jobs, desc=self.desc, cache_depends=self.cache_depends,
+                                 cache_data=self.cache_data, progress=False))
+
+    def shutdown(self, wait=True, *, cancel_futures=False):
+        """Nothing to release: the loky workers are joblib's, reused across sweeps."""
+
+
+if __name__ == "__main__":  # python -m replication.compute guard-notebook-cache FOLDER
+    if len(sys.argv) != 3 or sys.argv[1] != "guard-notebook-cache":
+        sys.exit("usage: python -m replication.compute guard-notebook-cache FOLDER")
+    if guard_notebook_cache(sys.argv[2]):
+        print(f"{sys.argv[2]}: sources changed (or no cache yet): every notebook runs")

@@ -55,7 +55,8 @@ from replication.experiments import (
     trial_job,
 )
 from replication.regressors import fit_regressor
-from replication.reproduce import RESULTS_DIR
+from replication.reproduce import RESULTS_DIR, check_out_dir
+from replication.reproduce import write_results as write_set
 from replication.results import write_csv
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import TrialResult
@@ -263,16 +264,15 @@ COLUMNS = {
 def write_results(out_dir=RESULTS_DIR) -> list[Path]:
     """Run both sessions and the four-way grids; write ``instructions.csv`` and ``four_way.csv``.
 
-    Both files are written to temporary names first and moved into place only
-    when both are complete.
+    ``out_dir`` is checked before any computing; both files are written whole or
+    not at all (:func:`replication.reproduce.write_results`).
     """
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    out_dir = check_out_dir(out_dir)
     sessions = run_sessions()
     grid = four_way.run_four_way()
     attempts = [a for session in sessions.values() for a in session.attempts]
     tables = {"instructions.csv": csv_rows(attempts),
               "four_way.csv": four_way.csv_rows(grid.training, grid.tests)}
-    temporary = {name: write_csv(out_dir / f".{name}.tmp", table, COLUMNS[name])
-                 for name, table in tables.items()}
-    return [path.replace(out_dir / name) for name, path in temporary.items()]
+    return write_set(out_dir, {name: (lambda path, rows=rows, name=name:
+                                      write_csv(path, rows, COLUMNS[name]))
+                               for name, rows in tables.items()})

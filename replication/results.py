@@ -303,8 +303,11 @@ def _decimals(key):
     return 1
 
 
-def markdown_rows(rows: list[dict], keys=None) -> str:
-    """``rows`` (dicts) as a Markdown table of their ``keys`` (default all), with book titles."""
+def markdown_rows(rows: list[dict], keys=None, empty="(no rows)") -> str:
+    """``rows`` (dicts) as a Markdown table of their ``keys`` (default all), with book titles;
+    the text ``empty`` when there are no rows."""
+    if not rows:
+        return empty
     keys = list(rows[0]) if keys is None else list(keys)
     return markdown_table([HEADERS.get(k, k.replace("_", " ")) for k in keys],
                           table_cells([{k: r[k] for k in keys} for r in rows]),
@@ -433,3 +436,116 @@ def paper_claims(result: ScenarioResult, robust) -> list[dict]:
                          f"{k} of {len(trials)} (row x seed x {len(names)} variants)"))
     return [{"scenario": result.scenario.name, "claim": claim, "ours": text,
              "verdict": verdict(k, n)} for claim, k, n, text in rows]
+
+
+def _span(values, unit="cm"):
+    return f"{min(values):.1f} to {max(values):.1f} {unit}"
+
+
+def training_text(result: ScenarioResult) -> str:
+    """The book's paragraph on a training table: counts and ranges, computed."""
+    quantity = result.scenario.quantity
+    rows = training_rows(result)
+    held = [r for r in result.training if r.effect is not None]
+    lifted_everywhere = sum(r["seeds_lifted"] == r["n_seeds"] for r in rows)
+    several = sum(len(r.runs) > 1 for r in result.training)
+    paper = [r["paper_cm"] for r in rows]
+    text = (f"{len(held)} of {len(result.training)} training runs (mixture x seed) lifted a "
+            f"box; {lifted_everywhere} of {len(rows)} mixtures did in every seed. ")
+    medians = [r["effect_median_cm"] for r in rows if r["effect_median_cm"] is not None]
+    if medians:
+        text += (f"The median {'sizes' if quantity == 'size' else 'heights'} run from "
+                 f"{_span(medians)} (the paper's from {_span(paper)}). ")
+        gap = [(r.effect - fk_value(quantity, r.estimate)) * CM for r in held]
+        text += f"The effect lies {min(gap):+.1f} to {max(gap):+.1f} cm from the FK estimate. "
+    else:
+        text += f"No mixture lifted a box in any seed (the paper's lifted {_span(paper)}). "
+    if several:
+        text += f"{several} motions lift more than one separate run of values. "
+    if quantity == "height":
+        separations = [r.estimate.box_size * CM for r in result.training]
+        text += (f"At the FK grasp instant the motions have closed the palms to "
+                 f"{_span(separations)} apart, against a box {result.scene.width * CM:.1f} cm "
+                 "wide: the iCub's shorter arms, driven by the human's angles, close further "
+                 "than the box. ")
+    reasons = Counter(t.reason for r in result.training for t in r.results.values()
+                      if not t.success)
+    text += ("Failures over all trials: "
+             + ", ".join(f"{reason} {n}" for reason, n in reasons.most_common()) + ". ")
+    text += (f"The searches used {sum(r['trials'] for r in rows)} MuJoCo trials where blind "
+             f"scans of the fine grid would have used {sum(r['blind_trials'] for r in rows)}.")
+    if result.effect is None:
+        text += (" With fewer than three effects (or effects of one mixture only) no line "
+                 "can be fitted: nothing is learned, and there is nothing to test.")
+    return text
+
+
+def testing_text(result: ScenarioResult) -> str:
+    """The book's paragraph on a testing table: seeds that lifted each target, computed."""
+    rows = testing_rows(result)
+    if not result.testing:
+        return (f"No line was learned, so none of the paper's {len(rows)} targets could be "
+                "turned into coefficients and tried. The paper reports all of them lifted.")
+    lifted = sum(r["seeds_lifted"] for r in rows)
+    runs = sum(r["n_seeds"] for r in rows)
+    everywhere = sum(r["seeds_lifted"] == r["n_seeds"] for r in rows)
+    return (f"{lifted} of {runs} test runs (target x seed) lifted the box of their target; "
+            f"{everywhere} of {len(rows)} targets were lifted in every seed. The paper "
+            f"reports each of its {len(rows)} targets lifted, once.")
+
+
+def robustness_text(robust) -> str:
+    """The book's sentence on the robustness re-runs: rows, variants, lifts, computed."""
+    nominal = [r for r in robust if r.variant == "nominal"]
+    variants = [r for r in robust if r.variant != "nominal"]
+    if not nominal:
+        return ("No final row to re-run: no training run lifted a box, so no effect and no "
+                "test target exists.")
+    names = sorted({r.variant for r in variants})
+    return (f"{len(nominal)} final rows (table row x seed), re-run at exactly their reported "
+            f"value: {sum(r.trial.success for r in nominal)} lift with the nominal physics, "
+            f"{sum(r.trial.success for r in variants)} of {len(variants)} under the "
+            f"{len(names)} variants.")
+
+
+def map_text(cells) -> str:
+    """The book's sentence on a success map: cells lifted and the outcomes, computed."""
+    reasons = Counter(trial.reason for _, _, trial in cells)
+    lifted = [(c, v) for c, v, trial in cells if trial.success]
+    text = (f"{len(lifted)} of {len(cells)} cells lifted the box. Outcomes: "
+            + ", ".join(f"{reason} {n}" for reason, n in reasons.most_common()) + ".")
+    if lifted:
+        coefficients = sorted({c for c, _ in lifted})
+        text += (f" Lifts occur for c_2 from {coefficients[0]:.1f} to {coefficients[-1]:.1f} "
+                 f"and values from {_span([v * CM for _, v in lifted])}.")
+    return text
+
+
+def line_text(result: ScenarioResult) -> str:
+    """The book's sentence comparing our line with the paper's, computed."""
+    ours, theirs = effect_summary(result), paper_effect_summary(result.scenario.name)
+    name = result.scenario.name
+    if ours["slope_cm"] is None:
+        return (f"Box {name}: no line was learned (fewer than three effects, or one mixture "
+                f"only), against the paper's slope {theirs['slope_cm']:+.2f} cm with R^2 "
+                f"{theirs['r2']:.3f}.")
+    sign = "the same sign" if (ours["slope_cm"] > 0) == (theirs["slope_cm"] > 0) else (
+        "opposite signs")
+    return (f"Box {name}: our slope {ours['slope_cm']:+.2f} cm against the paper's "
+            f"{theirs['slope_cm']:+.2f} cm ({sign}), R^2 {ours['r2']:.3f} against "
+            f"{theirs['r2']:.3f}, leave-one-out error {ours['loo_rmse_cm']:.2f} cm against "
+            f"{theirs['loo_rmse_cm']:.2f} cm, on {ours['points']} points against "
+            f"{theirs['points']}.")
+
+
+def claims_text(claims) -> str:
+    """The book's closing sentence: which of the paper's claims hold, computed."""
+    held = [c for c in claims if c["verdict"] == "holds"]
+    others = [c for c in claims if c["verdict"] != "holds"]
+    text = (f"{len(held)} of {len(claims)} claims hold in every case counted"
+            + (": " + "; ".join(f"{c['scenario']}: {c['claim']}" for c in held) if held else "")
+            + ".")
+    if others:
+        text += (" The others: " + "; ".join(f"{c['scenario']}: {c['claim']}, {c['verdict']}"
+                                             for c in others) + ".")
+    return text

@@ -54,10 +54,10 @@ from robot.scene import BOX_DEPTH, BOX_HEIGHT, GraspScene, Physics
 #: Every outcome of a trial with its definition, in the order :func:`judge` tests
 #: them; only "lifted" is a success.
 REASONS = {
-    "unstable": "the simulation blew up: non-finite state, a MuJoCo bad-acceleration "
-                "warning, or a box faster than max_box_speed",
     "penetrates at start": "the robot overlaps the box in the first posture (the box does "
                            "not fit)",
+    "unstable": "the simulation blew up: a MuJoCo bad-state warning (non-finite or huge "
+                "position, velocity or acceleration) or a box faster than max_box_speed",
     "out of reach": "the box cannot be placed where the arms could reach it "
                     "(:func:`trial` only; run_trial raises)",
     "lifted": "the success test of the module docstring holds",
@@ -275,7 +275,7 @@ def scene_for(physics: Physics | None = None, model_name: str = MODEL_NAME) -> G
     return _scene(physics or Physics(), model_name)
 
 
-@lru_cache(maxsize=4)
+@lru_cache(maxsize=8)  # the default physics and the robustness variants
 def _scene(physics, model_name):
     return GraspScene(model_name, physics)
 

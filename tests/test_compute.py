@@ -129,3 +129,67 @@ def test_bad_scheduler_address_is_a_clear_error(cache, monkeypatch):
         parallel_map(power, [(1, 1), (2, 2)], desc="no protocol")
     with pytest.raises(TypeError, match="8786"):
         use_scheduler(8786)
+
+
+def test_an_edit_of_grasp_py_invalidates_the_trials_and_not_the_training(monkeypatch):
+    from replication import experiments
+    from robot.confirmation import _trial
+
+    def keys():
+        return (compute.code_key(_trial, experiments.TRIAL_DEPENDS),
+                compute.code_key(experiments.train_models.uncached,
+                                 experiments.train_models.depends, experiments.train_models.data))
+
+    before = keys()
+    real = compute._hash_file
+
+    def edited(path):  # as if one line of robot/grasp.py had changed
+        return real(path) + ("edited" if path.name == "grasp.py" else "")
+
+    monkeypatch.setattr(compute, "_hash_file", edited)
+    after = keys()
+    assert after[0] != before[0], "the MuJoCo trials must rerun"
+    assert after[1] == before[1], "the trained models must be kept"
+
+
+def test_sweep_executor_maps_like_map(cache):
+    pool = compute.SweepExecutor(desc="executor", cache_depends=())
+    bases, exponents = [1, 2, 3], [3, 2, 1]
+    assert ([r["value"] for r in pool.map(power, bases, exponents)]
+            == [b ** e for b, e in zip(bases, exponents, strict=True)])
+    pool.shutdown()
+
+
+def test_a_partial_shares_the_entries_of_its_function(cache):
+    from functools import partial
+
+    cubed = partial(power, exponent=3)
+    assert [r["value"] for r in parallel_map(cubed, [(2,), (3,)], desc="partial",
+                                             cache_depends=())] == [8, 27]
+    assert cached()(power)(3, 3)["value"] == 27
+    assert CALLS == [], "power(3, exponent=3) must come from the sweep's entry"
+
+
+def test_the_notebook_cache_is_emptied_when_the_sources_change(tmp_path):
+    (tmp_path / "robot").mkdir()
+    (tmp_path / "robot" / "grasp.py").write_text("x = 1\n")
+    (tmp_path / "requirements.txt").write_text("numpy==2.4.6\n")
+    notebooks = tmp_path / "_build" / ".jupyter_cache"
+
+    def guard():
+        return compute.guard_notebook_cache(notebooks, root=tmp_path)
+
+    assert guard(), "no stamp yet: every notebook runs"
+    notebooks.mkdir(parents=True)
+    (notebooks / "executed").write_text("outputs")
+    assert not guard(), "nothing changed: the executed notebooks are kept"
+    assert (notebooks / "executed").exists()
+    (tmp_path / "robot" / "grasp.py").write_text("x = 2  # edited\n")
+    assert guard() and not notebooks.exists()
+    notebooks.mkdir()
+    assert not guard()
+    (tmp_path / "robot" / "__pycache__").mkdir()
+    (tmp_path / "robot" / "__pycache__" / "grasp.pyc").write_bytes(b"\0")
+    assert not guard(), "byte-code is not a source"
+    (tmp_path / "requirements.txt").write_text("numpy==2.5.0\n")
+    assert guard()

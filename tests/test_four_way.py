@@ -164,3 +164,11 @@ def test_the_closed_loop_lifts_a_box_on_a_robot_that_does_what_the_model_predict
     assert [a.trial.success for a in attempts] == [False, False, False, True]
     np.testing.assert_allclose([a.gap for a in attempts], [0.25, 0.15, 0.05, 0.0], atol=1e-6)
     assert attempts[-1].coefficients[0] == pytest.approx(5 / 6)
+
+
+def test_the_instruct_command_checks_its_output_folder_before_computing(tmp_path):
+    from replication.__main__ import main
+    blocker = tmp_path / "a file"
+    blocker.write_text("")
+    with pytest.raises(SystemExit, match=r"error: --out: results folder .* is not a folder"):
+        main(["instruct", "--write", "--out", str(blocker)])

@@ -156,3 +156,78 @@ def test_every_outcome_has_its_colour_in_the_success_maps():
 
     assert set(REASON_COLOURS) == set(REASONS)
     assert len(set(REASON_COLOURS.values())) == len(REASON_COLOURS)
+
+
+def test_threshold_summary_rejudges_recorded_trials(monkeypatch):
+    """A fake judge: lifted when the recorded lift reaches min_lift. Moving the threshold
+    changes the success sets, the effects, the line and the test counts, with no simulation."""
+    from replication import experiments as ex
+
+    monkeypatch.setattr(ex, "judge", lambda record, settings: replace(
+        failure("not raised"), success=record.lift >= settings.min_lift,
+        reason="lifted" if record.lift >= settings.min_lift else "not raised"))
+
+    def recorded(lift):
+        return replace(failure("?"), record=SimpleNamespace(lift=lift))
+
+    nominal = ex.TRIAL_SETTINGS.min_lift
+    training = []
+    for c2, top in ((0.0, 0.06), (0.5, 0.10), (1.0, 0.14)):
+        # lifts 1.2 x min_lift at the run's two ends' inner values, 2 x in its middle
+        results = {top - 0.01: recorded(0), top: recorded(1.2 * nominal),
+                   top + 0.01: recorded(2 * nominal), top + 0.02: recorded(1.2 * nominal),
+                   top + 0.03: recorded(0)}
+        training.append(ex.TrainingRun(motion(c2, 0), SimpleNamespace(box_size=top), results,
+                                       (), None, 5, 9))
+    testing = (ex.TestingRun(0.1, 0.27, motion(0.5, 0), None, recorded(1.2 * nominal)),)
+    result = ex.ScenarioResult(SCENARIOS["size"], None, (0,), tuple(training), None, testing)
+    rows = {(r["threshold"], r["factor"]): r for r in rs.threshold_summary(result)}
+    assert rows["nominal", 1.0]["training_lifted"] == 3
+    assert rows["nominal", 1.0]["median_effects_cm"] == "7.0; 11.0; 15.0"
+    assert rows["nominal", 1.0]["slope_cm"] == pytest.approx(8.0)
+    assert rows["nominal", 1.0]["testing_lifted"] == 1
+    # min_lift x 1.5: only the 2 x min_lift middle value of each run lifts.
+    strict = rows["min_lift", 1.5]
+    assert strict["value"] == pytest.approx(1.5 * nominal)
+    assert strict["median_effects_cm"] == "7.0; 11.0; 15.0" and strict["testing_lifted"] == 0
+    # min_lift x 0.5: the failures at zero lift still fail; the same sets.
+    assert rows["min_lift", 0.5]["training_lifted"] == 3
+    # max_slip is not what the fake judge reads: the same as nominal.
+    assert rows["max_slip", 0.5]["training_lifted"] == 3
+
+
+def test_verdict_rule():
+    assert rs.verdict(5, 5) == "holds"
+    assert rs.verdict(3, 6) == "partly (3 of 6)"
+    assert rs.verdict(2, 6) == "does not hold (2 of 6)"
+    with pytest.raises(ValueError, match="at least one case"):
+        rs.verdict(0, 0)
+
+
+def test_a_scenario_without_a_line_is_reported_not_crashed():
+    training = tuple(make_training_run(c2, 0, None, 0.1) for c2 in (1.0, 0.8, 0.5, 0.2, 0.0))
+    for run in training:
+        run.results = {0.1: outcome("knocked off")}
+    result = SimpleNamespace(scenario=SCENARIOS["size"], seeds=(0,), training=training,
+                             testing=(), effect=None)
+    rows = rs.testing_rows(result)
+    assert [r["paper_target_cm"] for r in rows] == list(paper_table(2).values_cm)
+    assert {r["outcomes"] for r in rows} == {"not tested: no line learned"}
+    assert rs.effect_summary(result)["slope_cm"] is None
+    assert "no line can be fitted" in rs.training_text(result)
+    assert "knocked off 5" in rs.training_text(result)
+    claims = rs.paper_claims(result, [])
+    assert [c["verdict"] for c in claims] == ["does not hold (0 of 5)", "does not hold (0 of 1)",
+                                              "does not hold (0 of 1)"]
+    assert "no line learned" in claims[1]["ours"]
+    assert rs.robustness_text([]).startswith("No final row")
+    assert rs.markdown_rows([], empty="nothing") == "nothing"
+
+
+def test_reproduce_refuses_zero_seeds(capsys):
+    from replication.__main__ import main
+
+    with pytest.raises(SystemExit) as stop:
+        main(["reproduce", "--seeds", "0"])
+    assert stop.value.code == 2
+    assert "--seeds must be at least 1; got 0" in capsys.readouterr().err
