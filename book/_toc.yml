@@ -13,3 +13,4 @@ chapters:
   - file: notebooks/10_inamura_nodes
   - file: notebooks/11_generation_ga
   - file: notebooks/12_mimesis_loop
+  - file: notebooks/13_beyond_the_paper

@@ -1,5 +1,5 @@
 """Command line: ``python -m replication reproduce [--out DIR] [--no-renders] [--seeds N]
-[--scheduler URL]``.
+[--scheduler URL]``; ``python -m replication instruct ...`` (see :func:`add_instruct`).
 """
 
 import argparse
@@ -21,7 +21,10 @@ def main(argv=None):
     run.add_argument("--scheduler", metavar="URL",
                      help="run the sweeps on the Dask scheduler at URL (e.g. tcp://host:8786; "
                           "default: env MIMESIS_SCHEDULER, else both local cores)")
+    add_instruct(commands)
     args = parser.parse_args(argv)
+    if args.command == "instruct":
+        return instruct_command(args)
     if args.seeds < 1:
         parser.error(f"--seeds must be at least 1; got {args.seeds}")
     try:  # both checked before any computing
@@ -37,6 +40,45 @@ def main(argv=None):
     for path in reproduce(out, renders=not args.no_renders, progress=sys.stderr.isatty(),
                           seeds=tuple(range(args.seeds))):
         print(path)
+
+
+def add_instruct(commands):
+    """The ``instruct`` subcommand: one instruction applied to a mixture, or ``--write``."""
+    from mimesis.effect import REGRESSORS
+
+    instruct = commands.add_parser(
+        "instruct", help="apply an instruction in words to a mixture ('go higher', ...), or "
+                         "--write the closed-loop sessions and the four-way grids")
+    instruct.add_argument("text", nargs="?", help='e.g. "not high enough, go higher to grasp"')
+    instruct.add_argument("--scenario", choices=("size", "height"), default="height")
+    instruct.add_argument("--from", dest="start", nargs=2, type=float, metavar=("C1", "C2"),
+                          help="the mixture to start from (default: the second primitive)")
+    instruct.add_argument("--regressor", choices=REGRESSORS, default="linear")
+    instruct.add_argument("--write", action="store_true",
+                          help="run both sessions and the four-way grids in MuJoCo and write "
+                               "instructions.csv and four_way.csv")
+    instruct.add_argument("--out", default=RESULTS_DIR, help="output directory for --write")
+
+
+def instruct_command(args):
+    from mimesis import InstructionError
+    from replication.instructions import instruct_once, write_results
+
+    if args.write:
+        try:  # checked before any computing
+            out = check_out_dir(args.out)
+        except ValueError as error:
+            raise SystemExit(f"error: --out: {error}") from None
+        for path in write_results(out):
+            print(path)
+        return 0
+    if not args.text:
+        raise SystemExit("give an instruction in quotes, or --write")
+    try:
+        print(instruct_once(args.text, args.scenario, args.start, args.regressor))
+    except InstructionError as error:
+        raise SystemExit(f"error: {error}") from None
+    return 0
 
 
 if __name__ == "__main__":

@@ -1,0 +1,278 @@
+"""Instructing the iCub in words until it lifts the box (Huang 2013 Sec. I and IV, in MuJoCo).
+
+The paper's example: from the "grasp low box" motion, "not high enough, go
+higher to grasp" should give a motion closer to "grasp high box". Here each
+scenario's proto symbols carry their effect labels (:data:`LABELS`) and the
+effect model learned from its training mixtures (Table I or III, every seed:
+:func:`replication.experiments.run_scenario`), forming a
+:class:`mimesis.instruction.LabelledSpace`; a session starts from one
+demonstrated primitive with a box it misses, and a scripted person
+(:func:`person`) watches each failed attempt and says what a person would,
+until the box is lifted or :data:`MAX_ATTEMPTS` attempts have been made.
+
+Fixed before any session was run:
+
+- the boxes: the scenario's own scene (:func:`replication.experiments.scenario_scene`,
+  the same box and stand as Tables I-IV), at the effect the *other* primitive
+  achieved in training (the median over seeds): the height session starts from
+  "grasp low box" with the box at the height "grasp high box" lifts; the width
+  session starts from "grasp small box" with a box as wide as "grasp big box"
+  lifts. The box stays where it is for every attempt; every motion is generated
+  with the first generation seed.
+- the person: after a failure they look at where the hands closed (the FK grasp
+  instant, :mod:`robot.estimate`) against the box: for height, the box centre
+  minus the palm midpoint's height; for width, the box width minus the palm
+  separation. They name the direction of that gap and the step nearest to its
+  size (:data:`mimesis.instruction.STEPS`: "a bit" below 3.5 cm, plain up to
+  7.5 cm, "much" beyond: halfway between the stated steps), in the phrases of
+  :data:`PHRASES`.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from mimesis import LabelledSpace
+from mimesis.instruction import STEPS, InstructionError, parse
+from replication import four_way
+from replication.compute import cached
+from replication.experiments import (
+    CACHE_DATA,
+    GENERATION_SEEDS,
+    Motion,
+    Scenario,
+    ScenarioScene,
+    effects_by_mixture,
+    generate_motion,
+    get_scenario,
+    run_many,
+    run_scenario,
+    train_models,
+    trial_job,
+)
+from replication.regressors import fit_regressor
+from replication.reproduce import RESULTS_DIR, check_out_dir
+from replication.reproduce import write_results as write_set
+from replication.results import write_csv
+from robot.estimate import GraspEstimate, estimate_grasp
+from robot.grasp import TrialResult
+from robot.icub import load_icub
+
+#: Effect label of each proto symbol (Huang Sec. I: "grasp low box", "grasp high box").
+LABELS = {"small_box": "small", "big_box": "big", "low_box": "low", "high_box": "high"}
+#: Effect of each scenario, as named by the instruction grammar.
+EFFECTS = {"size": "width", "height": "height"}
+#: What the scripted person says, by effect, direction and degree.
+PHRASES = {
+    ("height", 1): {"a bit": "a bit higher", "": "not high enough, go higher to grasp",
+                    "much": "much higher"},
+    ("height", -1): {"a bit": "a bit lower", "": "too high, go lower", "much": "much lower"},
+    ("width", 1): {"a bit": "a bit wider", "": "bigger box", "much": "much wider"},
+    ("width", -1): {"a bit": "a bit smaller", "": "smaller", "much": "much smaller"},
+}
+#: Attempts after which a session gives up.
+MAX_ATTEMPTS = 8
+#: The sessions: (scenario name, primitive started from, primitive whose training box is used).
+SESSIONS = {"height": ("height", "low_box", "high_box"), "width": ("size", "small_box", "big_box")}
+
+
+def labelled_space(scenario: Scenario, training, models, regressor="linear") -> LabelledSpace:
+    """The scenario's proto symbols with their labels and an effect model of its training runs.
+
+    Runs whose motion lifted nothing are left out, as in
+    :func:`replication.experiments.fit_effect`.
+    """
+    effect = fit_regressor(training, regressor)
+    if effect is None:
+        raise ValueError(f"too few {scenario.name} training mixtures lifted a box for a "
+                         f"{regressor} effect model")
+    names = list(scenario.primitives)
+    return LabelledSpace(names, {n: LABELS[n] for n in names}, effect,
+                         [EFFECTS[scenario.quantity]],
+                         durations=np.stack([models[n].durations_ for n in names]))
+
+
+def session_value(scenario: Scenario, training, source) -> float:
+    """The box's width or height, metres: the median effect of ``source`` alone over seeds."""
+    c2 = 1.0 if scenario.primitives.index(source) == 1 else 0.0
+    effects = effects_by_mixture(training)[c2]
+    if not effects:
+        raise ValueError(f"{source!r} lifted nothing in training: no box to start a session with")
+    return float(np.median(effects))
+
+
+def gap(effect: str, estimate: GraspEstimate, value) -> float:
+    """What the person sees, metres: the box's height (or width) minus the hands' at the grasp."""
+    return float(value - (estimate.box_height if effect == "height" else estimate.box_size))
+
+
+def person(effect: str, seen_gap: float) -> str:
+    """The scripted person's instruction for a failed attempt that missed by ``seen_gap`` metres."""
+    size = abs(seen_gap)
+    halfway = ((STEPS["a bit"] + STEPS[""]) / 2, (STEPS[""] + STEPS["much"]) / 2)
+    degree = "a bit" if size < halfway[0] else ("" if size < halfway[1] else "much")
+    return PHRASES[effect, 1 if seen_gap >= 0 else -1][degree]
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """One attempt of a session: the instruction that led to it (``"start"`` for the first),
+    the mixture, the motion, where its hands closed, what the person saw and the trial."""
+
+    session: str
+    attempt: int
+    instruction: str
+    coefficients: np.ndarray
+    predicted: float
+    motion: Motion
+    estimate: GraspEstimate
+    gap: float
+    trial: TrialResult
+    note: str = ""  #: a refused instruction's reason, if any
+
+
+def run_session(name, space: LabelledSpace, scenario: Scenario, scene: ScenarioScene, models,
+                body, value, start, max_attempts=MAX_ATTEMPTS):
+    """Attempts from the primitive ``start`` until the box at ``value`` is lifted.
+
+    ``value`` is the box's width or height in ``scene`` (metres). A refused
+    instruction (:class:`~mimesis.instruction.InstructionError`) ends the session
+    with its reason in the last attempt's ``note``; nothing raises.
+    """
+    effect = EFFECTS[scenario.quantity]
+    coefficients = np.eye(len(space.names))[space.names.index(start)]
+    instruction = "start"
+    attempts = []
+    for k in range(1, max_attempts + 1):
+        motion = generate_motion(models, scenario.primitives, coefficients, body,
+                                 GENERATION_SEEDS[0])
+        estimate = estimate_grasp(body, motion.trajectory, motion.times)
+        trial = run_many([trial_job(scene, motion, value)], f"session {name}")[0]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            predicted = float(space.effect.predict(coefficients[None])[0])
+        seen = gap(effect, estimate, value)
+        attempts.append(Attempt(name, k, instruction, coefficients, predicted, motion, estimate,
+                                seen, trial))
+        if trial.success:
+            break
+        instruction = person(effect, seen)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                coefficients = space.instruct(instruction, coefficients).after
+        except InstructionError as error:
+            attempts[-1] = replace(attempts[-1], note=str(error))
+            break
+    return attempts
+
+
+def csv_rows(attempts) -> list[dict]:
+    """``data/results/instructions.csv``: one row per attempt, one column per coefficient."""
+    rows = []
+    for a in attempts:
+        names = get_scenario(SESSIONS[a.session][0]).primitives
+        row = {"session": a.session, "attempt": a.attempt, "instruction": a.instruction}
+        for primitive in LABELS:
+            row[f"c_{primitive}"] = (round(float(a.coefficients[names.index(primitive)]), 4)
+                                     if primitive in names else "")
+        row.update({
+            "predicted_cm": round(100 * a.predicted, 1),
+            "seen_gap_cm": round(100 * a.gap, 1),
+            "outcome": a.trial.reason,
+            "lift_cm": round(100 * a.trial.lift, 1) if np.isfinite(a.trial.lift) else "",
+            "note": a.note,
+        })
+        rows.append(row)
+    return rows
+
+
+@dataclass(frozen=True)
+class Session:
+    """A session's labelled space, scene, box value (metres) and attempts; ``note`` says
+    why a session could not start (no effect model, or no box), with no attempts."""
+
+    space: LabelledSpace | None
+    scene: ScenarioScene
+    value: float | None
+    attempts: tuple[Attempt, ...]
+    note: str = ""
+
+
+@cached(depends=("replication.instructions",), data=CACHE_DATA)
+def run_sessions(regressor="linear", max_attempts=MAX_ATTEMPTS) -> dict:
+    """Both sessions of :data:`SESSIONS` in MuJoCo: ``{session name: Session}``."""
+    body = load_icub()
+    out = {}
+    for name, (scenario_name, start, source) in SESSIONS.items():
+        result = run_scenario(scenario_name)
+        scenario = result.scenario
+        models = train_models(scenario.primitives)
+        try:
+            space = labelled_space(scenario, result.training, models, regressor)
+            value = session_value(scenario, result.training, source)
+        except ValueError as error:
+            out[name] = Session(None, result.scene, None, (), str(error))
+            continue
+        out[name] = Session(space, result.scene, value, tuple(run_session(
+            name, space, scenario, result.scene, models, body, value, start, max_attempts)))
+    return out
+
+
+def instruct_once(text, scenario_name="height", start=None, regressor="linear") -> str:
+    """``python -m replication instruct TEXT``: the mixture after one instruction, as text.
+
+    The effect model is learned from the scenario's training runs in MuJoCo
+    (Table I or III, from the results cache once computed); ``start`` defaults
+    to the scenario's second primitive alone.
+    """
+    parse(text)  # a bad instruction fails before any computing
+    result = run_scenario(scenario_name)
+    scenario = result.scenario
+    space = labelled_space(scenario, result.training, train_models(scenario.primitives),
+                           regressor)
+    start = np.eye(2)[1] if start is None else np.asarray(start, dtype=float)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UserWarning)
+        step = space.instruct(text, start)
+    names = scenario.primitives
+    lines = [f"{text!r}: toward {', '.join(step.toward.values())}",
+             "coefficients " + ", ".join(f"c_{n} {c:.3f} -> {a:.3f}"
+                                         for n, c, a in zip(names, step.before, step.after,
+                                                            strict=True)),
+             f"predicted {space.outputs[0]} {100 * step.predicted_before[0]:.1f} cm -> "
+             f"{100 * step.predicted_after[0]:.1f} cm"]
+    lines += [f"warning: {w.message}" for w in caught]
+    return "\n".join(lines)
+
+
+#: The header of each file :func:`write_results` writes (written even with no rows).
+COLUMNS = {
+    "instructions.csv": ("session", "attempt", "instruction",
+                         *(f"c_{name}" for name in LABELS), "predicted_cm", "seen_gap_cm",
+                         "outcome", "lift_cm", "note"),
+    "four_way.csv": ("split", "regressor", *(f"c_{name}" for name in four_way.CORNERS),
+                     "width_cm", "height_cm", "outcome", "predicted_width_cm",
+                     "predicted_height_cm"),
+}
+
+
+def write_results(out_dir=RESULTS_DIR) -> list[Path]:
+    """Run both sessions and the four-way grids; write ``instructions.csv`` and ``four_way.csv``.
+
+    ``out_dir`` is checked before any computing; both files are written whole or
+    not at all (:func:`replication.reproduce.write_results`).
+    """
+    out_dir = check_out_dir(out_dir)
+    sessions = run_sessions()
+    grid = four_way.run_four_way()
+    attempts = [a for session in sessions.values() for a in session.attempts]
+    tables = {"instructions.csv": csv_rows(attempts),
+              "four_way.csv": four_way.csv_rows(grid.training, grid.tests)}
+    return write_set(out_dir, {name: (lambda path, rows=rows, name=name:
+                                      write_csv(path, rows, COLUMNS[name]))
+                               for name, rows in tables.items()})

@@ -1,0 +1,174 @@
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from mimesis import LeftToRightHMM, interpolate
+from replication import four_way, instructions
+
+
+def _models(seed=0, n_states=4, dims=3):
+    rng = np.random.default_rng(seed)
+    return [LeftToRightHMM.from_parameters(rng.normal(size=(n_states, dims)),
+                                           rng.uniform(0.01, 0.1, size=(n_states, dims)),
+                                           rng.uniform(0.5, 0.95, size=n_states))
+            for _ in four_way.CORNERS]
+
+
+def test_four_way_mixture_with_one_coefficient_1_is_that_primitive():
+    models = _models()
+    for k, corner in enumerate(four_way.FAMILY.vertices):
+        c = four_way.FAMILY.coefficients(corner[None])[0]
+        np.testing.assert_array_equal(c, np.eye(4)[k])
+        mixed = interpolate(models, c)
+        np.testing.assert_allclose(mixed.means_, models[k].means_, atol=1e-12)
+        np.testing.assert_allclose(mixed.variances_, models[k].variances_, atol=1e-12)
+        np.testing.assert_allclose(mixed.self_transition_, models[k].self_transition_,
+                                   atol=1e-12)
+
+
+def test_the_papers_segments_are_edges_of_the_square():
+    u = np.linspace(0, 1, 5)
+    bottom = four_way.FAMILY.coefficients(np.column_stack([u, np.zeros(5)]))
+    top = four_way.FAMILY.coefficients(np.column_stack([u, np.ones(5)]))
+    small, big, high, low = (four_way.CORNERS.index(n) for n in
+                             ("small_box", "big_box", "high_box", "low_box"))
+    np.testing.assert_allclose(bottom[:, big], u)
+    np.testing.assert_allclose(bottom[:, small], 1 - u)
+    np.testing.assert_allclose(top[:, high], u)
+    np.testing.assert_allclose(top[:, low], 1 - u)
+
+
+def _rows(effect_of):
+    rows = []
+    for t in four_way.training_parameters():
+        c = four_way.FAMILY.coefficients(t[None])[0]
+        width, height = effect_of(t)
+        rows.append(four_way.GridRow(t, SimpleNamespace(coefficients=c), None, {}, width, {},
+                                     height))
+    return rows
+
+
+@pytest.mark.parametrize("regressor", ["linear", "quadratic", "gp"])
+def test_two_output_inverse_round_trips_on_its_training_points(regressor):
+    rows = _rows(lambda t: (0.07 + 0.13 * t[0] + 0.02 * t[0] * t[1], 0.6 + 0.2 * t[1]))
+    effect = four_way.fit(rows, regressor)
+    c = np.array([r.motion.coefficients for r in rows])
+    back = effect.inverse(effect.predict(c))
+    np.testing.assert_allclose(back, c, atol=1e-4)
+
+
+def test_regressors_without_enough_lifted_mixtures_are_left_out():
+    rows = _rows(lambda t: (0.07 + 0.13 * t[0], 0.6 + 0.2 * t[1]))
+    assert set(four_way.learn(rows)) == {"linear", "quadratic", "gp"}
+    for k in (0, 1, 2, 3):
+        rows[k] = four_way.GridRow(rows[k].parameters, rows[k].motion, None, {}, None, {}, None)
+    assert set(four_way.learn(rows)) == {"linear", "gp"}  # 5 lifted: a quadratic needs 7
+    assert four_way.learn(rows[:5]) == {}
+
+
+def test_rows_that_held_nothing_are_left_out_and_untrained_boxes_sit_inside():
+    rows = _rows(lambda t: (0.07 + 0.13 * t[0], 0.6 + 0.2 * t[1]))
+    rows[4] = four_way.GridRow(rows[4].parameters, rows[4].motion, None, {}, rows[4].width, {},
+                               None)
+    effect = four_way.fit(rows)
+    assert len(effect.loo_predictions_) == 8
+    boxes = four_way.untrained_boxes(rows)
+    assert boxes.shape == (9, 2)
+    np.testing.assert_allclose(sorted(set(np.round(boxes[:, 0], 6))),
+                               [0.07 + 0.13 * f for f in four_way.TEST_FRACTIONS])
+    written = four_way.csv_rows(rows, ())
+    assert [r["outcome"] for r in written].count("nothing lifted") == 1
+    assert {"split", "c_small_box", "c_big_box", "c_high_box", "c_low_box", "width_cm",
+            "height_cm", "outcome"} <= set(written[0])
+
+
+@pytest.mark.parametrize("gap, said", [
+    (0.15, "much higher"), (0.05, "not high enough, go higher to grasp"), (0.01, "a bit higher"),
+    (-0.03, "a bit lower"), (-0.06, "too high, go lower"), (-0.2, "much lower"),
+])
+def test_the_scripted_person_names_the_step_nearest_the_gap(gap, said):
+    assert instructions.person("height", gap) == said
+
+
+def test_every_phrase_of_the_person_parses_to_its_direction():
+    from mimesis.instruction import STEPS, parse
+    for (effect, sign), phrases in instructions.PHRASES.items():
+        for degree, text in phrases.items():
+            parsed = parse(text)
+            assert parsed.moves == {effect: sign} and parsed.step == STEPS[degree]
+
+
+def test_the_instruct_command_refuses_a_bad_instruction_before_computing():
+    from replication.__main__ import main
+    with pytest.raises(SystemExit, match=r"error: 'jump higher': unknown word 'jump'"):
+        main(["instruct", "jump higher"])
+    with pytest.raises(SystemExit, match="give an instruction in quotes, or --write"):
+        main(["instruct"])
+
+
+def test_the_four_way_scene_tests_widths_at_a_height_and_heights_with_a_width():
+    scene = four_way.FourWayScene(depth=0.1, height=0.08, x=-0.3)
+    box, centre = scene.width_scene(0.7).placement(0.12)
+    assert box.size == (0.1, 0.12, 0.08)
+    np.testing.assert_allclose(centre, [-0.3, 0.0, 0.7])
+    box, centre = scene.height_scene(0.09).placement(0.85)
+    assert box.size == (0.1, 0.09, 0.08)
+    np.testing.assert_allclose(centre, [-0.3, 0.0, 0.85])
+    assert min(scene.height_scene(0.09).stand_top) < 0.09
+
+
+def test_the_csv_columns_are_those_the_rows_have():
+    from replication.instructions import COLUMNS
+    rows = _rows(lambda t: (0.07 + 0.13 * t[0], 0.6 + 0.2 * t[1]))
+    assert tuple(four_way.csv_rows(rows, ())[0]) == COLUMNS["four_way.csv"]
+    c = np.array([0.25, 0.75])
+    attempt = instructions.Attempt("height", 1, "start", c, 0.7, None, None, 0.1,
+                                   SimpleNamespace(reason="slipped", lift=0.0))
+    assert tuple(instructions.csv_rows([attempt])[0]) == COLUMNS["instructions.csv"]
+
+
+def test_the_closed_loop_lifts_a_box_on_a_robot_that_does_what_the_model_predicts(monkeypatch):
+    # A stand-in robot: the hands close at the height the learned line predicts (the
+    # stand-in motion's "trajectory" is its coefficients), and the box is lifted when they
+    # close within 1 cm of its centre.
+    from mimesis import EffectModel, LabelledSpace
+
+    c2 = np.linspace(0, 1, 5)
+    line = EffectModel().fit(np.column_stack([1 - c2, c2]), 0.95 - 0.30 * c2)
+    space = LabelledSpace(["high_box", "low_box"], {"high_box": "high", "low_box": "low"}, line,
+                          ["height"])
+
+    def hands(c):
+        return float(line.predict(np.asarray(c)[None])[0])
+
+    monkeypatch.setattr(instructions, "generate_motion",
+                        lambda models, primitives, c, body, seed: SimpleNamespace(
+                            coefficients=np.asarray(c), trajectory=np.asarray(c), times=None))
+    monkeypatch.setattr(instructions, "estimate_grasp",
+                        lambda body, q, t: SimpleNamespace(box_height=hands(q), box_size=0.1))
+    monkeypatch.setattr(instructions, "trial_job", lambda scene, motion, value: (motion, value))
+
+    def run_many(jobs, desc):
+        (motion, value), = jobs
+        ok = abs(hands(motion.coefficients) - value) < 0.01
+        return [SimpleNamespace(success=ok, reason="lifted" if ok else "no contact", lift=0.03)]
+
+    monkeypatch.setattr(instructions, "run_many", run_many)
+    scenario = SimpleNamespace(quantity="height", primitives=("high_box", "low_box"))
+    attempts = instructions.run_session("height", space, scenario, None, None, None, 0.90,
+                                        "low_box")
+    # 0.65 m -> 25 cm short: much (10 cm) -> 15 cm: much -> 5 cm: plain (5 cm) -> at the box
+    assert [a.instruction for a in attempts] == [
+        "start", "much higher", "much higher", "not high enough, go higher to grasp"]
+    assert [a.trial.success for a in attempts] == [False, False, False, True]
+    np.testing.assert_allclose([a.gap for a in attempts], [0.25, 0.15, 0.05, 0.0], atol=1e-6)
+    assert attempts[-1].coefficients[0] == pytest.approx(5 / 6)
+
+
+def test_the_instruct_command_checks_its_output_folder_before_computing(tmp_path):
+    from replication.__main__ import main
+    blocker = tmp_path / "a file"
+    blocker.write_text("")
+    with pytest.raises(SystemExit, match=r"error: --out: results folder .* is not a folder"):
+        main(["instruct", "--write", "--out", str(blocker)])
