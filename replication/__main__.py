@@ -7,7 +7,8 @@ import sys
 
 from replication.compute import connect, use_scheduler
 from replication.experiments import GENERATION_SEEDS
-from replication.reproduce import RESULTS_DIR, check_out_dir, reproduce
+from replication.output import check_out_dir
+from replication.reproduce import RESULTS_DIR, reproduce
 
 
 def main(argv=None):

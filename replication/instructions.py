@@ -54,10 +54,10 @@ from replication.experiments import (
     train_models,
     trial_job,
 )
+from replication.output import check_out_dir, write_csv
+from replication.output import write_results as write_set
 from replication.regressors import fit_regressor
-from replication.reproduce import RESULTS_DIR, check_out_dir
-from replication.reproduce import write_results as write_set
-from replication.results import write_csv
+from replication.reproduce import RESULTS_DIR
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import TrialResult
 from robot.icub import load_icub

@@ -1,7 +1,7 @@
 """Tables I-IV and their companions as rows: our values beside the paper's, for book and CSV.
 
 Each function turns what :mod:`replication.experiments` computes into the rows
-of one table; the notebooks show those rows as Markdown and :func:`write_csv`
+of one table; the notebooks show those rows as Markdown and :func:`replication.output.write_csv`
 writes the same rows to ``data/results/``. Lengths are in centimetres, as in the
 paper. Over seeds, a training row gives the median and range of the effect, a
 testing row the number of seeds whose motion lifted the target box.
@@ -9,9 +9,7 @@ testing row the number of seeds whose motion lifted the target box.
 
 from __future__ import annotations
 
-import csv
 from collections import Counter
-from pathlib import Path
 
 import numpy as np
 
@@ -312,28 +310,6 @@ def markdown_rows(rows: list[dict], keys=None, empty="(no rows)") -> str:
     return markdown_table([HEADERS.get(k, k.replace("_", " ")) for k in keys],
                           table_cells([{k: r[k] for k in keys} for r in rows]),
                           decimals=[_decimals(k) for k in keys])
-
-
-def write_csv(path, rows: list[dict], columns=None) -> Path:
-    """Write ``rows`` (dicts with the same keys) to ``path`` as CSV; returns the path.
-
-    ``columns`` names the header when there may be no rows (a header-only file).
-    """
-    if not rows and columns is None:
-        raise ValueError(f"no rows to write to {path}")
-    keys = list(rows[0]) if rows else list(columns)
-    if columns is not None and list(columns) != keys:
-        raise ValueError(f"{path}: columns {list(columns)} are not the rows' {keys}")
-    for number, row in enumerate(rows):
-        if list(row) != keys:
-            raise ValueError(f"{path}: row {number} has columns {list(row)}, not {keys}")
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("w", newline="") as stream:
-        writer = csv.DictWriter(stream, fieldnames=keys, lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-    return path
 
 
 def scenario_facts(result: ScenarioResult) -> dict:

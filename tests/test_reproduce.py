@@ -12,7 +12,8 @@ import pytest
 from replication import reproduce as rp
 from replication.__main__ import main
 from replication.compute import use_scheduler
-from replication.reproduce import RESULTS_DIR, reproduce, write_results
+from replication.output import write_results
+from replication.reproduce import RESULTS_DIR, reproduce
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -41,7 +41,7 @@ from replication.compute import cached
 from replication.inamura.generation_study import Learned, learn, load_split, motion_length
 from replication.inamura.recognition import N_NODES
 from replication.inamura.results import RESULTS_DIR
-from replication.results import write_csv
+from replication.output import write_csv
 from robot.whole_body import DATA_DIR, STEP, WHOLE_BODY_JOINTS, joint_limits
 
 #: The experiment's knee limit: flexion up to this many degrees (iCub sign: knee >= -40 deg).

@@ -22,7 +22,7 @@ from mimesis.genetic import GeneticSettings, best_path, generate_by_ga
 from replication.compute import cached
 from replication.inamura.recognition import ELEMENT_PARAMS, N_NODES
 from replication.inamura.results import RESULTS_DIR
-from replication.results import write_csv
+from replication.output import write_csv
 from robot.whole_body import KNOWN, STEP, load_all
 
 #: The behaviours learnt: the six of Table 1 and the stepping of Sec. 5.2.

@@ -21,6 +21,7 @@ from joblib import Parallel, delayed
 from mimesis import LeftToRightHMM, recognize
 from mimesis.discrete import fit_proto_symbols
 from mimesis.elements import MotionElements
+from replication.compute import cached
 from robot.whole_body import KNOWN, UNKNOWN
 
 #: Our choices (the paper gives none): elements from 8-state, 3-mixture CHMMs (the
@@ -97,6 +98,7 @@ def fold(data, holdout, model="discrete", codebook="observed"):
     return score_fold(models, test, holdout)
 
 
+@cached(depends=("replication.inamura.recognition",))
 def leave_one_out(data, model="discrete", codebook="observed", holdouts=None, n_jobs=1):
     """:func:`fold` for every repetition (or ``holdouts``), in ``n_jobs`` processes.
 

@@ -18,7 +18,7 @@ from pathlib import Path
 from replication.inamura.nodes import node_errors, swing_elements
 from replication.inamura.paper import paper_table1
 from replication.inamura.recognition import leave_one_out
-from replication.results import write_csv
+from replication.output import check_out_dir, csv_writer, write_results
 from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all
 
 RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results" / "inamura"
@@ -40,7 +40,7 @@ def fold_rows(fold, paper=None, **extra):
     return rows
 
 
-def compute(data=None, n_jobs=1):
+def compute(data=None, n_jobs=2):
     """``{file name: rows}`` of every result file."""
     data = load_all(KNOWN + (UNKNOWN,)) if data is None else data
     paper = paper_table1()
@@ -54,11 +54,13 @@ def compute(data=None, n_jobs=1):
             "nodes.csv": node_errors(data, swing_elements(data))}
 
 
-def write(out_dir=RESULTS_DIR, n_jobs=1):
+def write(out_dir=RESULTS_DIR, n_jobs=2):
     """Compute every result and write it under ``out_dir``; returns the paths.
 
-    All rows are computed before the first file is written, so a failure leaves
-    the previous files as they were.
+    The folder is checked before computing, and the files are written as one set
+    (:func:`replication.output.write_results`): a failure leaves the previous
+    files as they were.
     """
+    out_dir = check_out_dir(out_dir)
     tables = compute(n_jobs=n_jobs)
-    return [write_csv(Path(out_dir) / name, rows) for name, rows in tables.items()]
+    return write_results(out_dir, {name: csv_writer(rows) for name, rows in tables.items()})

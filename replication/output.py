@@ -1,0 +1,118 @@
+"""Writing results: whole sets of files, or nothing (issue 11), and CSV tables.
+
+Every results writer of the project (``python -m replication reproduce``, the
+Inamura studies, the instruction sessions) goes through :func:`write_results`:
+the output folder is checked before any computing (:func:`check_out_dir`),
+every file is written into a temporary folder beside it, and the set is moved
+into place only when all of it is written, so a failed or interrupted run
+leaves the previous set as it was.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import shutil
+import signal
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+#: A results writer: writes one file at the path it is given.
+Writer = Callable[[Path], object]
+
+
+def check_out_dir(out_dir) -> Path:
+    """``out_dir`` as an absolute path, if results can be written there; a ``ValueError`` if not.
+
+    The folder must be a folder (or not exist yet, under a folder) whose parent
+    takes a temporary folder (see :func:`write_results`). Nothing is left behind.
+    """
+    out_dir = Path(out_dir).expanduser().absolute()
+    if out_dir.exists() and not out_dir.is_dir():
+        raise ValueError(f"results folder {out_dir} exists and is not a folder")
+    existing = out_dir.parent
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise ValueError(f"results folder {out_dir} cannot be created: {existing} is not a folder")
+    try:
+        Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.check-", dir=existing)).rmdir()
+        if out_dir.exists():
+            tempfile.NamedTemporaryFile(dir=out_dir, prefix=".write-check-").close()
+    except OSError as error:
+        raise ValueError(f"results folder {out_dir} is not writable: {error}") from None
+    return out_dir
+
+
+def write_results(out_dir, writers: dict[str, Writer]) -> list[Path]:
+    """Write a set of result files into ``out_dir``, whole or not at all; returns their paths.
+
+    ``writers`` maps each file name to a function writing that file at the
+    path it is given. All are written into a temporary folder next to
+    ``out_dir`` (same file system); only when every one has succeeded are
+    they moved into ``out_dir``, with interrupts held off while they move. If
+    any writer fails (disk full, file-size limit, an error, Ctrl-C), the
+    temporary folder is removed and ``out_dir`` keeps its previous files byte
+    for byte. Files of ``out_dir`` not in the set are left as they are.
+    """
+    if not writers:
+        raise ValueError("no result files to write")
+    for name in writers:
+        if Path(name).name != name or name.startswith("."):
+            raise ValueError(f"result file name {name!r} must be a plain file name")
+    out_dir = check_out_dir(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.new-", dir=out_dir.parent))
+    try:
+        for name, write in writers.items():
+            write(staging / name)
+            if not (staging / name).is_file():
+                raise RuntimeError(f"the writer of {name} wrote no file")
+        out_dir.mkdir(exist_ok=True)
+        held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
+        previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+        try:
+            for name in writers:
+                os.replace(staging / name, out_dir / name)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return [out_dir / name for name in writers]
+
+
+def write_csv(path, rows: list[dict], columns=None) -> Path:
+    """Write ``rows`` (dicts with the same keys) to ``path`` as CSV, whole or not at all;
+    returns the path.
+
+    ``columns`` names the header when there may be no rows (a header-only file).
+    """
+    if not rows and columns is None:
+        raise ValueError(f"no rows to write to {path}")
+    keys = list(rows[0]) if rows else list(columns)
+    if columns is not None and list(columns) != keys:
+        raise ValueError(f"{path}: columns {list(columns)} are not the rows' {keys}")
+    for number, row in enumerate(rows):
+        if list(row) != keys:
+            raise ValueError(f"{path}: row {number} has columns {list(row)}, not {keys}")
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    # written beside the target and moved over it: a failure never leaves half a file
+    with tempfile.NamedTemporaryFile("w", newline="", dir=path.parent, delete=False,
+                                     prefix=f".{path.name}.", suffix=".tmp") as stream:
+        try:
+            writer = csv.DictWriter(stream, fieldnames=keys, lineterminator="\n")
+            writer.writeheader()
+            writer.writerows(rows)
+        except BaseException:
+            stream.close()
+            os.unlink(stream.name)
+            raise
+    os.replace(stream.name, path)
+    return path
+
+
+def csv_writer(rows, columns=None) -> Writer:
+    """A :data:`Writer` of ``rows`` as CSV (see :func:`write_csv`)."""
+    return lambda path: write_csv(path, rows, columns)
