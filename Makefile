@@ -65,9 +65,15 @@ test: $(READY) browser
 	$(BIN)/python -m pytest -n $(JOBS) --dist loadscope --nbval --nbval-current-env \
 		--nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
 
-# Tables I-IV and Figures 6, 7, 9, 10 as CSV and PNG in data/results/, without the book.
+# Every results file without the book: Huang's Tables I-IV and figures with their companions,
+# the instruction sessions and four-way grids (data/results/), and the Inamura results
+# (data/results/inamura/). Each command writes its files whole or not at all.
 reproduce: $(READY)
 	$(BIN)/python -m replication reproduce $(if $(SCHEDULER),--scheduler $(SCHEDULER))
+	$(BIN)/python -m replication instruct --write
+	$(BIN)/python -m replication.inamura
+	$(BIN)/python -m replication.inamura.generation_study
+	$(BIN)/python -m replication.inamura.development_study
 
 bench: $(READY)
 	$(BIN)/python -m bench
