@@ -18,6 +18,7 @@ from replication.experiments import (
 )
 from replication.paper import paper_effect, paper_table
 from replication.results import CM
+from replication.scene_sensitivity import scene_sensitivity
 from robot.render import key_times, render_keyframes
 
 KEY_FRAME_TITLES = ("start", "reach", "grasp", "hold")
@@ -96,6 +97,33 @@ def regression_figure(result: ScenarioResult):
     return fig
 
 
+def _draw_map(ax, cells, result: ScenarioResult, fk_estimates, seen):
+    """Draw ``cells`` ``(c_2, value, TrialResult)`` on ``ax`` with the line and FK estimates;
+    a reason not in the set ``seen`` gets a legend label (and is added to it). Cells of a
+    reason without a colour (not simulated) are left blank."""
+    coefficients = sorted({c for c, _, _ in cells})
+    width = 0.8 * (np.diff(coefficients).min() if len(coefficients) > 1 else 0.1)
+    values = sorted({v for _, v, _ in cells})
+    height = (np.diff(values).min() if len(values) > 1 else 0.01) * CM
+    for c2, value, trial in cells:
+        if trial.reason not in REASON_COLOURS:
+            continue
+        label = None if trial.reason in seen else trial.reason
+        seen.add(trial.reason)
+        ax.add_patch(plt.Rectangle((c2 - width / 2, value * CM - height / 2), width, height,
+                                   color=REASON_COLOURS[trial.reason], label=label))
+    first = "learned line (all seeds)" not in seen
+    seen.update({"learned line (all seeds)", "FK estimate"})
+    _line(ax, result.effect, CM, color="C0", lw=2,
+          label="learned line (all seeds)" if first else None)
+    c = sorted(fk_estimates)
+    ax.plot(c, [fk_estimates[k] * CM for k in c], "x--", color="k", lw=1,
+            label="FK estimate" if first else None)
+    ax.set(xlim=(coefficients[0] - width, coefficients[-1] + width),
+           ylim=(values[0] * CM - height, values[-1] * CM + height),
+           xlabel=f"c_{result.scenario.primitives[1]}", ylabel=f"{_quantity(result)} (cm)")
+
+
 def success_map_figure(cells, result: ScenarioResult, fk_estimates):
     """The companion of Fig. 6 / 9: every (c_2, width or height) cell, lifted or why not.
 
@@ -104,24 +132,35 @@ def success_map_figure(cells, result: ScenarioResult, fk_estimates):
     and the FK estimates are drawn on top.
     """
     fig, ax = plt.subplots(figsize=(8.0, 4.5))
-    coefficients = sorted({c for c, _, _ in cells})
-    width = 0.8 * (np.diff(coefficients).min() if len(coefficients) > 1 else 0.1)
-    values = sorted({v for _, v, _ in cells})
-    height = (np.diff(values).min() if len(values) > 1 else 0.01) * CM
-    seen = set()
-    for c2, value, trial in cells:
-        label = None if trial.reason in seen else trial.reason
-        seen.add(trial.reason)
-        ax.add_patch(plt.Rectangle((c2 - width / 2, value * CM - height / 2), width, height,
-                                   color=REASON_COLOURS[trial.reason], label=label))
-    _line(ax, result.effect, CM, color="C0", lw=2, label="learned line (all seeds)")
-    c = sorted(fk_estimates)
-    ax.plot(c, [fk_estimates[k] * CM for k in c], "x--", color="k", lw=1, label="FK estimate")
-    ax.set(xlim=(coefficients[0] - width, coefficients[-1] + width),
-           ylim=(values[0] * CM - height, values[-1] * CM + height),
-           xlabel=f"c_{result.scenario.primitives[1]}", ylabel=f"{_quantity(result)} (cm)",
-           title=f"success map, seed {result.seeds[0]}: one MuJoCo trial per cell")
+    _draw_map(ax, cells, result, fk_estimates, set())
+    ax.set_title(f"success map, seed {result.seeds[0]}: one MuJoCo trial per cell")
     ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    fig.tight_layout()
+    return fig
+
+
+def scene_sensitivity_figure(cells, result: ScenarioResult, fk_estimates):
+    """The success map once per stand top (:mod:`replication.scene_sensitivity`), side by side.
+
+    ``cells`` are ``(stand_top, c_2, value, TrialResult)``, metres; blank cells hold a box
+    not wider than the stand's top (not simulated).
+    """
+    tops = list(dict.fromkeys(top for top, *_ in cells))
+    fig, axes = plt.subplots(1, len(tops), figsize=(3.6 * len(tops) + 2.0, 4.0), sharey=True,
+                             squeeze=False)
+    seen: set = set()
+    rule = tops[0]
+    for ax, top in zip(axes[0], tops, strict=True):
+        _draw_map(ax, [(c, v, t) for s, c, v, t in cells if s == top], result, fk_estimates,
+                  seen)
+        lifted = sum(t.success for s, _, _, t in cells if s == top)
+        ax.set_title(f"stand top {top * CM:.1f} cm{' (rule)' if top == rule else ''}: "
+                     f"{lifted} lifted", fontsize=9)
+    for ax in axes[0][1:]:
+        ax.set_ylabel("")
+    axes[0][-1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    fig.suptitle(f"success maps of seed {result.seeds[0]} with wider stand tops "
+                 "(blank: box not wider than the top)", fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -171,6 +210,8 @@ def result_figures(seeds=GENERATION_SEEDS, renders=True) -> dict:
         figures[f"fig{regression}.png"] = regression_figure(result)
         figures[f"success_map_{name}.png"] = success_map_figure(
             success_map(name), result, map_estimates(name))
+        figures[f"scene_sensitivity_{name}.png"] = scene_sensitivity_figure(
+            scene_sensitivity(name), result, map_estimates(name))
         if renders:
             figures[f"fig{frames}.png"] = keyframe_figure(result)
     return figures

@@ -30,6 +30,8 @@ from replication.experiments import (
 )
 from replication.notebook import markdown_table
 from replication.paper import paper_effect, paper_table
+from replication.scene_sensitivity import NOT_WIDER, scene_sensitivity
+from robot.palm_arrival import palm_arrival
 
 CM = 100.0  #: centimetres per metre
 
@@ -246,6 +248,133 @@ def map_rows(success_map, quantity) -> list[dict]:
             for c, value, trial in success_map]
 
 
+def sensitivity_rows(cells, scenario_name) -> list[dict]:
+    """``scene_sensitivity.csv``: one row per stand top and map cell (cm), with the outcome.
+
+    ``cells`` are :func:`replication.scene_sensitivity.scene_sensitivity`'s tuples.
+    """
+    return [{"scenario": scenario_name, "stand_top_cm": round(top * CM, 2),
+             "coefficient": round(float(c), 3), "value_cm": _cm(value),
+             "outcome": ("not tried" if trial.reason == NOT_WIDER
+                         else "lifted" if trial.success else "not lifted"),
+             "reason": trial.reason}
+            for top, c, value, trial in cells]
+
+
+def sensitivity_counts(cells, scenario_name) -> list[dict]:
+    """Per stand top: cells lifted, cells tried, cells not tried (box not wider than the top),
+    and the failure reasons, counted."""
+    rows = []
+    for top in dict.fromkeys(top for top, *_ in cells):
+        trials = [t for s, _, _, t in cells if s == top]
+        tried = [t for t in trials if t.reason != NOT_WIDER]
+        reasons = Counter(t.reason for t in tried if not t.success)
+        lifted = [(c, v) for s, c, v, t in cells if s == top and t.success]
+        rows.append({"scenario": scenario_name, "stand_top_cm": round(top * CM, 2),
+                     "lifted": len(lifted), "tried": len(tried),
+                     "not_tried": len(trials) - len(tried),
+                     "coefficients_lifted": len({c for c, _ in lifted}),
+                     "hit_the_stand": reasons.get("hit the stand", 0),
+                     "failures": "; ".join(f"{k} {n}" for k, n in reasons.most_common())
+                     or "none"})
+    return rows
+
+
+def scene_attribution(cells) -> dict:
+    """Which map cells the stand's top decides: over the cells tried with every top, how many
+    lift with every top, with some tops only (the scene decides), with none.
+
+    ``cells`` as in :func:`sensitivity_rows`; also returns the cells that fail with the
+    rule's top (the first) but lift with another, ``rescued``.
+    """
+    outcomes: dict[tuple, dict] = {}
+    for top, c, value, trial in cells:
+        outcomes.setdefault((round(c, 6), round(value, 9)), {})[top] = trial
+    tops = list(dict.fromkeys(top for top, *_ in cells))
+    both = [o for o in outcomes.values()
+            if len(o) == len(tops) and all(t.reason != NOT_WIDER for t in o.values())]
+    lifts = [sum(t.success for t in o.values()) for o in both]
+    return {"cells": len(both), "every_top": sum(k == len(tops) for k in lifts),
+            "some_tops": sum(0 < k < len(tops) for k in lifts),
+            "no_top": sum(k == 0 for k in lifts),
+            "rescued": sum(not o[tops[0]].success and any(t.success for t in o.values())
+                           for o in both)}
+
+
+def sensitivity_text(cells, scenario_name) -> str:
+    """The book's sentences on one scenario's scene sensitivity, computed."""
+    counts = sensitivity_counts(cells, scenario_name)
+    rule = counts[0]
+    parts = [f"{r['lifted']} of {r['tried']} cells with a {r['stand_top_cm']:.1f} cm top"
+             + (f" ({r['not_tried']} boxes not wider than it, not tried)"
+                if r["not_tried"] else "")
+             + (f", {r['hit_the_stand']} hitting the stand" if r["hit_the_stand"] else "")
+             for r in counts[1:]]
+    share = scene_attribution(cells)
+    return (f"With the rule's {rule['stand_top_cm']:.1f} cm stand top {rule['lifted']} of "
+            f"{rule['tried']} cells lift; " + "; ".join(parts) + ". "
+            f"Of the {share['cells']} cells tried with every top, {share['every_top']} lift "
+            f"with every top, {share['some_tops']} with some only (the stand decides them) "
+            f"and {share['no_top']} with none; {share['rescued']} cells that fail with the "
+            "rule's top lift with a wider one.")
+
+
+#: Bounds (s) of the classes of the time between the two palms' first contacts.
+GAP_BOUNDS = (0.1, 0.5)
+
+
+def arrival_rows(result: ScenarioResult) -> list[dict]:
+    """``palm_arrival.csv``: the primary run's failed training trials (every seed), by reason.
+
+    For each failure reason: how many trials, how many were touched by no palm, one
+    palm only or both; of those with both, how many had their first contacts less
+    than 0.1 s, 0.1-0.5 s or more apart (:data:`GAP_BOUNDS`) and the median gap; and
+    how many boxes moved more than ``knock_distance`` horizontally before the
+    second palm arrived (:func:`robot.palm_arrival.palm_arrival`).
+    """
+    grouped: dict[str, list] = {}
+    for run in result.training:
+        for trial in run.results.values():
+            if not trial.success and trial.record is not None:
+                grouped.setdefault(trial.reason, []).append(
+                    palm_arrival(trial.record, TRIAL_SETTINGS.knock_distance))
+    short, long = GAP_BOUNDS
+    rows = []
+    for reason, arrivals in sorted(grouped.items(), key=lambda item: -len(item[1])):
+        gaps = [a.gap for a in arrivals if a.palms == 2]
+        rows.append({
+            "scenario": result.scenario.name, "reason": reason, "failures": len(arrivals),
+            "no_palm": sum(a.palms == 0 for a in arrivals),
+            "one_palm_only": sum(a.palms == 1 for a in arrivals),
+            "both_palms": len(gaps),
+            "gap_under_0.1_s": sum(g < short for g in gaps),
+            "gap_0.1_to_0.5_s": sum(short <= g <= long for g in gaps),
+            "gap_over_0.5_s": sum(g > long for g in gaps),
+            "gap_median_s": round(float(np.median(gaps)), 2) if gaps else None,
+            "pushed_before_second_palm": sum(a.pushed for a in arrivals),
+        })
+    return rows
+
+
+def arrival_text(rows) -> str:
+    """The book's sentence on the palm-arrival diagnostic of one scenario, computed."""
+    if not rows:
+        return "No training trial failed."
+    total = sum(r["failures"] for r in rows)
+    both = sum(r["both_palms"] for r in rows)
+    return (f"Of {total} failed training trials, {sum(r['no_palm'] for r in rows)} were "
+            f"touched by no palm, {sum(r['one_palm_only'] for r in rows)} by one palm only "
+            f"and {both} by both; of these {both}, the second palm arrived less than "
+            f"{GAP_BOUNDS[0]:.1f} s after the first in "
+            f"{sum(r['gap_under_0.1_s'] for r in rows)}, {GAP_BOUNDS[0]:.1f}-"
+            f"{GAP_BOUNDS[1]:.1f} s after in {sum(r['gap_0.1_to_0.5_s'] for r in rows)} and "
+            f"more than {GAP_BOUNDS[1]:.1f} s after in "
+            f"{sum(r['gap_over_0.5_s'] for r in rows)}. In "
+            f"{sum(r['pushed_before_second_palm'] for r in rows)} of the {total} the box had "
+            f"moved more than {TRIAL_SETTINGS.knock_distance * CM:.0f} cm sideways before "
+            "the second palm touched it (or by the end, if it never did).")
+
+
 def threshold_summary(result: ScenarioResult) -> list[dict]:
     """Every table under each success threshold moved by each factor (recorded trials re-judged).
 
@@ -374,7 +503,8 @@ def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
     """Every CSV of ``data/results/`` by file name, from the cached experiments."""
     tables: dict[str, list[dict]] = {"seeds.csv": [], "robustness.csv": [],
                                      "robustness_counts.csv": [], "thresholds.csv": [],
-                                     "claims.csv": []}
+                                     "claims.csv": [], "scene_sensitivity.csv": [],
+                                     "scene_sensitivity_counts.csv": [], "palm_arrival.csv": []}
     lines = []
     for name, scenario in SCENARIOS.items():
         result = run_scenario(name, seeds)
@@ -388,6 +518,10 @@ def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
         tables["robustness_counts.csv"] += robustness_counts(robustness(name, seeds))
         tables["claims.csv"] += paper_claims(result, robustness(name, seeds))
         tables["thresholds.csv"] += threshold_summary(result)
+        cells = scene_sensitivity(name)
+        tables["scene_sensitivity.csv"] += sensitivity_rows(cells, name)
+        tables["scene_sensitivity_counts.csv"] += sensitivity_counts(cells, name)
+        tables["palm_arrival.csv"] += arrival_rows(result)
         lines.append(effect_summary(result))
     tables["effect_lines.csv"] = lines
     return tables
