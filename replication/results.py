@@ -375,6 +375,36 @@ def arrival_text(rows) -> str:
             "the second palm touched it (or by the end, if it never did).")
 
 
+def scene_verdict_text(scenario_name, cells, arrivals) -> str:
+    """What the stand's top says about one scenario's failures, computed: the map cells the
+    top decides (the scene's failures), those no top rescues, and the primary run's failures
+    that the one-palm push explains.
+
+    ``cells`` are :func:`~replication.scene_sensitivity.scene_sensitivity`'s, ``arrivals``
+    :func:`arrival_rows` of the scenario's primary run.
+    """
+    counts = sensitivity_counts(cells, scenario_name)
+    best = max(counts[1:], key=lambda r: r["lifted"])
+    share = scene_attribution(cells)
+    total = sum(r["failures"] for r in arrivals)
+    pushed = sum(r["pushed_before_second_palm"] for r in arrivals)
+    text = (f"Box {scenario_name}: the rule's {counts[0]['stand_top_cm']:.1f} cm top lifts "
+            f"{counts[0]['lifted']} map cells, the best other top ({best['stand_top_cm']:.1f} "
+            f"cm) {best['lifted']}. {share['rescued']} of the rule's failed cells lift with "
+            f"another top: those failures are the scene's. {share['no_top']} of the "
+            f"{share['cells']} cells tried with every top fail with every top: those are not "
+            "the stand's but the motion's, the robot's or the success test's. ")
+    if arrivals:
+        common = arrivals[0]
+        text += (f"Of the primary run's {total} failed training trials, {pushed} had the box "
+                 f"pushed more than {TRIAL_SETTINGS.knock_distance * CM:.0f} cm before the "
+                 f"second palm arrived, the most the one-palm push can explain; the most "
+                 f"common failure, {common['reason']} ({common['failures']}), had both palms "
+                 f"on the box in {common['both_palms']}, within {GAP_BOUNDS[0]:.1f} s of each "
+                 f"other in {common['gap_under_0.1_s']}.")
+    return text
+
+
 def threshold_summary(result: ScenarioResult) -> list[dict]:
     """Every table under each success threshold moved by each factor (recorded trials re-judged).
 

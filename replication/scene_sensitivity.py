@@ -4,15 +4,19 @@ The primary scene (:func:`replication.experiments.scenario_scene`) puts every bo
 on a stand whose top is :data:`~replication.experiments.STAND_FRACTION` of the
 narrowest box in the squeezing direction: 1.5 cm in the size scenario, 8.3 cm in
 the height scenario. That rule stays the primary result. Here the success maps
-(coefficient x width, coefficient x height, the map's seed) are run again with
-the top's width along the squeeze axis (y) set to the values of
-:data:`STAND_TOPS`, its depth along x unchanged, fixed before these trials ran
-(after the primary results were seen, which the book says):
+(coefficient x width, coefficient x height, the map's seed, grid and coefficients)
+are run again with the top's width along the squeeze axis (y) set to each value of
+:data:`STAND_TOPS`, its depth along x unchanged. The values were fixed before these
+trials ran, but after the primary results were seen (the book says so):
 
 - 4 cm, the default top of :class:`robot.grasp.Stand`, chosen there as narrower
   than the narrowest box of the earlier size range (5 cm);
 - 10 cm, the diameter of the cylinder stand the project used before the scene
-  rule, on which the same motions lifted 16-24 cm boxes.
+  rule, on which the same motions lifted 16-24 cm boxes (under the earlier,
+  more lenient success test).
+
+In the height scenario the rule's top is wider than 4 cm, so there the study
+narrows the top as well as widening it.
 
 The rule's own value is the primary map itself (no trial is repeated). A box not
 wider than the stand's top cannot be squeezed without the palms landing on the
@@ -47,15 +51,11 @@ from robot.icub import load_icub
 
 #: Widths of the stand's top along the squeeze axis, metres, besides the rule's own.
 STAND_TOPS = (0.04, 0.10)
-#: Grid step of each scenario's sensitivity maps, metres: the primary map's 2 cm for
-#: box widths, twice that for heights, so that the added MuJoCo trials stay within
-#: about 90 s on two cores (the height grid has 41 values, the width grid 25).
-STEPS = {"size": COARSE_STEP, "height": 2 * COARSE_STEP}
 #: The outcome of a cell whose box is not wider than the stand's top (not simulated).
 NOT_WIDER = "box not wider than the stand top"
 
 
-def widened(scene: ScenarioScene, top_width) -> ScenarioScene:
+def with_stand_top(scene: ScenarioScene, top_width) -> ScenarioScene:
     """``scene`` with its stand's top ``top_width`` metres wide along y (depth unchanged)."""
     top_width = float(top_width)
     if not top_width > 0:
@@ -79,15 +79,14 @@ def sensitivity_values(scene: ScenarioScene, step) -> list[float]:
 
 @cached(depends=("replication.scene_sensitivity",), data=CACHE_DATA)
 def scene_sensitivity(name, stand_tops=STAND_TOPS, coefficients=MAP_COEFFICIENTS,
-                      seed=GENERATION_SEEDS[0], step=None):
+                      seed=GENERATION_SEEDS[0], step=COARSE_STEP):
     """The success map of scenario ``name`` with each stand top of ``stand_tops`` and the rule's.
 
     Returns ``(stand_top, c_2, value, TrialResult)`` tuples (metres; results without
     records), the rule's top first, read from :func:`~replication.experiments.success_map`
-    at the same cells. ``step`` defaults to :data:`STEPS` of the scenario.
+    at the same cells; ``step`` metres is the maps' grid step (the primary map's 2 cm).
     """
     scenario = get_scenario(name)
-    step = STEPS[name] if step is None else step
     body = load_icub()
     scene = scenario_scene(scenario, body)
     values = sensitivity_values(scene, step)
@@ -100,7 +99,7 @@ def scene_sensitivity(name, stand_tops=STAND_TOPS, coefficients=MAP_COEFFICIENTS
                for c2 in coefficients}
     planned = [(float(top), float(c2), v) for top in stand_tops for c2 in coefficients
                for v in values]
-    scenes = {top: widened(scene, top) for top in stand_tops}
+    scenes = {top: with_stand_top(scene, top) for top in stand_tops}
     tried = [p for p in planned if fits(scenes[p[0]], p[2])]
     trials = iter(run_many([trial_job(scenes[top], motions[c2], v) for top, c2, v in tried],
                            "scene sensitivity"))

@@ -1,4 +1,4 @@
-"""The scene sensitivity's pure parts (no MuJoCo): widened scenes, skipped cells, rows,
+"""The scene sensitivity's pure parts (no MuJoCo): stand tops set, skipped cells, rows,
 counts and which cells the stand decides; the palm-arrival summary of a primary run."""
 
 from dataclasses import replace
@@ -24,16 +24,16 @@ def scene():
                          (0.075, STAND_FRACTION * WIDTH_RANGE[0]), WIDTH_RANGE)
 
 
-def test_widened_changes_only_the_squeezing_width(scene):
-    wide = ss.widened(scene, 0.10)
+def test_with_stand_top_changes_only_the_squeezing_width(scene):
+    wide = ss.with_stand_top(scene, 0.10)
     assert wide.stand_top == (0.075, 0.10)
     assert wide.centre is scene.centre and wide.depth == scene.depth
     with pytest.raises(ValueError, match="positive width"):
-        ss.widened(scene, 0.0)
+        ss.with_stand_top(scene, 0.0)
 
 
 def test_boxes_not_wider_than_the_top_are_not_tried(scene):
-    wide = ss.widened(scene, 0.10)
+    wide = ss.with_stand_top(scene, 0.10)
     assert not ss.fits(wide, 0.10) and ss.fits(wide, 0.105)
     assert ss.fits(scene, WIDTH_RANGE[0])  # the rule's top is narrower than every box
 
@@ -92,3 +92,16 @@ def test_arrival_rows_summarise_the_failed_trials():
     assert rows["knocked off"]["pushed_before_second_palm"] == 2
     assert rows["slipped"]["gap_under_0.1_s"] == 1 and rows["slipped"]["gap_median_s"] == 0.08
     assert "Of 3 failed training trials" in rs.arrival_text(list(rows.values()))
+
+
+def test_scene_verdict_text_names_the_scene_s_failures(cells):
+    arrivals = [{"reason": "slipped", "failures": 4, "both_palms": 4, "gap_under_0.1_s": 3,
+                 "pushed_before_second_palm": 0},
+                {"reason": "knocked off", "failures": 2, "both_palms": 1, "gap_under_0.1_s": 0,
+                 "pushed_before_second_palm": 2}]
+    text = rs.scene_verdict_text("size", cells, arrivals)
+    assert "1.5 cm top lifts 1 map cells, the best other top (10.0 cm) 1" in text
+    assert "1 of the rule's failed cells lift with another top" in text
+    assert "0 of the 2 cells tried with every top fail" in text
+    assert "Of the primary run's 6 failed training trials, 2 had the box pushed" in text
+    assert "slipped (4), had both palms on the box in 4, within 0.1 s of each other in 3" in text
