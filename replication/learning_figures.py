@@ -158,8 +158,14 @@ def scene_sensitivity_figure(cells, result: ScenarioResult, fk_estimates):
                      f"{lifted} lifted", fontsize=9)
     for ax in axes[0][1:]:
         ax.set_ylabel("")
-    axes[0][-1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
-    fig.suptitle(f"success maps of seed {result.seeds[0]} with wider stand tops "
+    handles, labels = [], []
+    for ax in axes[0]:  # each reason is labelled on the first map it appears in
+        more_handles, more_labels = ax.get_legend_handles_labels()
+        handles += more_handles
+        labels += more_labels
+    axes[0][-1].legend(handles, labels, fontsize=7, loc="center left",
+                       bbox_to_anchor=(1.01, 0.5))
+    fig.suptitle(f"success maps of seed {result.seeds[0]} with other stand tops "
                  "(blank: box not wider than the top)", fontsize=10)
     fig.tight_layout()
     return fig

@@ -305,18 +305,18 @@ def sensitivity_text(cells, scenario_name) -> str:
     """The book's sentences on one scenario's scene sensitivity, computed."""
     counts = sensitivity_counts(cells, scenario_name)
     rule = counts[0]
-    parts = [f"{r['lifted']} of {r['tried']} cells with a {r['stand_top_cm']:.1f} cm top"
+    parts = [f"with a {r['stand_top_cm']:.1f} cm top: {r['lifted']} of {r['tried']}"
              + (f" ({r['not_tried']} boxes not wider than it, not tried)"
                 if r["not_tried"] else "")
              + (f", {r['hit_the_stand']} hitting the stand" if r["hit_the_stand"] else "")
              for r in counts[1:]]
     share = scene_attribution(cells)
-    return (f"With the rule's {rule['stand_top_cm']:.1f} cm stand top {rule['lifted']} of "
-            f"{rule['tried']} cells lift; " + "; ".join(parts) + ". "
+    return (f"lifted with the rule's {rule['stand_top_cm']:.1f} cm stand top: {rule['lifted']} "
+            f"of {rule['tried']} cells; " + "; ".join(parts) + ". "
             f"Of the {share['cells']} cells tried with every top, {share['every_top']} lift "
             f"with every top, {share['some_tops']} with some only (the stand decides them) "
-            f"and {share['no_top']} with none; {share['rescued']} cells that fail with the "
-            "rule's top lift with a wider one.")
+            f"and {share['no_top']} with none; of the cells that fail with the rule's top, "
+            f"{share['rescued']} lift with another.")
 
 
 #: Bounds (s) of the classes of the time between the two palms' first contacts.
@@ -371,7 +371,7 @@ def arrival_text(rows) -> str:
             f"more than {GAP_BOUNDS[1]:.1f} s after in "
             f"{sum(r['gap_over_0.5_s'] for r in rows)}. In "
             f"{sum(r['pushed_before_second_palm'] for r in rows)} of the {total} the box had "
-            f"moved more than {TRIAL_SETTINGS.knock_distance * CM:.0f} cm sideways before "
+            f"moved more than {TRIAL_SETTINGS.knock_distance * CM:.0f} cm horizontally before "
             "the second palm touched it (or by the end, if it never did).")
 
 
@@ -388,10 +388,11 @@ def scene_verdict_text(scenario_name, cells, arrivals) -> str:
     share = scene_attribution(cells)
     total = sum(r["failures"] for r in arrivals)
     pushed = sum(r["pushed_before_second_palm"] for r in arrivals)
-    text = (f"Box {scenario_name}: the rule's {counts[0]['stand_top_cm']:.1f} cm top lifts "
-            f"{counts[0]['lifted']} map cells, the best other top ({best['stand_top_cm']:.1f} "
-            f"cm) {best['lifted']}. {share['rescued']} of the rule's failed cells lift with "
-            f"another top: those failures are the scene's. {share['no_top']} of the "
+    text = (f"Box {scenario_name}: map cells lifted with the rule's "
+            f"{counts[0]['stand_top_cm']:.1f} cm top: {counts[0]['lifted']}; with the best other "
+            f"top ({best['stand_top_cm']:.1f} cm): {best['lifted']}. Of the rule's failed cells, "
+            f"{share['rescued']} lift with another top: those failures are the scene's. "
+            f"{share['no_top']} of the "
             f"{share['cells']} cells tried with every top fail with every top: those are not "
             "the stand's but the motion's, the robot's or the success test's. ")
     if arrivals:

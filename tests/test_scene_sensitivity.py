@@ -72,7 +72,8 @@ def test_scene_attribution_counts_what_the_stand_decides(cells):
     # 8 cm is not tried with the 10 cm top; 16 cm lifts with 10 cm only, 20 cm with 1.5 only
     assert share == {"cells": 2, "every_top": 0, "some_tops": 2, "no_top": 0, "rescued": 1}
     text = rs.sensitivity_text(cells, "size")
-    assert "1 of 3 cells lift" in text and "1 of 2 cells with a 10.0 cm top" in text
+    assert "1.5 cm stand top: 1 of 3 cells" in text and "with a 10.0 cm top: 1 of 2" in text
+    assert "of the cells that fail with the rule's top, 1 lift with another" in text
 
 
 def test_arrival_rows_summarise_the_failed_trials():
@@ -100,8 +101,23 @@ def test_scene_verdict_text_names_the_scene_s_failures(cells):
                 {"reason": "knocked off", "failures": 2, "both_palms": 1, "gap_under_0.1_s": 0,
                  "pushed_before_second_palm": 2}]
     text = rs.scene_verdict_text("size", cells, arrivals)
-    assert "1.5 cm top lifts 1 map cells, the best other top (10.0 cm) 1" in text
-    assert "1 of the rule's failed cells lift with another top" in text
+    assert "rule's 1.5 cm top: 1; with the best other top (10.0 cm): 1" in text
+    assert "Of the rule's failed cells, 1 lift with another top" in text
     assert "0 of the 2 cells tried with every top fail" in text
     assert "Of the primary run's 6 failed training trials, 2 had the box pushed" in text
     assert "slipped (4), had both palms on the box in 4, within 0.1 s of each other in 3" in text
+
+
+def test_the_sensitivity_figure_has_one_map_per_stand_top(cells):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from replication.learning_figures import scene_sensitivity_figure
+
+    result = SimpleNamespace(scenario=SCENARIOS["size"], effect=None, seeds=(0,))
+    fig = scene_sensitivity_figure(cells, result, {0.5: 0.15})
+    axes = fig.axes
+    assert [ax.get_title() for ax in axes] == ["stand top 1.5 cm (rule): 1 lifted",
+                                               "stand top 10.0 cm: 1 lifted"]
+    assert [len(ax.patches) for ax in axes] == [3, 2]  # the untried cell is left blank
+    assert "lifted" in [t.get_text() for t in axes[-1].get_legend().get_texts()]
