@@ -503,10 +503,9 @@ class Variant:
     meaning: str = ""
 
 
-#: Passive damping of the arm joints in the "arm damping" variant, N m s / rad: a
-#: moderate value against the arm servos' kp of 60 N m / rad (a 1 rad/s joint speed
-#: costs as much torque as a 1/60 rad error).
-ARM_DAMPING = 1.0
+#: Passive damping of the arm joints in the "arm damping" variant, N m s / rad: five
+#: times the iCub model's own 1.0 (its URDF), against the arm servos' kp of 60 N m / rad.
+ARM_DAMPING = 5.0
 #: The variants every final row is re-run under, fixed before the results.
 VARIANTS = (
     Variant("noslip 0", (("noslip_iterations", 0),),
@@ -519,8 +518,11 @@ VARIANTS = (
     Variant("1 ms step", (("timestep", 0.001),),
             meaning="half the time step: a failure says the outcome is a discretisation effect"),
     Variant("arm damping", (("arm_damping", ARM_DAMPING),),
-            meaning="damped arm joints: a failure says the grasp needs the undamped servo's "
-                    "overshoot"),
+            meaning="five times the model's arm-joint damping: a failure says the grasp needs "
+                    "arms that follow their set-points briskly"),
+    Variant("undamped arms", (("arm_damping", 0.0),),
+            meaning="no arm-joint damping at all: a failure says the grasp needs the model's "
+                    "damping to keep the servos from overshooting into the box"),
     Variant("non-arm joints as servos", (("held_joints", "servo"),),
             meaning="torso, legs, head and wrists held by stiff servos instead of welds: a "
                     "failure says the grasp needs a perfectly rigid body"),

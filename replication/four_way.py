@@ -39,7 +39,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from mimesis import BilinearSquare, EffectModel
-from mimesis.demonstrations import load_primitive, load_scenes
 from mimesis.effect import REGRESSORS, min_points
 from replication.compute import cached
 from replication.experiments import (
@@ -60,6 +59,7 @@ from replication.experiments import (
     trial_job,
 )
 from robot.confirmation import success_set
+from robot.demonstrations import load_primitive, load_scenes
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import TrialResult
 from robot.icub import load_icub

@@ -85,7 +85,9 @@ class Physics:
     rolling_friction: float = 0.0001  #: metres
     kp: float = 60.0  #: position gain of the arm actuators, N m / rad
     kv: float = 0.0  #: velocity gain of the arm actuators, N m s / rad
-    arm_damping: float = 0.0  #: passive damping of the 8 arm joints, N m s / rad
+    #: passive damping of the 8 arm joints, N m s / rad; None keeps the model's own (the
+    #: iCub URDF's ``<dynamics damping="1.0">``), which damps the position servos
+    arm_damping: float | None = None
     gravity_compensation: bool = True  #: on every robot body
     held_joints: str = "weld"  #: "weld": removed and welded; "servo": stiff position servos
     servo_kp: float = 600.0  #: gain of the held-joint servos (ten times ``kp``), N m / rad
@@ -98,7 +100,8 @@ class Physics:
             _number(name, getattr(self, name), positive=True)
         for name in ("torsional_friction", "rolling_friction", "kv", "arm_damping",
                      "servo_damping", "stand_friction", "floor_friction"):
-            _number(name, getattr(self, name))
+            if name != "arm_damping" or self.arm_damping is not None:
+                _number(name, getattr(self, name))
         _number("noslip_iterations", self.noslip_iterations, integer=True)
         for name, allowed in (("integrator", INTEGRATORS), ("cone", CONES),
                               ("held_joints", HELD_JOINTS)):
@@ -155,7 +158,8 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None,
     servos = []
     for joint in list(spec.joints):
         if joint.name in ARM_JOINTS:
-            joint.damping = [physics.arm_damping, 0, 0]
+            if physics.arm_damping is not None:
+                joint.damping = [physics.arm_damping, 0, 0]
             continue
         if physics.held_joints == "servo":
             joint.damping = [physics.servo_damping, 0, 0]

@@ -135,6 +135,18 @@ def test_physics_variants_are_hashable_and_cached():
     assert scene_for(Physics()) is scene_for(Physics())
 
 
+def test_the_arm_joints_keep_the_models_damping_unless_it_is_set():
+    """The iCub URDF damps every arm joint by 1 N m s/rad; ``arm_damping`` replaces that."""
+    def arm_damping(physics):
+        scene = scene_for(physics)
+        dofs = scene.model.jnt_dofadr[[scene.model.joint(n).id for n in ARM_JOINTS]]
+        return scene.model.dof_damping[dofs]
+
+    np.testing.assert_array_equal(arm_damping(Physics()), 1.0)
+    np.testing.assert_array_equal(arm_damping(Physics(arm_damping=0.0)), 0.0)
+    np.testing.assert_array_equal(arm_damping(Physics(arm_damping=5.0)), 5.0)
+
+
 @pytest.mark.parametrize("cone", ["elliptic", "pyramidal"])
 def test_contact_forces_match_mujoco(body, cone):
     scene = scene_for(Physics(cone=cone))
