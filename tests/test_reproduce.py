@@ -19,7 +19,11 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_committed_tables_regenerate(tmp_path):
-    written = reproduce(tmp_path, renders=False, progress=False)
+    """Every CSV in data/results/: Tables I-IV and companions, and chapter 13's two files."""
+    from replication import instructions
+
+    written = [*reproduce(tmp_path, renders=False, progress=False),
+               *instructions.write_results(tmp_path)]
     tables = sorted(p.name for p in written if p.suffix == ".csv")
     assert tables == sorted(p.name for p in RESULTS_DIR.glob("*.csv"))
     for name in tables:

@@ -10,6 +10,7 @@ import pytest
 
 from replication import results as rs
 from replication.experiments import SCENARIOS, RobustnessTrial
+from replication.output import write_csv
 from replication.paper import paper_table
 from robot.grasp import failure
 
@@ -81,7 +82,7 @@ def test_seeds_rows_have_one_row_per_table_row_and_seed(result, tmp_path):
     assert [r["effect_cm"] for r in training if r["row"] == 3] == [None, 12.0, None]
     testing = [r for r in rows if r["table"] == 2]
     assert all(r["effect_cm"] is None and r["outcome"] for r in testing)
-    path = rs.write_csv(tmp_path / "seeds.csv", rows)
+    path = write_csv(tmp_path / "seeds.csv", rows)
     with path.open() as stream:
         assert len(list(csv.DictReader(stream))) == 27
 
@@ -115,10 +116,10 @@ def test_robustness_and_map_rows_have_the_issue_columns(tmp_path):
 
 def test_write_csv_refuses_rows_of_other_columns(tmp_path):
     with pytest.raises(ValueError, match="no rows"):
-        rs.write_csv(tmp_path / "empty.csv", [])
+        write_csv(tmp_path / "empty.csv", [])
     with pytest.raises(ValueError, match="row 1 has columns"):
-        rs.write_csv(tmp_path / "bad.csv", [{"a": 1}, {"b": 2}])
-    path = rs.write_csv(tmp_path / "sub" / "t.csv", [{"a": 1.5, "b": "x"}])
+        write_csv(tmp_path / "bad.csv", [{"a": 1}, {"b": 2}])
+    path = write_csv(tmp_path / "sub" / "t.csv", [{"a": 1.5, "b": "x"}])
     assert path.read_text() == "a,b\n1.5,x\n"
 
 
