@@ -28,15 +28,19 @@ from mimesis import EffectModel, LeftToRightHMM, generate, interpolate
 from replication.compute import cached, parallel_map
 from replication.paper import paper_table
 from robot.confirmation import grid, success_set
-from robot.demonstrations import DATA_DIR, PRIMITIVES, load_primitive, load_scenes
+from robot.demonstrations import (  # SAMPLE_RATE_HZ: of every generated motion too
+    DATA_DIR,
+    PRIMITIVES,
+    SAMPLE_RATE_HZ,
+    load_primitive,
+    load_scenes,
+)
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import Box, Stand, TrialSettings, arm_reach, judge, trial
 from robot.human import ANTHROPOMETRY, BODY_HEIGHT
 from robot.icub import load_icub
 from robot.kinematics import Body, LimitViolation
 
-#: Frames per second of the demonstrations and of every generated motion (Kinect's rate).
-SAMPLE_RATE_HZ = 30.0
 #: States per proto symbol. Huang 2013 uses ten, "determined by five-fold cross
 #: validation"; chapter 3 runs that cross-validation on our demonstrations.
 N_STATES = 10
