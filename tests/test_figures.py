@@ -66,15 +66,15 @@ def test_distance_heatmap_annotates_every_entry():
 def test_proto_symbol_space_draws_anchors_and_mixtures_in_3d():
     C = toy([[1, -1], [2, 0], [0, 2]])
     D = toy([[3, 3], [0, 0], [1, 1]])
-    space = ProtoSymbolSpace([A, B, C, D], ["a", "b", "c", "d"], n_components=3,
-                             random_state=0)
+    space = ProtoSymbolSpace(n_components=3, random_state=0).fit([A, B, C, D],
+                                                                 ["a", "b", "c", "d"])
     located = np.array([space.locate([0.5, 0.5, 0, 0])])
     embedded = np.array([space.embed(interpolate([A, B], [0.5, 0.5]))])
     fig = figures.proto_symbol_space(space, {"ab": (located, embedded)})
     ax = fig.axes[0]
     assert ax.name == "3d" and len(ax.texts) == 4
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["ab: locate", "ab: embed"]
-    flat = ProtoSymbolSpace([A, B, C], ["a", "b", "c"], n_components=2, random_state=0)
+    flat = ProtoSymbolSpace(n_components=2, random_state=0).fit([A, B, C], ["a", "b", "c"])
     with pytest.raises(ValueError, match="need a 3-D space, got 2"):
         figures.proto_symbol_space(flat)
 

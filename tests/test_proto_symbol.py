@@ -2,6 +2,8 @@ import warnings
 
 import numpy as np
 import pytest
+from sklearn.base import clone
+from sklearn.exceptions import NotFittedError
 
 from mimesis import LeftToRightHMM, ProtoSymbolSpace, interpolate
 
@@ -20,14 +22,14 @@ def pairwise(x):
 
 
 def point_space():
-    return ProtoSymbolSpace([point_model(p) for p in POINTS], labels=["a", "b", "c", "d"])
+    return ProtoSymbolSpace().fit([point_model(p) for p in POINTS], labels=["a", "b", "c", "d"])
 
 
 def random_space(n_models=5, n_components=2):
     rng = np.random.default_rng(0)
     models = [LeftToRightHMM.from_parameters(rng.normal(size=(4, 3)), rng.uniform(0.1, 1, (4, 3)),
                                              rng.uniform(0.5, 0.9, 4)) for _ in range(n_models)]
-    return ProtoSymbolSpace(models, labels=range(n_models), n_components=n_components)
+    return ProtoSymbolSpace(n_components=n_components).fit(models, labels=range(n_models))
 
 
 def test_euclidean_distances_are_recovered():
@@ -78,7 +80,7 @@ def test_embedded_interpolation_of_point_models_lies_at_the_located_point():
     # for one-state isotropic models with a_11 fixed, Eq. 10 mixes the means linearly; with
     # c = (1, 0, 0, 0) Eq. 11 leaves the variance unchanged, so embed and locate must agree
     space = point_space()
-    mixed = interpolate(space.models, [1.0, 0.0, 0.0, 0.0])
+    mixed = interpolate(space.models_, [1.0, 0.0, 0.0, 0.0])
     np.testing.assert_allclose(space.embed(mixed), space.locate([1.0, 0.0, 0.0, 0.0]), atol=1e-9)
 
 
@@ -86,13 +88,13 @@ def test_default_dimension_and_bad_input():
     assert random_space(n_models=3, n_components=None).coordinates_.shape == (3, 2)
     model = point_model([0.0, 0.0, 0.0])
     with pytest.raises(ValueError, match="at least 2 models, got 1"):
-        ProtoSymbolSpace([model], ["a"])
+        ProtoSymbolSpace().fit([model], ["a"])
     with pytest.raises(ValueError, match="got 1 labels for 2 models"):
-        ProtoSymbolSpace([model, model], ["a"])
+        ProtoSymbolSpace().fit([model, model], ["a"])
     with pytest.raises(ValueError, match=r"labels must be distinct, got \['a', 'a'\]"):
-        ProtoSymbolSpace([model, model], ["a", "a"])
+        ProtoSymbolSpace().fit([model, model], ["a", "a"])
     with pytest.raises(ValueError, match="n_components must be a positive integer, got 0"):
-        ProtoSymbolSpace([model, point_model([1.0, 0.0, 0.0])], ["a", "b"], n_components=0)
+        ProtoSymbolSpace(n_components=0).fit([model, point_model([1.0, 0.0, 0.0])], ["a", "b"])
 
 
 def test_identical_models_are_refused_naming_the_pair():
@@ -101,14 +103,24 @@ def test_identical_models_are_refused_naming_the_pair():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         with pytest.raises(ValueError, match=r"models 'x' and 'z' are at Eq\. 3 distance 0"):
-            ProtoSymbolSpace([a, b, a], ["x", "y", "z"])
+            ProtoSymbolSpace().fit([a, b, a], ["x", "y", "z"])
         with pytest.raises(ValueError, match=r"models 'x' and 'y' are at Eq\. 3 distance 0"):
-            ProtoSymbolSpace([a, a], ["x", "y"])
+            ProtoSymbolSpace().fit([a, a], ["x", "y"])
 
 
 @pytest.mark.parametrize("n_components", [4, 5, 10])
 def test_more_dimensions_than_m_minus_1_are_refused(n_components):
     models = [point_model(p) for p in POINTS]
     with pytest.raises(ValueError, match=rf"n_components = {n_components} exceeds M - 1 = 3"):
-        ProtoSymbolSpace(models, "abcd", n_components=n_components)
-    assert ProtoSymbolSpace(models, "abcd", n_components=3).coordinates_.shape == (4, 3)
+        ProtoSymbolSpace(n_components=n_components).fit(models, "abcd")
+    assert ProtoSymbolSpace(n_components=3).fit(models, "abcd").coordinates_.shape == (4, 3)
+
+
+def test_the_space_is_a_scikit_learn_estimator():
+    space = ProtoSymbolSpace(n_components=2, random_state=3)
+    assert clone(space).get_params() == {"n_components": 2, "random_state": 3}
+    with pytest.raises(NotFittedError):
+        space.locate([0.5, 0.5])
+    too_many = ProtoSymbolSpace(n_components=5)  # parameters are checked in fit, not here
+    with pytest.raises(ValueError, match="n_components = 5 exceeds M - 1 = 3"):
+        too_many.fit([point_model(p) for p in POINTS], "abcd")
