@@ -17,6 +17,7 @@
 from __future__ import annotations
 
 import numpy as np
+from sklearn.base import BaseEstimator
 from sklearn.exceptions import NotFittedError
 
 from .elements import _check_params, baum_welch, check_labels
@@ -25,7 +26,7 @@ from .hmm import check_positive_integer, check_sequences
 from .left_to_right import log_likelihood, viterbi
 
 
-class LeftToRightDHMM:
+class LeftToRightDHMM(BaseEstimator):
     """Left-to-right discrete HMM with an exit: the proto-symbol {A, B} (Eq. 1).
 
     Parameters

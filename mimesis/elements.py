@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 from hmmlearn.stats import log_multivariate_normal_density
 from scipy.cluster.vq import ClusterError, kmeans2
+from sklearn.base import BaseEstimator
 
 from .hmm import check_positive_integer, check_sequences
 from .left_to_right import forward_backward_many, log_likelihood
@@ -75,7 +76,7 @@ def _check_params(estimator):
         check_positive_integer(name, getattr(estimator, name))
 
 
-class MixtureCHMM:
+class MixtureCHMM(BaseEstimator):
     """Left-to-right continuous HMM with ``n_mix`` diagonal Gaussians per state (Eq. 7).
 
     Parameters
@@ -207,7 +208,7 @@ class MixtureCHMM:
         return log_likelihood(self.log_emission(sequence), self.self_transition_)
 
 
-class MotionElements:
+class MotionElements(BaseEstimator):
     """The motion elements u_i = {mu_i, Sigma_i} of every behaviour (Eq. 8, 11) and Eq. 4.
 
     Parameters

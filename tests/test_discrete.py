@@ -104,3 +104,15 @@ def test_bad_input_is_named():
         LeftToRightDHMM(3).fit([np.array([0, 1, 2])])
     with pytest.raises(ValueError, match="sequence 1 has 4 columns, sequence 0 has 3"):
         generation_error(np.zeros((5, 3)), np.zeros((5, 4)))
+
+
+def test_the_inamura_models_are_scikit_learn_estimators():
+    from sklearn.base import clone
+
+    from mimesis.elements import MixtureCHMM, MotionElements
+
+    for model in (LeftToRightDHMM(n_states=4, n_symbols=7, emission_floor=1e-3),
+                  MixtureCHMM(n_states=3, n_mix=2), MotionElements(n_states=5, n_mix=1)):
+        copy = clone(model)
+        assert copy.get_params() == model.get_params()
+        assert copy is not model
