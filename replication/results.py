@@ -16,6 +16,7 @@ import numpy as np
 from replication.experiments import (
     GENERATION_SEEDS,
     SCENARIOS,
+    THRESHOLD_FACTORS,
     TRIAL_SETTINGS,
     ScenarioResult,
     effects_by_mixture,
@@ -432,6 +433,38 @@ def threshold_summary(result: ScenarioResult) -> list[dict]:
             "n_testing": len(judged.testing),
         })
     return rows
+
+
+def _threshold_value(threshold, value) -> str:
+    """A success threshold's value in the book's units: degrees for the tilt, else cm."""
+    return f"{np.rad2deg(value):.1f} deg" if threshold == "max_tilt" else f"{value * CM:g} cm"
+
+
+def threshold_text(rows: list[dict]) -> str:
+    """Chapter 8's sentence on :func:`threshold_summary` rows: per scenario, the threshold
+    change that lifts the most training runs, and what the tables then show."""
+    sentences = []
+    for scenario in dict.fromkeys(r["scenario"] for r in rows):
+        own = [r for r in rows if r["scenario"] == scenario]
+        nominal = next(r for r in own if r["threshold"] == "nominal")
+        best = max((r for r in own if r["threshold"] != "nominal"),
+                   key=lambda r: (r["training_lifted"], r["testing_lifted"]))
+        head = (f"Box {scenario}: {nominal['training_lifted']} of {nominal['n_training']} "
+                "training runs lift with the nominal thresholds")
+        if best["training_lifted"] <= nominal["training_lifted"]:
+            sentences.append(f"{head}, and no threshold moved by "
+                             f"x{' or x'.join(f'{f:g}' for f in THRESHOLD_FACTORS)} lifts more.")
+            continue
+        line = ("no line is learned" if best["slope_cm"] is None else
+                f"the line's slope is {best['slope_cm']:+.1f} cm with R^2 {best['r2']:.2f}")
+        tested = (f"{best['testing_lifted']} of {best['n_testing']} test runs lift"
+                  if best["n_testing"] else "nothing is tested")
+        sentences.append(
+            f"{head}; the most with {best['threshold']} x {best['factor']:g} "
+            f"({_threshold_value(best['threshold'], best['value'])}): "
+            f"{best['training_lifted']} of {best['n_training']}, the "
+            f"medians per mixture {best['median_effects_cm']} cm, {line}, and {tested}.")
+    return " ".join(sentences)
 
 
 def table_cells(rows: list[dict]) -> list[list]:

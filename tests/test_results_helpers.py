@@ -232,3 +232,22 @@ def test_reproduce_refuses_zero_seeds(capsys):
         main(["reproduce", "--seeds", "0"])
     assert stop.value.code == 2
     assert "--seeds must be at least 1; got 0" in capsys.readouterr().err
+
+
+def test_threshold_text_names_the_change_that_lifts_most():
+    def row(scenario, threshold, factor, lifted, slope=None, tested=0):
+        return {"scenario": scenario, "threshold": threshold, "factor": factor,
+                "value": None if threshold == "nominal" else 0.1 * factor,
+                "training_lifted": lifted, "n_training": 25, "median_effects_cm": "1.0; -",
+                "slope_cm": slope, "r2": None if slope is None else 0.5,
+                "testing_lifted": tested, "n_testing": 20}
+
+    rows = [row("size", "nominal", 1.0, 6), row("size", "max_tilt", 1.5, 24, 13.9, 6),
+            row("size", "max_slip", 0.5, 5), row("height", "nominal", 1.0, 4),
+            row("height", "min_lift", 0.5, 4)]
+    text = rs.threshold_text(rows)
+    assert text.startswith("Box size: 6 of 25 training runs lift with the nominal thresholds; "
+                           "the most with max_tilt x 1.5 (8.6 deg): 24 of 25")
+    assert "slope is +13.9 cm with R^2 0.50, and 6 of 20 test runs lift." in text
+    assert text.endswith("Box height: 4 of 25 training runs lift with the nominal thresholds, "
+                         "and no threshold moved by x0.5 or x1.5 lifts more.")
