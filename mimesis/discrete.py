@@ -23,7 +23,7 @@ from sklearn.exceptions import NotFittedError
 from .elements import _check_params, baum_welch, check_labels
 from .generation import time_normalise
 from .hmm import check_positive_integer, check_sequences
-from .left_to_right import log_likelihood, viterbi
+from .left_to_right import even_segments, initial_self_transition, log_likelihood, viterbi
 
 
 class LeftToRightDHMM(BaseEstimator):
@@ -134,12 +134,10 @@ class LeftToRightDHMM(BaseEstimator):
         if self.warm_start and hasattr(self, "emission_"):
             stay = self.self_transition_
         else:
-            counts = np.zeros((n, m))
-            for s in sequences:
-                for i, part in enumerate(np.array_split(s, n)):
-                    np.add.at(counts[i], part, 1.0)
+            counts = np.array([np.bincount(part, minlength=m)
+                               for part in even_segments(sequences, n)], dtype=float)
             self.emission_ = self._floor(counts / counts.sum(axis=1, keepdims=True))
-            stay = np.full(n, max(1.0 - n / np.mean([len(s) for s in sequences]), 0.5))
+            stay = initial_self_transition(sequences, n)
 
         def log_emissions():
             log_e = np.log(self.emission_)

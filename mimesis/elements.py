@@ -24,7 +24,12 @@ from scipy.cluster.vq import ClusterError, kmeans2
 from sklearn.base import BaseEstimator
 
 from .hmm import check_positive_integer, check_sequences
-from .left_to_right import forward_backward_many, log_likelihood
+from .left_to_right import (
+    even_segments,
+    forward_backward_many,
+    initial_self_transition,
+    log_likelihood,
+)
 
 
 def diagonal_log_density(X, means, variances):
@@ -122,8 +127,7 @@ class MixtureCHMM(BaseEstimator):
 
     def _initialise(self, sequences):
         n, m = self.n_states, self.n_mix
-        pooled = [np.concatenate(part) for part in
-                  zip(*(np.array_split(s, n) for s in sequences), strict=True)]
+        pooled = even_segments(sequences, n)
         D = sequences[0].shape[1]
         means, variances, weights = np.empty((n, m, D)), np.empty((n, m, D)), np.empty((n, m))
         rng = np.random.default_rng(self.random_state)
@@ -147,8 +151,7 @@ class MixtureCHMM(BaseEstimator):
                 weights[i, j] = len(mine) / len(frames)
         self.means_, self.weights_ = means, weights
         self.variances_ = np.maximum(variances, self.variance_floor)
-        mean_length = np.mean([len(s) for s in sequences])
-        return np.full(n, max(1.0 - n / mean_length, 0.5))
+        return initial_self_transition(sequences, n)
 
     def _log_components(self, X):
         """log c_ij N_ij(x_t): ``(T, N, m)``."""

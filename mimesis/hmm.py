@@ -13,7 +13,13 @@ from hmmlearn.stats import log_multivariate_normal_density
 from sklearn.base import BaseEstimator
 from sklearn.utils.validation import check_is_fitted
 
-from .left_to_right import forward_backward_many, log_likelihood, viterbi
+from .left_to_right import (
+    even_segments,
+    forward_backward_many,
+    initial_self_transition,
+    log_likelihood,
+    viterbi,
+)
 
 MAX_SAMPLED_FRAMES = 5_000_000
 """Most frames :func:`sample_paths` draws at once, counting every sequence padded to the
@@ -211,15 +217,13 @@ class LeftToRightHMM(BaseEstimator):
         sequences = check_sequences(sequences, min_length=self.n_states)
         n = self.n_states
         frames = np.concatenate(sequences)
-        segments = [np.array_split(seq, n) for seq in sequences]
-        pooled = [np.concatenate([seg[i] for seg in segments]) for i in range(n)]
+        pooled = even_segments(sequences, n)
         with np.errstate(over="ignore", invalid="ignore"):
             means = np.array([p.mean(axis=0) for p in pooled])
             variances = np.maximum([p.var(axis=0) for p in pooled], self.variance_floor)
         if not (np.all(np.isfinite(means)) and np.all(np.isfinite(variances))):
             raise _overflow_error(sequences)
-        mean_length = np.mean([len(seq) for seq in sequences])
-        self_transition = np.full(n, max(1.0 - n / mean_length, 0.5))
+        self_transition = initial_self_transition(sequences, n)
         posteriors = _e_step(sequences, means, variances, self_transition)
         history = [sum(post.log_likelihood for post in posteriors)]
         converged = False

@@ -45,6 +45,20 @@ class Posteriors:
     leave: np.ndarray
 
 
+def even_segments(sequences, n_states):
+    """The start of Baum-Welch: every sequence split evenly into ``n_states`` segments, the
+    frames of segment i pooled over sequences. Returns a list of N arrays (frames in
+    sequence order); a k-means start would scramble the left-to-right order of the states."""
+    return [np.concatenate(part) for part in
+            zip(*(np.array_split(s, n_states) for s in sequences), strict=True)]
+
+
+def initial_self_transition(sequences, n_states):
+    """The starting a_ii, ``(N,)``: 1 - N / mean(T_k), the even split's stay, but at least 0.5
+    (a zero would stay zero in EM)."""
+    return np.full(n_states, max(1.0 - n_states / np.mean([len(s) for s in sequences]), 0.5))
+
+
 def _log_transitions(self_transition, n_states):
     """log a_ii and log(1 - a_ii) of ``(N,)`` a_ii in [0, 1)."""
     a = np.asarray(self_transition, dtype=float)
