@@ -26,10 +26,12 @@ $(READY): requirements.txt pyproject.toml
 
 # Every notebook executed, or its outputs reused when neither its cells nor the library, data
 # and pins changed (see book/_config.yml); Sphinx warnings are errors. Heavy results come
-# from the results cache.
+# from the results cache. The notebooks to execute run two at a time first
+# (replication.execution), into the notebook cache the build then reads.
 NBCACHE := book/_build/.jupyter_cache
 book: $(READY)
 	$(BIN)/python -m replication.compute guard-notebook-cache $(NBCACHE)
+	$(BIN)/python -m replication.execution book
 	$(BIN)/jupyter-book build --all -W -n --keep-going book
 	@echo "The book: $(CURDIR)/book/_build/html/notebooks/01_introduction.html"
 

@@ -34,9 +34,11 @@ on an effect in direction s goes, in the parameters of the mixture family
 effect and sign, so that its coefficient grows; the distance travelled is the
 one at which the learned :class:`~mimesis.effect.EffectModel` predicts the
 effect changed by the degree's step (:data:`STEPS`, centimetres stated in
-advance). At the proto symbol itself the move continues along the line from the
-oppositely labelled proto symbol through it: extrapolation, with negative
-coefficients (warned, Huang Sec. II-C), refused if it violates Eq. 8.
+advance). At the proto symbol itself, or past it (a mixture already
+extrapolated beyond it), the move continues along the line from the oppositely
+labelled proto symbol through it, up to :data:`EXTRAPOLATION_LIMIT` past the
+proto symbol: extrapolation, with negative coefficients (warned, Huang
+Sec. II-C), refused if it violates Eq. 8.
 """
 
 from __future__ import annotations
@@ -264,13 +266,22 @@ class LabelledSpace:
         vertex = self.family.vertices[self.names.index(name)]
         direction = vertex - t
         length = float(np.linalg.norm(direction))
-        if length < 1e-9:
-            opposite = self.targets.get((effect_name, -sign))
-            if opposite is None:
-                raise InstructionError(f"{text!r}: already at {name!r} and no proto symbol is "
-                                       f"labelled the other way to continue from")
-            direction = vertex - self.family.vertices[self.names.index(opposite)]
-            length = 0.0
+        opposite = self.targets.get((effect_name, -sign))
+        axis = (None if opposite is None else
+                vertex - self.family.vertices[self.names.index(opposite)])
+        # At the proto symbol, or past it as seen from the opposite one: carry on along the
+        # line from the opposite one through it (moving to the vertex would go back).
+        if axis is not None and direction @ axis <= 1e-9 * np.linalg.norm(axis):
+            axis = axis / np.linalg.norm(axis)
+            past = float(-(direction @ axis))
+            if past >= EXTRAPOLATION_LIMIT:
+                raise InstructionError(
+                    f"{text!r}: already {past:.3g} past {name!r} in the family's parameters, "
+                    f"the most a move may extrapolate ({EXTRAPOLATION_LIMIT})")
+            direction, length = axis, -past
+        elif length < 1e-9:
+            raise InstructionError(f"{text!r}: already at {name!r} and no proto symbol is "
+                                   f"labelled the other way to continue from")
         direction = direction / np.linalg.norm(direction)
         j = self.outputs.index(effect_name)
         reach = length + EXTRAPOLATION_LIMIT

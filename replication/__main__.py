@@ -46,6 +46,7 @@ def main(argv=None):
 def add_instruct(commands):
     """The ``instruct`` subcommand: one instruction applied to a mixture, or ``--write``."""
     from mimesis.effect import REGRESSORS
+    from replication.instructions import EFFECT_MODELS
 
     instruct = commands.add_parser(
         "instruct", help="apply an instruction in words to a mixture ('go higher', ...), or "
@@ -55,6 +56,9 @@ def add_instruct(commands):
     instruct.add_argument("--from", dest="start", nargs=2, type=float, metavar=("C1", "C2"),
                           help="the mixture to start from (default: the second primitive)")
     instruct.add_argument("--regressor", choices=REGRESSORS, default="linear")
+    instruct.add_argument("--effect-model", choices=EFFECT_MODELS, default="confirmed",
+                          help="learn the steps from the MuJoCo-confirmed effects (the "
+                               "paper's) or from the forward-kinematics estimates")
     instruct.add_argument("--write", action="store_true",
                           help="run both sessions and the four-way grids in MuJoCo and write "
                                "instructions.csv and four_way.csv")
@@ -76,9 +80,12 @@ def instruct_command(args):
     if not args.text:
         raise SystemExit("give an instruction in quotes, or --write")
     try:
-        print(instruct_once(args.text, args.scenario, args.start, args.regressor))
+        print(instruct_once(args.text, args.scenario, args.start, args.regressor,
+                            args.effect_model))
     except InstructionError as error:
         raise SystemExit(f"error: {error}") from None
+    except ValueError as error:  # no effect model: too few mixtures lifted a box
+        raise SystemExit(f"error: {error} (try --effect-model fk)") from None
     return 0
 
 

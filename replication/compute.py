@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import ast
 import contextlib
+import fcntl
 import functools
 import hashlib
 import importlib.util
@@ -236,6 +237,26 @@ def _quiet():
         yield
 
 
+@contextlib.contextmanager
+def _computing(function, key, args, kwargs):
+    """Hold this call's lock in :data:`CACHE_DIR` while it is looked up and computed.
+
+    Two processes that ask for the same result at once (two chapters executed side
+    by side) compute it once: the second waits, then reads it. Locks are taken
+    outer call first, and cached functions call each other without cycles, so
+    nested locks cannot deadlock.
+    """
+    call = joblib.hash((function.__module__, function.__qualname__, key, args, kwargs))
+    path = CACHE_DIR / "locks" / f"{call}.lock"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
 def _normalise(signature, args, kwargs):
     bound = signature.bind(*args, **kwargs)
     bound.apply_defaults()
@@ -267,7 +288,7 @@ def cached(*, depends: tuple[str, ...] = (), data=(), data_args: tuple[str, ...]
             bound = signature.bind(*args, **kwargs).arguments
             extra = [bound[n] for n in data_args if bound.get(n) is not None]
             key = code_key(function, depends, (*data, *extra))
-            with _quiet():
+            with _quiet(), _computing(function, key, args, kwargs):
                 return _store(function)(key, args, kwargs, lambda: function(*args, **kwargs))
 
         wrapper.uncached = function

@@ -19,6 +19,17 @@ Fixed before any session was run:
   session starts from "grasp small box" with a box as wide as "grasp big box"
   lifts. The box stays where it is for every attempt; every motion is generated
   with the first generation seed.
+- the effect models that set the steps (:data:`EFFECT_MODELS`): the paper's, learned
+  from the MuJoCo-confirmed effects of the training mixtures (the centre of each
+  motion's widest success run), and one learned from the same motions'
+  forward-kinematics estimates (the paper's first estimate, Sec. III-B), which every
+  mixture has whether or not it lifted a box: where too few mixtures lift for a
+  confirmed line, only the FK model can size a step.
+- the success tests a session is judged by (:data:`SUCCESS_TESTS`): the chapters'
+  (:data:`replication.experiments.TRIAL_SETTINGS`), and the same with the tilt limit
+  times 1.5, the threshold study's value of the limit that binds (chapter 8). The
+  second was added after the threshold study was seen; the training effects, the box
+  and every attempt are then judged by it from the same recorded trials.
 - the person: after a failure they look at where the hands closed (the FK grasp
   instant, :mod:`robot.estimate`) against the box: for height, the box centre
   minus the palm midpoint's height; for width, the box width minus the palm
@@ -36,19 +47,22 @@ from pathlib import Path
 
 import numpy as np
 
-from mimesis import LabelledSpace
+from mimesis import EffectModel, LabelledSpace
 from mimesis.instruction import STEPS, InstructionError, parse
 from replication import four_way
 from replication.compute import cached
 from replication.experiments import (
     CACHE_DATA,
     GENERATION_SEEDS,
+    TRIAL_SETTINGS,
     Motion,
     Scenario,
     ScenarioScene,
     effects_by_mixture,
+    fk_value,
     generate_motion,
     get_scenario,
+    rejudged,
     run_many,
     run_scenario,
     train_models,
@@ -59,7 +73,7 @@ from replication.output import write_results as write_set
 from replication.regressors import fit_regressor
 from replication.reproduce import RESULTS_DIR
 from robot.estimate import GraspEstimate, estimate_grasp
-from robot.grasp import TrialResult
+from robot.grasp import TrialResult, TrialSettings, judge
 from robot.icub import load_icub
 
 #: Effect label of each proto symbol (Huang Sec. I: "grasp low box", "grasp high box").
@@ -80,13 +94,34 @@ MAX_ATTEMPTS = 8
 SESSIONS = {"height": ("height", "low_box", "high_box"), "width": ("size", "small_box", "big_box")}
 
 
-def labelled_space(scenario: Scenario, training, models, regressor="linear") -> LabelledSpace:
+#: Where a session's step sizes come from (module docstring).
+EFFECT_MODELS = ("confirmed", "fk")
+#: The success tests a session is judged by (module docstring).
+SUCCESS_TESTS = {
+    "nominal": TRIAL_SETTINGS,
+    "tilt x1.5": replace(TRIAL_SETTINGS, max_tilt=TRIAL_SETTINGS.max_tilt * 1.5),
+}
+
+
+def fk_effect(scenario: Scenario, training, regressor="linear") -> EffectModel:
+    """``regressor``'s effect model of every training motion's forward-kinematics estimate."""
+    return EffectModel(regressor).fit(
+        np.array([r.motion.coefficients for r in training]),
+        np.array([fk_value(scenario.quantity, r.estimate) for r in training]))
+
+
+def labelled_space(scenario: Scenario, training, models, regressor="linear",
+                   effect_model="confirmed") -> LabelledSpace:
     """The scenario's proto symbols with their labels and an effect model of its training runs.
 
-    Runs whose motion lifted nothing are left out, as in
-    :func:`replication.experiments.fit_effect`.
+    ``effect_model`` "confirmed" learns from the MuJoCo-confirmed effects, leaving
+    out the runs that lifted nothing (as :func:`replication.experiments.fit_effect`);
+    "fk" from every run's forward-kinematics estimate (:func:`fk_effect`).
     """
-    effect = fit_regressor(training, regressor)
+    if effect_model not in EFFECT_MODELS:
+        raise ValueError(f"effect_model must be one of {EFFECT_MODELS}; got {effect_model!r}")
+    effect = (fit_regressor(training, regressor) if effect_model == "confirmed"
+              else fk_effect(scenario, training, regressor))
     if effect is None:
         raise ValueError(f"too few {scenario.name} training mixtures lifted a box for a "
                          f"{regressor} effect model")
@@ -136,12 +171,15 @@ class Attempt:
 
 
 def run_session(name, space: LabelledSpace, scenario: Scenario, scene: ScenarioScene, models,
-                body, value, start, max_attempts=MAX_ATTEMPTS):
+                body, value, start, max_attempts=MAX_ATTEMPTS,
+                settings: TrialSettings = TRIAL_SETTINGS):
     """Attempts from the primitive ``start`` until the box at ``value`` is lifted.
 
-    ``value`` is the box's width or height in ``scene`` (metres). A refused
-    instruction (:class:`~mimesis.instruction.InstructionError`) ends the session
-    with its reason in the last attempt's ``note``; nothing raises.
+    ``value`` is the box's width or height in ``scene`` (metres). Each trial runs
+    with the chapters' settings and is judged by ``settings`` (thresholds only:
+    :func:`robot.grasp.judge` of its record). A refused instruction
+    (:class:`~mimesis.instruction.InstructionError`) ends the session with its
+    reason in the last attempt's ``note``; nothing raises.
     """
     effect = EFFECTS[scenario.quantity]
     coefficients = np.eye(len(space.names))[space.names.index(start)]
@@ -152,6 +190,8 @@ def run_session(name, space: LabelledSpace, scenario: Scenario, scene: ScenarioS
                                  GENERATION_SEEDS[0])
         estimate = estimate_grasp(body, motion.trajectory, motion.times)
         trial = run_many([trial_job(scene, motion, value)], f"session {name}")[0]
+        if settings != TRIAL_SETTINGS:
+            trial = judge(trial.record, settings)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
             predicted = float(space.effect.predict(coefficients[None])[0])
@@ -171,12 +211,28 @@ def run_session(name, space: LabelledSpace, scenario: Scenario, scene: ScenarioS
     return attempts
 
 
-def csv_rows(attempts) -> list[dict]:
-    """``data/results/instructions.csv``: one row per attempt, one column per coefficient."""
+def csv_rows(sessions) -> list[dict]:
+    """``data/results/instructions.csv``: one row per attempt of each of ``sessions`` (a dict
+    of :class:`Session` as :func:`run_sessions` returns), one column per coefficient; a
+    session that could not start has one row, attempt 0, outcome "not started" and why."""
     rows = []
-    for a in attempts:
+    for session in sessions.values():
+        rows += _attempt_rows(session)
+    return rows
+
+
+def _attempt_rows(session) -> list[dict]:
+    if not session.attempts:
+        return [dict.fromkeys(COLUMNS["instructions.csv"], "") | {
+            "session": session.name, "effect_model": session.effect_model,
+            "success_test": session.success_test, "attempt": 0, "outcome": "not started",
+            "note": session.note}]
+    rows = []
+    for a in session.attempts:
         names = get_scenario(SESSIONS[a.session][0]).primitives
-        row = {"session": a.session, "attempt": a.attempt, "instruction": a.instruction}
+        row = {"session": a.session, "effect_model": session.effect_model,
+               "success_test": session.success_test, "attempt": a.attempt,
+               "instruction": a.instruction}
         for primitive in LABELS:
             row[f"c_{primitive}"] = (round(float(a.coefficients[names.index(primitive)]), 4)
                                      if primitive in names else "")
@@ -193,48 +249,75 @@ def csv_rows(attempts) -> list[dict]:
 
 @dataclass(frozen=True)
 class Session:
-    """A session's labelled space, scene, box value (metres) and attempts; ``note`` says
-    why a session could not start (no effect model, or no box), with no attempts."""
+    """A session's labelled space, scene, box value (metres) and attempts, with the effect
+    model that set its steps and the success test that judged it; ``note`` says why a
+    session could not start (no effect model, or no box), with no attempts."""
 
+    name: str
+    effect_model: str
+    success_test: str
     space: LabelledSpace | None
     scene: ScenarioScene
     value: float | None
     attempts: tuple[Attempt, ...]
     note: str = ""
 
+    @property
+    def verdict(self) -> str:
+        """How the session ended, in words."""
+        if not self.attempts:
+            return f"could not start: {self.note}"
+        last = self.attempts[-1]
+        if last.trial.success:
+            return f"lifted at attempt {last.attempt}"
+        return (f"not lifted after {last.attempt} attempts"
+                + (f" ({last.note})" if last.note else ""))
+
 
 @cached(depends=("replication.instructions",), data=CACHE_DATA)
 def run_sessions(regressor="linear", max_attempts=MAX_ATTEMPTS) -> dict:
-    """Both sessions of :data:`SESSIONS` in MuJoCo: ``{session name: Session}``."""
+    """Every session of :data:`SESSIONS` with every effect model of :data:`EFFECT_MODELS`
+    under every success test of :data:`SUCCESS_TESTS`, in MuJoCo:
+    ``{(session name, effect model, success test): Session}``."""
     body = load_icub()
     out = {}
-    for name, (scenario_name, start, source) in SESSIONS.items():
-        result = run_scenario(scenario_name)
-        scenario = result.scenario
-        models = train_models(scenario.primitives)
-        try:
-            space = labelled_space(scenario, result.training, models, regressor)
-            value = session_value(scenario, result.training, source)
-        except ValueError as error:
-            out[name] = Session(None, result.scene, None, (), str(error))
-            continue
-        out[name] = Session(space, result.scene, value, tuple(run_session(
-            name, space, scenario, result.scene, models, body, value, start, max_attempts)))
+    for test, settings in SUCCESS_TESTS.items():
+        for name, (scenario_name, start, source) in SESSIONS.items():
+            result = run_scenario(scenario_name)
+            if settings != TRIAL_SETTINGS:
+                result = rejudged(result, settings)
+            scenario = result.scenario
+            models = train_models(scenario.primitives)
+            for effect_model in EFFECT_MODELS:
+                key = (name, effect_model, test)
+                try:
+                    space = labelled_space(scenario, result.training, models, regressor,
+                                           effect_model)
+                    value = session_value(scenario, result.training, source)
+                except ValueError as error:
+                    out[key] = Session(*key, None, result.scene, None, (), str(error))
+                    continue
+                out[key] = Session(*key, space, result.scene, value, tuple(run_session(
+                    name, space, scenario, result.scene, models, body, value, start,
+                    max_attempts, settings)))
     return out
 
 
-def instruct_once(text, scenario_name="height", start=None, regressor="linear") -> str:
+def instruct_once(text, scenario_name="height", start=None, regressor="linear",
+                  effect_model="confirmed") -> str:
     """``python -m replication instruct TEXT``: the mixture after one instruction, as text.
 
-    The effect model is learned from the scenario's training runs in MuJoCo
-    (Table I or III, from the results cache once computed); ``start`` defaults
-    to the scenario's second primitive alone.
+    The effect model (:data:`EFFECT_MODELS`) is learned from the scenario's
+    training runs in MuJoCo (Table I or III, from the results cache once
+    computed); ``start`` defaults to the scenario's second primitive alone.
     """
     parse(text)  # a bad instruction fails before any computing
+    if effect_model not in EFFECT_MODELS:
+        raise ValueError(f"effect_model must be one of {EFFECT_MODELS}; got {effect_model!r}")
     result = run_scenario(scenario_name)
     scenario = result.scenario
     space = labelled_space(scenario, result.training, train_models(scenario.primitives),
-                           regressor)
+                           regressor, effect_model)
     start = np.eye(2)[1] if start is None else np.asarray(start, dtype=float)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", UserWarning)
@@ -252,7 +335,7 @@ def instruct_once(text, scenario_name="height", start=None, regressor="linear") 
 
 #: The header of each file :func:`write_results` writes (written even with no rows).
 COLUMNS = {
-    "instructions.csv": ("session", "attempt", "instruction",
+    "instructions.csv": ("session", "effect_model", "success_test", "attempt", "instruction",
                          *(f"c_{name}" for name in LABELS), "predicted_cm", "seen_gap_cm",
                          "outcome", "lift_cm", "note"),
     "four_way.csv": ("split", "regressor", *(f"c_{name}" for name in four_way.CORNERS),
@@ -270,8 +353,7 @@ def write_results(out_dir=RESULTS_DIR) -> list[Path]:
     out_dir = check_out_dir(out_dir)
     sessions = run_sessions()
     grid = four_way.run_four_way()
-    attempts = [a for session in sessions.values() for a in session.attempts]
-    tables = {"instructions.csv": csv_rows(attempts),
+    tables = {"instructions.csv": csv_rows(sessions),
               "four_way.csv": four_way.csv_rows(grid.training, grid.tests)}
     return write_set(out_dir, {name: (lambda path, rows=rows, name=name:
                                       write_csv(path, rows, COLUMNS[name]))

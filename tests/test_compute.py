@@ -2,6 +2,7 @@
 
 import importlib
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -184,3 +185,48 @@ def test_the_notebook_cache_is_emptied_when_the_sources_change(tmp_path):
     assert not guard(), "byte-code is not a source"
     (tmp_path / "requirements.txt").write_text("numpy==2.5.0\n")
     assert guard()
+
+
+SLOW_CALL = """
+import time
+from pathlib import Path
+
+from replication import compute
+
+
+@compute.cached()
+def slow(value, log):
+    with open(log, "a") as handle:
+        handle.write(f"{value}\\n")
+    time.sleep(1.0)
+    return value * 2
+
+
+def call(cache_dir, log):
+    compute.CACHE_DIR = Path(cache_dir)
+    return slow(21, log)
+"""
+
+
+def test_two_processes_asking_for_one_result_at_once_compute_it_once(tmp_path, modules):
+    # Two chapters executed side by side (replication.execution) ask for the same heavy
+    # result: the second waits on the first's lock and reads what it stored.
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    modules("h9lock", SLOW_CALL)
+    log = tmp_path / "computed.txt"
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(2, mp_context=context) as pool:
+        futures = [pool.submit(_call_slow, str(tmp_path / "cache"), str(log), str(tmp_path))
+                   for _ in range(2)]
+        assert [f.result() for f in futures] == [42, 42]
+    assert log.read_text() == "21\n"
+    assert list((tmp_path / "cache" / "locks").glob("*.lock"))
+
+
+def _call_slow(cache_dir, log, folder):
+    sys.path.insert(0, str(Path(folder) / "modules"))
+    import h9lock
+
+    return h9lock.call(cache_dir, log)

@@ -125,7 +125,75 @@ def test_the_csv_columns_are_those_the_rows_have():
     c = np.array([0.25, 0.75])
     attempt = instructions.Attempt("height", 1, "start", c, 0.7, None, None, 0.1,
                                    SimpleNamespace(reason="slipped", lift=0.0))
-    assert tuple(instructions.csv_rows([attempt])[0]) == COLUMNS["instructions.csv"]
+    session = instructions.Session("height", "fk", "nominal", None, None, 0.9, (attempt,))
+    row, = instructions.csv_rows({("height", "fk", "nominal"): session})
+    assert tuple(row) == COLUMNS["instructions.csv"]
+    assert (row["effect_model"], row["success_test"], row["c_low_box"]) == ("fk", "nominal", 0.75)
+    idle = instructions.Session("height", "confirmed", "nominal", None, None, None, (),
+                                "too few height training mixtures lifted a box")
+    row, = instructions.csv_rows({"idle": idle})
+    assert tuple(row) == COLUMNS["instructions.csv"]
+    assert (row["attempt"], row["outcome"], row["c_low_box"]) == (0, "not started", "")
+    assert row["note"] == idle.note
+
+
+def _training(heights, effects):
+    """Stand-in training runs of the height scenario: (c_high, c_low) mixtures, their FK
+    grasp heights and confirmed effects (None: lifted nothing)."""
+    return [SimpleNamespace(motion=SimpleNamespace(coefficients=np.array([1 - c2, c2])),
+                            estimate=SimpleNamespace(box_height=h, box_size=0.1), effect=e)
+            for c2, h, e in zip(np.linspace(0, 1, len(heights)), heights, effects, strict=True)]
+
+
+def test_the_fk_effect_model_is_the_line_through_every_motion_s_estimate():
+    scenario = SimpleNamespace(name="height", quantity="height",
+                               primitives=("high_box", "low_box"))
+    c2 = np.linspace(0, 1, 5)
+    training = _training(0.95 - 0.30 * c2, [0.95, None, None, None, None])
+    line = instructions.fk_effect(scenario, training)
+    np.testing.assert_allclose(line.predict(np.column_stack([1 - c2, c2])), 0.95 - 0.30 * c2)
+    models = {n: SimpleNamespace(durations_=np.full(3, 8.0)) for n in scenario.primitives}
+    space = instructions.labelled_space(scenario, training, models, effect_model="fk")
+    step = space.instruct("a bit lower", np.array([1.0, 0.0]))
+    assert step.predicted_after[0] == pytest.approx(0.93)
+    with pytest.raises(ValueError, match="too few height training mixtures lifted a box"):
+        instructions.labelled_space(scenario, training, models)  # one lift: no confirmed line
+    with pytest.raises(ValueError, match="effect_model must be one of .* got 'kinematic'"):
+        instructions.labelled_space(scenario, training, models, effect_model="kinematic")
+
+
+def test_a_session_under_another_success_test_is_judged_by_it(monkeypatch):
+    settings = instructions.SUCCESS_TESTS["tilt x1.5"]
+    assert settings.max_tilt == pytest.approx(1.5 * instructions.TRIAL_SETTINGS.max_tilt)
+    judged = []
+
+    def judge(record, with_settings):
+        judged.append((record, with_settings))
+        return SimpleNamespace(success=True, reason="lifted", lift=0.04)
+
+    monkeypatch.setattr(instructions, "judge", judge)
+    monkeypatch.setattr(instructions, "generate_motion",
+                        lambda models, primitives, c, body, seed: SimpleNamespace(
+                            coefficients=np.asarray(c), trajectory=None, times=None))
+    monkeypatch.setattr(instructions, "estimate_grasp",
+                        lambda body, q, t: SimpleNamespace(box_height=0.9, box_size=0.1))
+    monkeypatch.setattr(instructions, "trial_job", lambda scene, motion, value: (motion, value))
+    monkeypatch.setattr(instructions, "run_many", lambda jobs, desc: [SimpleNamespace(
+        success=False, reason="tilted", lift=0.04, record="the record")])
+    from mimesis import EffectModel, LabelledSpace
+
+    c2 = np.linspace(0, 1, 5)
+    line = EffectModel().fit(np.column_stack([1 - c2, c2]), 0.95 - 0.30 * c2)
+    space = LabelledSpace(["high_box", "low_box"], {"high_box": "high", "low_box": "low"},
+                          line, ["height"])
+    scenario = SimpleNamespace(quantity="height", primitives=("high_box", "low_box"))
+    for test, expected in ((settings, [("the record", settings)]),
+                           (instructions.TRIAL_SETTINGS, [])):
+        judged.clear()
+        attempts = instructions.run_session("height", space, scenario, None, None, None, 0.90,
+                                            "low_box", max_attempts=1, settings=test)
+        assert judged == expected
+        assert attempts[0].trial.reason == ("lifted" if expected else "tilted")
 
 
 def test_the_closed_loop_lifts_a_box_on_a_robot_that_does_what_the_model_predicts(monkeypatch):

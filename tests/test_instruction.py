@@ -103,6 +103,22 @@ def test_past_the_proto_symbol_is_extrapolation_and_eq8_refuses():
             tight.instruct("much higher", [1.0, 0.0])
 
 
+def test_past_the_proto_symbol_a_move_carries_on_away_from_the_opposite_one():
+    # The height session's case: a plain "higher" left the mixture a little past
+    # "grasp high box"; "a bit higher" must carry on upward, not turn back to the vertex.
+    space = height_space()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        past = space.instruct("go higher", [1.0, 0.0]).after
+        step = space.instruct("a bit higher", past)
+    assert past[0] > 1 and step.after[0] > past[0]
+    assert step.predicted_after[0] == pytest.approx(step.predicted_before[0] + 0.02)
+    with pytest.raises(InstructionError, match=r"'higher': already 0.6 past 'high_box' in "
+                                               r"the family's parameters, the most a move may "
+                                               r"extrapolate \(0.5\)"):
+        space.instruct("higher", [1.6, -0.6])
+
+
 def test_directions_the_labels_do_not_support_raise():
     space = height_space()
     with pytest.raises(InstructionError, match=r"no proto symbol here is labelled for a width "
