@@ -6,7 +6,9 @@ arguments, the function's module, the modules it declares in ``depends``
 (with every project module they import, transitively), the data files it
 declares, and ``requirements.txt`` (the pinned library versions). Editing
 ``robot/grasp.py`` therefore invalidates exactly the functions that depend on
-it; the others keep their results.
+it; the others keep their results. This module's own source is in no key.
+Two processes asking for one result at once compute it once: the call holds a
+lock (a file in ``CACHE_DIR/locks``) while it is looked up and computed.
 
 :func:`parallel_map` runs a list of jobs over both cores (joblib's ``loky``
 processes), or on a Dask cluster when a scheduler address is set
@@ -104,10 +106,13 @@ def project_sources(modules) -> list[Path]:
     """The source files of ``modules`` and of every non-library module they import, transitively.
 
     Library modules (standard library, site-packages) are left out: their
-    versions are keyed through ``requirements.txt``.
+    versions are keyed through ``requirements.txt``. So is this module: it decides
+    where results are kept and on which processes they are computed, not what
+    they are (serial, loky and Dask give the same results, ``tests/test_compute.py``),
+    so editing it keeps every result.
     """
     libraries = _library_dirs()
-    seen: dict[str, list[Path]] = {}
+    seen: dict[str, list[Path]] = {"replication.compute": []}
     pending = list(modules)
     while pending:
         name = pending.pop()
@@ -250,11 +255,19 @@ def _computing(function, key, args, kwargs):
     path = CACHE_DIR / "locks" / f"{call}.lock"
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "a") as handle:
-        fcntl.flock(handle, fcntl.LOCK_EX)
+        locked = True
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX)
+        except OSError as error:  # a file system without locks: at worst computed twice
+            warnings.warn(f"results cache {CACHE_DIR}: cannot lock ({error}); two processes "
+                          "asking for one result at once may both compute it", RuntimeWarning,
+                          stacklevel=3)
+            locked = False
         try:
             yield
         finally:
-            fcntl.flock(handle, fcntl.LOCK_UN)
+            if locked:
+                fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def _normalise(signature, args, kwargs):

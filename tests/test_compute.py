@@ -230,3 +230,22 @@ def _call_slow(cache_dir, log, folder):
     import h9lock
 
     return h9lock.call(cache_dir, log)
+
+
+def test_a_cache_on_a_file_system_without_locks_still_computes(cache, monkeypatch):
+    def refuse(handle, operation):
+        raise OSError(38, "Function not implemented")
+
+    monkeypatch.setattr(compute.fcntl, "flock", refuse)
+    with pytest.warns(RuntimeWarning, match=r"cannot lock .*Function not implemented.* may "
+                                            r"both compute it"):
+        assert cached()(power)(4)["value"] == 16
+    assert CALLS == [(4, 2)]
+
+
+def test_the_cache_s_own_module_is_not_part_of_any_key():
+    # replication.compute decides where results are kept, not what they are.
+    sources = compute.project_sources(("replication.experiments",))
+    names = {p.relative_to(compute.ROOT).as_posix() for p in sources}
+    assert {"replication/experiments.py", "robot/grasp.py", "mimesis/hmm.py"} <= names
+    assert "replication/compute.py" not in names
