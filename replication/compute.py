@@ -218,6 +218,17 @@ def guard_notebook_cache(folder, root=ROOT) -> bool:
 # -------------------------------------------------------------------------- cache
 
 
+def _module_name(function) -> str:
+    """The importable name of ``function``'s module, also when that module runs as
+    ``python -m name`` (where it is ``__main__``): the command line and the book then
+    share one entry."""
+    if function.__module__ == "__main__":
+        spec = getattr(sys.modules["__main__"], "__spec__", None)
+        if spec is not None and spec.name:
+            return spec.name
+    return function.__module__
+
+
 def _store(function):
     """The joblib-memoized entry of ``function`` in the current :data:`CACHE_DIR`.
 
@@ -227,7 +238,7 @@ def _store(function):
     def entry(code, args, kwargs, compute):
         return compute()
 
-    entry.__module__ = function.__module__
+    entry.__module__ = _module_name(function)
     entry.__name__ = function.__name__
     entry.__qualname__ = function.__qualname__
     return joblib.Memory(CACHE_DIR, verbose=0).cache(entry, ignore=["compute"])
@@ -251,7 +262,7 @@ def _computing(function, key, args, kwargs):
     outer call first, and cached functions call each other without cycles, so
     nested locks cannot deadlock.
     """
-    call = joblib.hash((function.__module__, function.__qualname__, key, args, kwargs))
+    call = joblib.hash((_module_name(function), function.__qualname__, key, args, kwargs))
     path = CACHE_DIR / "locks" / f"{call}.lock"
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "a") as handle:

@@ -249,3 +249,30 @@ def test_the_cache_s_own_module_is_not_part_of_any_key():
     names = {p.relative_to(compute.ROOT).as_posix() for p in sources}
     assert {"replication/experiments.py", "robot/grasp.py", "mimesis/hmm.py"} <= names
     assert "replication/compute.py" not in names
+
+
+def test_a_module_run_as_a_command_shares_its_results_with_importers(tmp_path, modules,
+                                                                     monkeypatch):
+    # `python -m replication.inamura.development_study` computes what chapter 12 reads.
+    import os
+    import subprocess
+
+    modules("h9main", "from replication import compute\n\n\n"
+                      "@compute.cached()\n"
+                      "def answer(log):\n"
+                      "    open(log, 'a').write('computed\\n')\n"
+                      "    return 42\n\n\n"
+                      "if __name__ == '__main__':\n"
+                      "    import sys\n"
+                      "    print(answer(sys.argv[1]))\n")
+    log, cache_dir, folder = tmp_path / "log.txt", tmp_path / "cache", tmp_path / "modules"
+    env = {**os.environ, "MIMESIS_CACHE": str(cache_dir),
+           "PYTHONPATH": os.pathsep.join([str(folder), str(compute.ROOT)])}
+    run = subprocess.run([sys.executable, "-m", "h9main", str(log)], env=env, cwd=folder,
+                         capture_output=True, text=True, check=True)
+    assert run.stdout.strip() == "42"
+    import h9main
+
+    monkeypatch.setattr(compute, "CACHE_DIR", cache_dir)
+    assert h9main.answer(str(log)) == 42
+    assert log.read_text() == "computed\n"  # the import read what the command computed
