@@ -19,6 +19,17 @@ Fixed before any session was run:
   session starts from "grasp small box" with a box as wide as "grasp big box"
   lifts. The box stays where it is for every attempt; every motion is generated
   with the first generation seed.
+- the person: after a failure they look at where the hands closed (the FK grasp
+  instant, :mod:`robot.estimate`) against the box: for height, the box centre
+  minus the palm midpoint's height; for width, the box width minus the palm
+  separation. They name the direction of that gap and the step nearest to its
+  size (:data:`mimesis.instruction.STEPS`: "a bit" below 3.5 cm, plain up to
+  7.5 cm, "much" beyond: halfway between the stated steps), in the phrases of
+  :data:`PHRASES`.
+
+Added after the sessions had been run with the paper's effect model and the
+chapters' test (both stopped without a lift; chapter 13 labels the additions):
+
 - the effect models that set the steps (:data:`EFFECT_MODELS`): the paper's, learned
   from the MuJoCo-confirmed effects of the training mixtures (the centre of each
   motion's widest success run), and one learned from the same motions'
@@ -27,16 +38,9 @@ Fixed before any session was run:
   confirmed line, only the FK model can size a step.
 - the success tests a session is judged by (:data:`SUCCESS_TESTS`): the chapters'
   (:data:`replication.experiments.TRIAL_SETTINGS`), and the same with the tilt limit
-  times 1.5, the threshold study's value of the limit that binds (chapter 8). The
-  second was added after the threshold study was seen; the training effects, the box
-  and every attempt are then judged by it from the same recorded trials.
-- the person: after a failure they look at where the hands closed (the FK grasp
-  instant, :mod:`robot.estimate`) against the box: for height, the box centre
-  minus the palm midpoint's height; for width, the box width minus the palm
-  separation. They name the direction of that gap and the step nearest to its
-  size (:data:`mimesis.instruction.STEPS`: "a bit" below 3.5 cm, plain up to
-  7.5 cm, "much" beyond: halfway between the stated steps), in the phrases of
-  :data:`PHRASES`.
+  times 1.5, the threshold study's value of the limit that binds (chapter 8); the
+  training effects, the box and every attempt are then judged by it from the same
+  recorded trials.
 """
 
 from __future__ import annotations
@@ -55,6 +59,7 @@ from replication.experiments import (
     CACHE_DATA,
     GENERATION_SEEDS,
     TRIAL_SETTINGS,
+    VARIANTS,
     Motion,
     Scenario,
     ScenarioScene,
@@ -67,6 +72,7 @@ from replication.experiments import (
     run_scenario,
     train_models,
     trial_job,
+    variant_job,
 )
 from replication.output import check_out_dir, write_csv
 from replication.output import write_results as write_set
@@ -211,13 +217,18 @@ def run_session(name, space: LabelledSpace, scenario: Scenario, scene: ScenarioS
     return attempts
 
 
-def csv_rows(sessions) -> list[dict]:
+def csv_rows(sessions, variants=None) -> list[dict]:
     """``data/results/instructions.csv``: one row per attempt of each of ``sessions`` (a dict
     of :class:`Session` as :func:`run_sessions` returns), one column per coefficient; a
-    session that could not start has one row, attempt 0, outcome "not started" and why."""
+    session that could not start has one row, attempt 0, outcome "not started" and why.
+    ``variants`` (:func:`lifting_attempts_under_variants`) fills ``variants_lifted`` of
+    each lifting attempt: "k of n" physics variants under which it lifts too."""
     rows = []
-    for session in sessions.values():
+    for key, session in sessions.items():
         rows += _attempt_rows(session)
+        if variants and key in variants:
+            lifted = sum(result.success for _, result in variants[key])
+            rows[-1]["variants_lifted"] = f"{lifted} of {len(variants[key])}"
     return rows
 
 
@@ -242,6 +253,7 @@ def _attempt_rows(session) -> list[dict]:
             "outcome": a.trial.reason,
             "lift_cm": round(100 * a.trial.lift, 1) if np.isfinite(a.trial.lift) else "",
             "note": a.note,
+            "variants_lifted": "",
         })
         rows.append(row)
     return rows
@@ -303,6 +315,26 @@ def run_sessions(regressor="linear", max_attempts=MAX_ATTEMPTS) -> dict:
     return out
 
 
+@cached(depends=("replication.instructions",), data=CACHE_DATA)
+def lifting_attempts_under_variants(regressor="linear", variants=VARIANTS) -> dict:
+    """The lifting attempt of every session that lifts, re-run under each physics variant
+    of chapter 8 (:data:`replication.experiments.VARIANTS`) and judged by the session's
+    success test: ``{session key: ((variant name, TrialResult), ...)}`` (no records)."""
+    plan = []
+    for key, session in run_sessions(regressor).items():
+        if session.attempts and session.attempts[-1].trial.success:
+            job = trial_job(session.scene, session.attempts[-1].motion, session.value)
+            plan += [(key, variant, variant_job(job, variant)) for variant in variants]
+    trials = run_many([job for *_, job in plan], "session variants")
+    out = {}
+    for (key, variant, _), result in zip(plan, trials, strict=True):
+        settings = SUCCESS_TESTS[key[2]]
+        if settings != TRIAL_SETTINGS:
+            result = judge(result.record, settings)
+        out.setdefault(key, []).append((variant.name, replace(result, record=None)))
+    return {key: tuple(results) for key, results in out.items()}
+
+
 def instruct_once(text, scenario_name="height", start=None, regressor="linear",
                   effect_model="confirmed") -> str:
     """``python -m replication instruct TEXT``: the mixture after one instruction, as text.
@@ -337,7 +369,7 @@ def instruct_once(text, scenario_name="height", start=None, regressor="linear",
 COLUMNS = {
     "instructions.csv": ("session", "effect_model", "success_test", "attempt", "instruction",
                          *(f"c_{name}" for name in LABELS), "predicted_cm", "seen_gap_cm",
-                         "outcome", "lift_cm", "note"),
+                         "outcome", "lift_cm", "note", "variants_lifted"),
     "four_way.csv": ("split", "regressor", *(f"c_{name}" for name in four_way.CORNERS),
                      "width_cm", "height_cm", "outcome", "predicted_width_cm",
                      "predicted_height_cm"),
@@ -353,7 +385,7 @@ def write_results(out_dir=RESULTS_DIR) -> list[Path]:
     out_dir = check_out_dir(out_dir)
     sessions = run_sessions()
     grid = four_way.run_four_way()
-    tables = {"instructions.csv": csv_rows(sessions),
+    tables = {"instructions.csv": csv_rows(sessions, lifting_attempts_under_variants()),
               "four_way.csv": four_way.csv_rows(grid.training, grid.tests)}
     return write_set(out_dir, {name: (lambda path, rows=rows, name=name:
                                       write_csv(path, rows, COLUMNS[name]))

@@ -129,6 +129,10 @@ def test_the_csv_columns_are_those_the_rows_have():
     row, = instructions.csv_rows({("height", "fk", "nominal"): session})
     assert tuple(row) == COLUMNS["instructions.csv"]
     assert (row["effect_model"], row["success_test"], row["c_low_box"]) == ("fk", "nominal", 0.75)
+    lifted = SimpleNamespace(success=True)
+    failed = SimpleNamespace(success=False)
+    row, = instructions.csv_rows({"a": session}, {"a": (("x", lifted), ("y", failed))})
+    assert row["variants_lifted"] == "1 of 2"
     idle = instructions.Session("height", "confirmed", "nominal", None, None, None, (),
                                 "too few height training mixtures lifted a box")
     row, = instructions.csv_rows({"idle": idle})
