@@ -31,14 +31,12 @@ not depend on ``run_many``.
 
 from __future__ import annotations
 
-import multiprocessing
 from collections.abc import Callable
-from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from robot.grasp import Box, TrialSettings, _number, arm_reach, scene_for, trial
+from robot.grasp import Box, TrialSettings, _number, trial
 
 #: Box widths searched, metres: from 5 cm, wider than the default stand's top
 #: (:class:`robot.grasp.Stand`, 4 cm) so the palms cannot land on it, to a box
@@ -177,23 +175,6 @@ def _runs(values, success):
     edges = np.diff(np.r_[0, success.astype(int), 0])
     starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
     return tuple((float(values[a]), float(values[b])) for a, b in zip(starts, ends, strict=True))
-
-
-def _warm_up(settings):
-    scene_for(settings.physics)
-    arm_reach()
-
-
-def trial_pool(n_jobs=2, settings: TrialSettings | None = None) -> Executor:
-    """A process pool whose workers have compiled the scene; reuse it across searches.
-
-    Use it as ``run_many=lambda jobs: list(pool.map(trial, *zip(*jobs)))``.
-    """
-    settings = settings or TrialSettings()
-    return ProcessPoolExecutor(
-        n_jobs, mp_context=multiprocessing.get_context("spawn"),
-        initializer=_warm_up, initargs=(settings,),
-    )
 
 
 def sensitivity(trajectory, times, width, centre, masses, frictions, *, stand=None,

@@ -1,11 +1,13 @@
 """The success-set search (robot.confirmation)."""
 
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from robot.confirmation import blind_scan, grid, success_set, trial_pool
+from robot.confirmation import blind_scan, grid, success_set
 from robot.grasp import Box, Stand, trial
 from robot.icub import load_icub
 from robot.scripted import scripted_grasp
@@ -159,7 +161,7 @@ def test_success_set_equals_a_blind_scan_on_a_real_row(scripted_row):
 def test_trials_in_a_process_pool_give_the_same_results(scripted_row):
     job_at, blind = scripted_row
     widths = [0.14, 0.16]
-    with trial_pool(1) as pool:
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
         parallel = list(pool.map(trial, *zip(*[job_at(w) for w in widths], strict=True)))
     for w, result in zip(widths, parallel, strict=True):
         expected = blind.results[w]
