@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from hmmlearn.stats import log_multivariate_normal_density
 from scipy.cluster.vq import ClusterError, kmeans2
-from sklearn.base import BaseEstimator
+from sklearn.base import BaseEstimator, clone
 
 from .hmm import check_positive_integer, check_sequences
 from .left_to_right import (
@@ -247,15 +247,38 @@ class MotionElements(BaseEstimator):
                 for b, s in sequences_by_behaviour.items()}
         if len(set(dims.values())) != 1:
             raise ValueError(f"behaviours have different numbers of columns: {dims}")
-        self.models_ = {
-            b: MixtureCHMM(self.n_states, self.n_mix, self.variance_floor, self.n_iter, self.tol,
-                           self.random_state).fit(seqs)
-            for b, seqs in sequences_by_behaviour.items()}
-        D = next(iter(dims.values()))
-        self.means_ = np.concatenate([m.means_.reshape(-1, D) for m in self.models_.values()])
-        self.variances_ = np.concatenate([m.variances_.reshape(-1, D)
-                                          for m in self.models_.values()])
-        self.tags_ = [(b, i, j) for b in self.models_ for i in range(self.n_states)
+        return self._assemble({b: self._chmm().fit(seqs)
+                               for b, seqs in sequences_by_behaviour.items()})
+
+    def refit(self, behaviour, sequences):
+        """A new MotionElements: ``behaviour``'s CHMM refit on ``sequences`` (list of
+        ``(T_k, D)`` arrays), every other behaviour's kept, elements in the same order.
+
+        What the mimesis loop relearns when only the target's data grew (Inamura
+        Sec. 4.2): the same as :meth:`fit` on the changed data, without refitting the
+        behaviours whose data did not change.
+        """
+        self._check_fitted()
+        if behaviour not in self.models_:
+            raise ValueError(f"behaviour {behaviour!r} is not among the fitted ones "
+                             f"{list(self.models_)}")
+        D = self.means_.shape[1]
+        if not len(sequences) or np.shape(sequences[0])[-1] != D:
+            raise ValueError(f"sequences for {behaviour!r} must be a non-empty list of (T, {D}) "
+                             "arrays")
+        return clone(self)._assemble({**self.models_, behaviour: self._chmm().fit(sequences)})
+
+    def _chmm(self):
+        return MixtureCHMM(self.n_states, self.n_mix, self.variance_floor, self.n_iter, self.tol,
+                           self.random_state)
+
+    def _assemble(self, models):
+        """Set the fitted attributes from ``{behaviour: fitted MixtureCHMM}``; returns self."""
+        self.models_ = models
+        D = next(iter(models.values())).means_.shape[-1]
+        self.means_ = np.concatenate([m.means_.reshape(-1, D) for m in models.values()])
+        self.variances_ = np.concatenate([m.variances_.reshape(-1, D) for m in models.values()])
+        self.tags_ = [(b, i, j) for b in models for i in range(self.n_states)
                       for j in range(self.n_mix)]
         self._last_quantized = None
         return self

@@ -26,6 +26,28 @@ def elements():
     return MotionElements(n_states=4, n_mix=2, random_state=0).fit(toy_behaviours())
 
 
+def test_refitting_one_behaviour_is_fitting_the_changed_data(elements):
+    # The mimesis loop refits only its target: the same as a full fit on the changed data.
+    data = toy_behaviours()
+    refit = elements.refit("down", data["down"])
+    np.testing.assert_array_equal(refit.means_, elements.means_)
+    np.testing.assert_array_equal(refit.variances_, elements.variances_)
+    assert refit.tags_ == elements.tags_
+    changed = elements.refit("down", data["down"][:3])
+    full = MotionElements(n_states=4, n_mix=2, random_state=0).fit(
+        {"up": data["up"], "down": data["down"][:3]})
+    np.testing.assert_array_equal(changed.means_, full.means_)
+    np.testing.assert_array_equal(changed.variances_, full.variances_)
+    up = [k for k, tag in enumerate(elements.tags_) if tag[0] == "up"]
+    np.testing.assert_array_equal(changed.means_[up], elements.means_[up])
+    assert not np.array_equal(changed.means_, elements.means_)
+    assert changed.models_["up"] is elements.models_["up"]  # not refit
+    with pytest.raises(ValueError, match=r"behaviour 'sideways' is not among the fitted ones"):
+        elements.refit("sideways", data["up"])
+    with pytest.raises(ValueError, match=r"non-empty list of \(T, 3\) arrays"):
+        elements.refit("up", [np.zeros((30, 2))])
+
+
 def test_codebook_is_every_component_tagged(elements):
     assert elements.n_elements_ == 2 * 4 * 2
     assert elements.tags_[0] == ("up", 0, 0) and elements.tags_[-1] == ("down", 3, 1)

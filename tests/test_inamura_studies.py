@@ -1,11 +1,8 @@
 import numpy as np
 import pytest
 
-from mimesis.elements import MotionElements
 from replication.inamura import development_study as study
-from replication.inamura.generation_study import split
-from replication.inamura.recognition import ELEMENT_PARAMS
-from robot.whole_body import WHOLE_BODY_JOINTS, load_all
+from robot.whole_body import WHOLE_BODY_JOINTS
 
 
 def test_the_knee_limit_bounds_only_the_knees_in_radians():
@@ -20,19 +17,6 @@ def test_the_knee_limit_bounds_only_the_knees_in_radians():
     assert study.max_knee_deg(motion) == pytest.approx(95.0)
     assert limit.within_fraction(motion) == pytest.approx(1 / 3)
     assert study.max_knee_deg(limit.apply(motion)) == pytest.approx(40.0)
-
-
-def test_refitting_the_target_on_unchanged_data_is_a_full_refit():
-    data, _ = split(load_all(("walk", "step")), n_train=3)
-    elements = MotionElements(**ELEMENT_PARAMS).fit(data)
-    refit = study.with_target_refit(elements, "step", data["step"])
-    np.testing.assert_array_equal(refit.means_, elements.means_)
-    np.testing.assert_array_equal(refit.variances_, elements.variances_)
-    assert refit.tags_ == elements.tags_
-    changed = study.with_target_refit(elements, "step", data["step"][:2])
-    walk = [k for k, tag in enumerate(elements.tags_) if tag[0] == "walk"]
-    np.testing.assert_array_equal(changed.means_[walk], elements.means_[walk])
-    assert not np.array_equal(changed.means_, elements.means_)
 
 
 class _Elements:

@@ -35,7 +35,6 @@ import numpy as np
 from mimesis import recognize
 from mimesis.development import JointLimit, Judge, develop
 from mimesis.discrete import fit_proto_symbols, generation_error, mean_motion
-from mimesis.elements import MixtureCHMM
 from mimesis.genetic import GeneticSettings, generate_by_ga
 from replication.compute import cached
 from replication.inamura.generation_study import Learned, learn, load_split, motion_length
@@ -72,25 +71,10 @@ def knee_limit(limit_deg=KNEE_LIMIT_DEG):
     return JointLimit(lower, upper)
 
 
-def with_target_refit(elements, target, sequences):
-    """A copy of ``elements`` with the ``target`` behaviour's CHMM refit on ``sequences``."""
-    refit = MixtureCHMM(elements.n_states, elements.n_mix, elements.variance_floor,
-                        elements.n_iter, elements.tol, elements.random_state).fit(sequences)
-    new = type(elements)(elements.n_states, elements.n_mix, elements.variance_floor,
-                         elements.random_state, n_iter=elements.n_iter, tol=elements.tol)
-    new.models_ = {**elements.models_, target: refit}
-    dims = refit.means_.shape[-1]
-    new.means_ = np.concatenate([m.means_.reshape(-1, dims) for m in new.models_.values()])
-    new.variances_ = np.concatenate([m.variances_.reshape(-1, dims)
-                                     for m in new.models_.values()])
-    new.tags_ = list(elements.tags_)
-    return new
-
-
 def relearner(start: Learned, target):
     """``learn(database)`` for the loop: the target's elements refit, every DHMM refit."""
     def relearn(database):
-        elements = with_target_refit(start.elements, target, database[target])
+        elements = start.elements.refit(target, database[target])
         return Learned(elements, fit_proto_symbols(elements, database, N_NODES))
     return relearn
 
