@@ -526,14 +526,22 @@ def generate(out_dir=DATA_DIR):
     return made
 
 
-def main(argv=None):
+def generator_main(doc, generate, default_out, argv=None):
+    """The command line of a dataset generator (``--out DIR``): ``generate(DIR)``, then say so.
+
+    ``doc`` is the generator module's docstring (its first line describes the command).
+    """
     import argparse
 
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default=str(DATA_DIR), help="output directory")
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("--out", default=str(default_out), help="output directory")
     args = parser.parse_args(argv)
     generate(args.out)
     print(f"wrote {args.out}")
+
+
+def main(argv=None):
+    generator_main(__doc__, generate, DATA_DIR, argv)
 
 
 if __name__ == "__main__":

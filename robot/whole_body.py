@@ -46,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robot.demonstrator import via_path
+from robot.demonstrator import generator_main, via_path
 
 GENERATOR_VERSION = "1.0.0"
 #: Repetition r (1-based) of behaviour b (index in :data:`ALL_BEHAVIOURS`)
@@ -523,13 +523,7 @@ def key_frames_figure(behaviours=KNOWN + (UNKNOWN,), repetition=1, n_keys=4, bod
 
 
 def main(argv=None):
-    import argparse
-
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default=str(DATA_DIR), help="output directory")
-    args = parser.parse_args(argv)
-    generate(args.out)
-    print(f"wrote {args.out}")
+    generator_main(__doc__, generate, DATA_DIR, argv)
 
 
 if __name__ == "__main__":
