@@ -4,8 +4,11 @@ Targets: the FK estimate of a 300-frame trajectory under 5 ms; one grasp
 trial (placing the box and stand in the compiled model, simulating,
 recording, judging) at most 1.1x the wall time of a bare ``mj_step`` loop
 over the same steps with the same controls on the same compiled model; a
-success set that needs far fewer trials than a blind scan. Also prints how
-success depends on box mass and friction.
+success set that needs far fewer trials than a blind scan; the scenes of the
+robustness study's seven physics variants in one process under 150 MB beyond the
+default scene (the solver variants share its compiled model; only the servo-held
+joints need another, about 50 MB). Also prints how success depends on box mass and
+friction.
 """
 
 import os
@@ -14,11 +17,13 @@ import timeit
 
 import mujoco
 import numpy as np
+import psutil
 
 from robot.confirmation import HEIGHT_RANGE, SIZE_RANGE, sensitivity, success_set
 from robot.estimate import estimate_grasp
 from robot.grasp import Box, Stand, TrialSettings, run_trial, scene_for
 from robot.icub import load_icub
+from robot.scene import Physics
 from robot.scripted import scripted_grasp
 
 WIDTH, CENTRE = 0.16, np.array([-0.28, 0.0, 0.65])
@@ -26,6 +31,10 @@ STAND = Stand(tuple(CENTRE[:2]))
 MASSES = (0.15, 0.5, 1.0, 2.0, 4.0)  # kg
 FRICTIONS = (0.05, 0.1, 0.2, 0.5, 1.0)
 REPEATS = 7
+#: The physics variants of the robustness study (replication.experiments.VARIANTS).
+VARIANTS = (Physics(noslip_iterations=0), Physics(noslip_iterations=50),
+            Physics(cone="pyramidal"), Physics(timestep=0.001), Physics(arm_damping=5.0),
+            Physics(arm_damping=0.0), Physics(held_joints="servo"))
 
 
 def bare_loop(scene, trajectory, times, settings):
@@ -46,9 +55,23 @@ def bare_loop(scene, trajectory, times, settings):
     return run, n_blocks * every
 
 
+def variant_memory():
+    """Resident memory (MB) this process gains for the scenes of :data:`VARIANTS`."""
+    process = psutil.Process()
+    scene_for()
+    before = process.memory_info().rss
+    start = time.perf_counter()
+    for physics in VARIANTS:
+        scene_for(physics)
+    return (process.memory_info().rss - before) / 1e6, time.perf_counter() - start
+
+
 def main():
     print(f"load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores "
           "(wall times below are inflated by any other load)")
+    grown, seconds = variant_memory()
+    print(f"scenes of {len(VARIANTS)} physics variants beyond the default: +{grown:.0f} MB "
+          f"resident, {seconds:.1f} s (target < 150 MB)")
     body = load_icub()
     trajectory, times = scripted_grasp(body, WIDTH, CENTRE)
 

@@ -284,13 +284,23 @@ def failure(reason, violations=()) -> TrialResult:
 
 
 def scene_for(physics: Physics | None = None, model_name: str = MODEL_NAME) -> GraspScene:
-    """The compiled scene for ``physics`` (default :class:`Physics`), built once per process."""
-    return _scene(physics or Physics(), model_name)
+    """The compiled scene for ``physics`` (default :class:`Physics`), configured for it.
+
+    One scene per process serves every physics with the same
+    :meth:`~robot.scene.Physics.structural` part (e.g. all solver variants): each
+    compiled model holds the iCub's meshes (about 50 MB) and takes about a second to
+    build. A later call for another such physics reconfigures the same scene;
+    :func:`simulate` configures the scene it runs on.
+    """
+    physics = physics or Physics()
+    scene = _scene(physics.structural(), model_name)
+    scene.configure(physics)
+    return scene
 
 
-@lru_cache(maxsize=8)  # the default physics and the robustness variants
-def _scene(physics, model_name):
-    return GraspScene(model_name, physics)
+@lru_cache(maxsize=4)  # the default structure and the robustness study's servo-held joints
+def _scene(structure, model_name):
+    return GraspScene(model_name, structure)
 
 
 @cache
@@ -378,7 +388,8 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     :class:`~robot.kinematics.JointLimitError` for angles beyond the iCub's
     limits unless ``settings.clip``. ``observer(time, scene)``, if given, is
     called at every recorded sample (``time`` in seconds since the
-    trajectory's first frame), e.g. to render.
+    trajectory's first frame), e.g. to render. A ``scene`` passed in is configured
+    for ``settings.physics`` (:meth:`~robot.scene.GraspScene.configure`).
     """
     settings = TrialSettings() if settings is None else settings
     if not isinstance(settings, TrialSettings):
@@ -396,7 +407,10 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     centre = check_placement(box, centre)
     stand = Stand.under(centre) if stand is None else stand
     check_stand(box, centre, stand)
-    scene = scene or scene_for(settings.physics)
+    if scene is None:
+        scene = scene_for(settings.physics)
+    else:
+        scene.configure(settings.physics)
     m, d = scene.model, scene.data
     dt = m.opt.timestep
     every = int(settings.record_every)

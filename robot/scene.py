@@ -16,15 +16,17 @@ velocity per block of steps and MuJoCo runs the block in C
 (``mj_step(..., nstep)``), which follows a trajectory linearly interpolated
 between the block ends exactly.
 
-Compiling the robot's meshes costs about a second, so a :class:`GraspScene` is
-compiled once and :meth:`GraspScene.place` changes the box and stand in
-the compiled model; ``tests/test_scene.py`` checks this against a fresh
-compile.
+Compiling the robot's meshes costs about a second and about 50 MB, so a
+:class:`GraspScene` is compiled once: :meth:`GraspScene.place` changes the box
+and stand in the compiled model, and :meth:`GraspScene.configure` the solver
+settings and arm damping (:data:`RUNTIME_FIELDS`) of a :class:`Physics`, so the
+robustness study's solver variants share one model; ``tests/test_scene.py``
+checks both against a fresh compile.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import mujoco
 import numpy as np
@@ -47,6 +49,11 @@ CONES = tuple(n[len("mjCONE_"):].lower() for n in mujoco.mjtCone.__members__)
 #: What happens to the joints outside the 8 arm joints.
 HELD_JOINTS = ("weld", "servo")
 
+#: Fields of :class:`Physics` that :meth:`GraspScene.configure` sets on a compiled model:
+#: physics that differ only in these share one compiled scene (``tests/test_scene.py``
+#: checks the configured model against a fresh compile).
+RUNTIME_FIELDS = ("timestep", "integrator", "cone", "noslip_iterations", "arm_damping")
+
 #: Geom categories of :attr:`GraspScene.category`, the rows and columns of contact forces.
 CATEGORIES = ("left hand", "right hand", "left arm", "right arm", "body", "box", "stand",
               "floor")
@@ -65,7 +72,7 @@ def _number(name, value, *, positive=False, integer=False):
 
 @dataclass(frozen=True)
 class Physics:
-    """Every physical parameter of the scene (hashable: scenes are cached per Physics).
+    """Every physical parameter of the scene (hashable: scenes are cached by it).
 
     The defaults are contact settings that held a squeezed box when this
     project started (friction 1, condim 4, elliptic cone, implicitfast, 2 ms,
@@ -114,6 +121,12 @@ class Physics:
         if not isinstance(self.gravity_compensation, bool):
             raise ValueError("Physics.gravity_compensation must be True or False; "
                              f"got {self.gravity_compensation!r}")
+
+    def structural(self) -> Physics:
+        """This physics with every field of :data:`RUNTIME_FIELDS` at its default: what
+        must be compiled into a model."""
+        defaults = {f.name: f.default for f in fields(Physics) if f.name in RUNTIME_FIELDS}
+        return replace(self, **defaults)
 
 
 def _quat(rotation):
@@ -187,12 +200,16 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None,
         actuator = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         actuator.set_to_position(kp=physics.servo_kp)
     spec.visual.global_.offwidth, spec.visual.global_.offheight = 1280, 960
-    option = spec.option
+    _set_options(spec.option, physics)
+    return spec
+
+
+def _set_options(option, physics):
+    """The solver options of ``physics`` on an ``MjSpec``'s or ``MjModel``'s ``option``."""
     option.timestep = physics.timestep
     option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{physics.integrator.upper()}")
     option.cone = getattr(mujoco.mjtCone, f"mjCONE_{physics.cone.upper()}")
     option.noslip_iterations = physics.noslip_iterations
-    return spec
 
 
 def add_environment(spec: mujoco.MjSpec, physics: Physics | None = None) -> mujoco.MjSpec:
@@ -238,6 +255,9 @@ class GraspScene:
     Attributes
     ----------
     model, data : mujoco.MjModel, mujoco.MjData
+    physics : Physics
+        What the model is set to: compiled with its structural part, configured
+        (:meth:`configure`) with the rest.
     arm_qpos : ndarray (8,)
         ``qpos`` addresses of :data:`~robot.kinematics.ARM_JOINTS`.
     category : ndarray (ngeom,)
@@ -248,16 +268,19 @@ class GraspScene:
     def __init__(self, model_name: str = MODEL_NAME, physics: Physics | None = None,
                  posture: dict | None = None):
         physics = physics or Physics()
-        self.physics = physics
         self.posture = dict(POSTURE if posture is None else posture)
-        self.spec = add_environment(robot_spec(model_name, physics, self.posture), physics)
-        self.model = self.spec.compile()
+        structure = physics.structural()
+        self.physics = structure
+        # The spec is not kept: it holds a second copy of the meshes (about 100 MB).
+        self.model = add_environment(robot_spec(model_name, structure, self.posture),
+                                     structure).compile()
         self.data = mujoco.MjData(self.model)
         m = self.model
         name2id = mujoco.mj_name2id
-        self.arm_qpos = np.array(
-            [m.jnt_qposadr[name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in ARM_JOINTS]
-        )
+        arm = [name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in ARM_JOINTS]
+        self.arm_qpos = m.jnt_qposadr[arm]
+        self._arm_dofs = m.jnt_dofadr[arm]
+        self._model_damping = m.dof_damping[self._arm_dofs].copy()  # the URDF's own
         held = [m.actuator(i).name for i in range(len(ARM_JOINTS), m.nu)]
         self.held_qpos = np.array(
             [m.jnt_qposadr[name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in held], dtype=int)
@@ -279,6 +302,26 @@ class GraspScene:
             category[name2id(m, mujoco.mjtObj.mjOBJ_GEOM, name)] = CATEGORIES.index(name)
         self.category = category
         self._tables = {}
+        self.configure(physics)
+
+    def configure(self, physics: Physics):
+        """Set the :data:`RUNTIME_FIELDS` of ``physics`` on the compiled model.
+
+        The model then equals a fresh compile with ``physics``; ``physics`` must
+        otherwise equal the scene's (``ValueError`` naming the fields that differ).
+        """
+        if not isinstance(physics, Physics):
+            raise TypeError(f"physics must be a robot.scene.Physics; got {type(physics).__name__}")
+        structure, compiled = physics.structural(), self.physics.structural()
+        if structure != compiled:
+            differ = [f.name for f in fields(Physics)
+                      if getattr(structure, f.name) != getattr(compiled, f.name)]
+            raise ValueError(f"this scene was compiled with other {differ}; compile a "
+                             f"GraspScene for that physics (robot.grasp.scene_for does)")
+        _set_options(self.model.opt, physics)
+        self.model.dof_damping[self._arm_dofs] = (
+            self._model_damping if physics.arm_damping is None else physics.arm_damping)
+        self.physics = physics
 
     def _arm_geoms(self, shoulder):
         m = self.model

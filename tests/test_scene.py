@@ -1,5 +1,7 @@
 """The MuJoCo scene (robot.scene) against Pinocchio and against a fresh compile."""
 
+from dataclasses import replace
+
 import mujoco
 import numpy as np
 import pinocchio as pin
@@ -133,6 +135,53 @@ def test_physics_variants_are_hashable_and_cached():
                 Physics(held_joints="servo")]
     assert len({hash(v) for v in variants} | {hash(Physics())}) == len(variants) + 1
     assert scene_for(Physics()) is scene_for(Physics())
+    # Solver variants share the compiled model; the servo-held joints need their own.
+    shared = {id(scene_for(v)) for v in variants[:-1]}
+    assert shared == {id(scene_for(Physics()))}
+    assert scene_for(variants[-1]) is not scene_for(Physics())
+    assert scene_for(Physics(timestep=0.001)).model.opt.timestep == 0.001
+    assert scene_for(Physics()).model.opt.timestep == 0.002
+
+
+def compiled_arrays(model):
+    """Every numeric array of ``model`` and every field of its solver options, by name."""
+    arrays = {name: getattr(model, name) for name in dir(model) if not name.startswith("_")}
+    arrays = {k: v for k, v in arrays.items()
+              if isinstance(v, np.ndarray) and v.dtype.kind in "biuf"}
+    for name in dir(model.opt):
+        value = getattr(model.opt, name)
+        if not name.startswith("_") and isinstance(value, (int, float, np.ndarray)):
+            arrays[f"opt.{name}"] = np.asarray(value)
+    return arrays
+
+
+@pytest.mark.parametrize("physics", [
+    Physics(noslip_iterations=0), Physics(noslip_iterations=50), Physics(cone="pyramidal"),
+    Physics(timestep=0.001), Physics(integrator="rk4"), Physics(arm_damping=5.0),
+    Physics(arm_damping=0.0), Physics(timestep=0.001, cone="pyramidal", arm_damping=2.0),
+    Physics(held_joints="servo", noslip_iterations=0, arm_damping=5.0),
+])
+def test_a_configured_scene_matches_a_fresh_compile(physics):
+    """A shared scene configured for ``physics`` (after another physics) is bit for bit the
+    model compiled with it."""
+    scene = GraspScene(physics=replace(physics, timestep=0.0005, cone="elliptic",
+                                       noslip_iterations=3, arm_damping=7.0))
+    scene.configure(physics)
+    fresh = compiled_arrays(add_environment(robot_spec(physics=physics), physics).compile())
+    configured = compiled_arrays(scene.model)
+    assert configured.keys() == fresh.keys() and len(fresh) > 200
+    for name, value in fresh.items():
+        np.testing.assert_array_equal(configured[name], value, err_msg=name)
+    assert scene.physics == physics
+
+
+def test_a_scene_refuses_physics_it_was_not_compiled_for(scene):
+    with pytest.raises(ValueError, match=r"compiled with other \['held_joints'\]"):
+        scene.configure(Physics(held_joints="servo"))
+    with pytest.raises(ValueError, match=r"other \['kp', 'condim'\]|other \['condim', 'kp'\]"):
+        scene.configure(Physics(kp=30.0, condim=3))
+    with pytest.raises(TypeError, match="physics must be a robot.scene.Physics; got dict"):
+        scene.configure({"timestep": 0.001})
 
 
 def test_the_arm_joints_keep_the_models_damping_unless_it_is_set():
@@ -221,6 +270,10 @@ def test_a_trial_is_the_same_on_a_fresh_scene_and_after_other_trials(body, scene
     assert wide.record.stopped == "box on the floor"
     run_trial(*motion, Box.of_width(0.14, mass=0.5, friction=0.3), [-0.25, 0.01, 0.70],
               stand=Stand((-0.25, 0.01)), scene=scene)
+    # ... and one under other solver settings and damping, which reconfigure the scene.
+    other = TrialSettings(physics=Physics(timestep=0.001, cone="pyramidal", arm_damping=5.0))
+    run_trial(*motion, Box.of_width(0.16), centre, stand=stand, scene=scene, settings=other)
+    assert scene.model.opt.timestep == 0.001
     again = run_trial(*motion, Box.of_width(0.16), centre, stand=stand, scene=scene)
     fresh = run_trial(*motion, Box.of_width(0.16), centre, stand=stand, scene=GraspScene())
     assert first.success
