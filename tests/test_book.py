@@ -48,14 +48,16 @@ def chapters() -> list[str]:
 
 
 def render(chromium: str, chapter: str) -> tuple[str, Path]:
-    """The page's DOM after its scripts ran, and a screenshot of it."""
+    """The page's DOM after its scripts ran, and a screenshot of it, from one Chromium run
+    (a second run for the screenshot if this Chromium does one thing per run)."""
     url = (HTML / f"{chapter}.html").as_uri()
-    dom = subprocess.run([chromium, *FLAGS, "--dump-dom", url], capture_output=True,
-                         text=True, timeout=120, check=True).stdout
     shot = SCREENSHOTS / f"{Path(chapter).name}.png"
     shot.unlink(missing_ok=True)
-    subprocess.run([chromium, *FLAGS, f"--screenshot={shot}", url], capture_output=True,
-                   timeout=120, check=True)
+    dom = subprocess.run([chromium, *FLAGS, "--dump-dom", f"--screenshot={shot}", url],
+                         capture_output=True, text=True, timeout=120, check=True).stdout
+    if not shot.is_file():
+        subprocess.run([chromium, *FLAGS, f"--screenshot={shot}", url], capture_output=True,
+                       timeout=120, check=True)
     return dom, shot
 
 
