@@ -5,6 +5,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
+from replication.compute import cached
 from replication.experiments import (
     GENERATION_SEEDS,
     SCENARIOS,
@@ -22,6 +23,10 @@ from replication.scene_sensitivity import scene_sensitivity
 from robot.render import key_times, render_keyframes
 
 KEY_FRAME_TITLES = ("start", "reach", "grasp", "hold")
+#: :func:`robot.render.render_keyframes` kept in the results cache: each set of pictures
+#: re-runs its trial to draw it, which every execution of a chapter (the book's, nbval's)
+#: would otherwise repeat.
+keyframes = cached(depends=("robot.render",))(render_keyframes)
 #: One colour per trial outcome in the success maps.
 REASON_COLOURS = {
     "lifted": "C2", "no contact": "0.9", "knocked off": "C3", "slipped": "C1",
@@ -186,7 +191,7 @@ def keyframe_figure(result: ScenarioResult, width=320, height=240, camera="close
     for axes_row, row in zip(axes, rows, strict=True):
         motion = row.motion
         box, centre = result.scene.placement(row.target)
-        images = render_keyframes(motion.trajectory, motion.times, box, centre,
+        images = keyframes(motion.trajectory, motion.times, box, centre,
                                   key_times(row.estimate, motion.times, TRIAL_SETTINGS),
                                   width=width, height=height, camera=camera,
                                   settings=TRIAL_SETTINGS, stand=result.scene.stand(centre))

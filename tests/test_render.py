@@ -61,3 +61,26 @@ def test_key_times_give_four_panels_ending_after_the_hold(motion):
     frames = render_keyframes(*motion, Box.of_width(0.17), CENTRE, at, width=64, height=48,
                               camera="side")
     assert len(frames) == 4
+
+
+def test_the_books_keyframes_come_from_the_results_cache(motion, tmp_path, monkeypatch):
+    """replication.learning_figures.keyframes renders once; later calls read the pictures."""
+    import replication.compute as compute
+    import robot.render
+    from replication.learning_figures import keyframes
+
+    monkeypatch.setattr(compute, "CACHE_DIR", tmp_path)
+    args = (*motion, Box.of_width(0.17), CENTRE, [0.5, 6.5])
+    first = keyframes(*args, width=64, height=48)
+    fresh = render_keyframes(*args, width=64, height=48)
+
+    def no_render(*args, **kwargs):
+        raise AssertionError("rendered again")
+
+    monkeypatch.setattr(robot.render, "_record", no_render)
+    again = keyframes(*args, width=64, height=48)
+    for a, b, c in zip(first, fresh, again, strict=True):
+        np.testing.assert_array_equal(a, b)
+        np.testing.assert_array_equal(a, c)
+    with pytest.raises(AssertionError, match="rendered again"):  # another picture is drawn
+        keyframes(*args, width=32, height=24)
