@@ -384,7 +384,10 @@ def _run(function, jobs, bar):
     else:
         context, n_jobs = joblib.parallel_config(backend="loky"), N_JOBS
     results = []
-    with context:
+    with context, warnings.catch_warnings():
+        # loky replaces a worker that left (idle timeout, or its memory check) and says so
+        # from its own thread, into whichever notebook cell runs; the results are unchanged.
+        warnings.filterwarnings("ignore", message="A worker stopped while some jobs were given")
         for result in joblib.Parallel(n_jobs=n_jobs, return_as="generator")(
                 joblib.delayed(function)(*job) for job in jobs):
             results.append(result)

@@ -192,8 +192,12 @@ def run_session(name, space: LabelledSpace, scenario: Scenario, scene: ScenarioS
     instruction = "start"
     attempts = []
     for k in range(1, max_attempts + 1):
-        motion = generate_motion(models, scenario.primitives, coefficients, body,
-                                 GENERATION_SEEDS[0])
+        # A mixture past a primitive is deliberate (an instruction's move, at most
+        # mimesis.instruction.EXTRAPOLATION_LIMIT past it); the attempts table shows it.
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="negative mixing coefficients")
+            motion = generate_motion(models, scenario.primitives, coefficients, body,
+                                     GENERATION_SEEDS[0])
         estimate = estimate_grasp(body, motion.trajectory, motion.times)
         trial = run_many([trial_job(scene, motion, value)], f"session {name}")[0]
         if settings != TRIAL_SETTINGS:

@@ -6,6 +6,7 @@ network. Screenshots go to ``book/_build/screenshots/``. Needs the built book
 (``make book``; ``make test`` builds it first) and Chromium (``apt-get install chromium``).
 """
 
+import configparser
 import re
 import shutil
 import struct
@@ -17,9 +18,11 @@ from urllib.parse import unquote, urlparse
 import nbformat
 import pytest
 import yaml
+from jupyter_cache import get_cache
 
 ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "book" / "_build" / "html"
+NOTEBOOK_CACHE = ROOT / "book" / "_build" / ".jupyter_cache"
 SCREENSHOTS = ROOT / "book" / "_build" / "screenshots"
 WINDOW = (1280, 1600)
 FLAGS = [
@@ -119,3 +122,48 @@ def test_chapter_one_has_typeset_math_and_its_figure(pages):
     # the chapter map, the versions and the paper's four tables, shown with
     # display(Markdown(...)): rendered as tables only with nb_render_markdown_format: myst
     assert dom.count("<table") >= 6
+
+
+def sanitisers():
+    """The (regex, replacement) rules of nbval's tests/nbval_sanitize.cfg, in order."""
+    config = configparser.ConfigParser(interpolation=None)
+    config.read(ROOT / "tests" / "nbval_sanitize.cfg")
+    return [(re.compile(config[name]["regex"]), config[name]["replace"])
+            for name in config.sections()]
+
+
+def shown(cell, rules) -> list[str]:
+    """What a reader sees of a code cell's outputs, sanitised: each stream's text (streams of
+    one name joined, as the page shows them), each result's text forms, each image counted."""
+    parts, streams = [], {}
+    for output in cell.outputs:
+        if output.output_type == "stream":
+            streams[output.name] = streams.get(output.name, "") + output.text
+        elif output.output_type == "error":
+            parts.append(f"error {output.ename}: {output.evalue}")
+        else:
+            data = output.get("data", {})
+            parts += [f"{kind}: {data[kind]}" for kind in sorted(data)
+                      if not kind.startswith("image/")]
+            parts.append(f"{sum(k.startswith('image/') for k in data)} images")
+    parts += [f"{name}: {text}" for name, text in sorted(streams.items())]
+    for regex, replace in rules:
+        parts = [regex.sub(replace, part) for part in parts]
+    return parts
+
+
+@pytest.mark.parametrize("chapter", chapters())
+def test_the_book_shows_what_the_stored_notebook_shows(chapter):
+    """The chapter as the book executed it (in CI from an empty results cache) has the stored
+    notebook's outputs: no warning or message that appears only when results are computed
+    rather than read (nbval re-runs the notebooks after the book, when they are read)."""
+    stored = nbformat.read(ROOT / f"{chapter}.ipynb", as_version=4)
+    try:
+        _, executed = get_cache(NOTEBOOK_CACHE).merge_match_into_notebook(stored)
+    except KeyError:
+        pytest.fail(f"{chapter}: the book's notebook cache holds no execution of the stored "
+                    "notebook; run `make book` first")
+    rules = sanitisers()
+    for k, (mine, book) in enumerate(zip(stored.cells, executed.cells, strict=True)):
+        if mine.cell_type == "code":
+            assert shown(book, rules) == shown(mine, rules), f"{chapter}, cell {k}"
