@@ -27,7 +27,7 @@ import numpy as np
 from mimesis import EffectModel, LeftToRightHMM, generate, interpolate
 from replication.compute import cached, parallel_map
 from replication.paper import paper_table
-from robot.confirmation import grid, success_set
+from robot.confirmation import grid, success_sets
 from robot.demonstrations import (  # SAMPLE_RATE_HZ: of every generated motion too
     DATA_DIR,
     PRIMITIVES,
@@ -415,20 +415,19 @@ def run_many(jobs, desc="trials") -> list:
 
 def run_training(scenario, scene, models, body, seeds=GENERATION_SEEDS, runner=run_many):
     """Tables I / III: every training mixture with every seed, its FK estimate, success set
-    and effect."""
-    runs = []
+    and effect. The success sets are searched together (one ``runner`` call per round)."""
+    planned = []
     for seed in seeds:
         for c in TRAINING_COEFFICIENTS:
             motion = generate_motion(models, scenario.primitives, (c, 1.0 - c), body, seed)
             estimate = estimate_grasp(body, motion.trajectory, motion.times)
-            value = fk_value(scenario.quantity, estimate)
-            found = success_set(lambda v, motion=motion: trial_job(scene, motion, v),
-                                scene.value_range, value, resolution=RESOLUTION,
-                                coarse=COARSE, run_many=runner)
-            runs.append(TrainingRun(motion, estimate, found.results, found.runs,
-                                    effect_of(found.runs, value), found.trials,
-                                    found.blind_trials))
-    return tuple(runs)
+            planned.append((motion, estimate, fk_value(scenario.quantity, estimate)))
+    found = success_sets([(lambda v, motion=motion: trial_job(scene, motion, v),
+                           scene.value_range, value) for motion, _, value in planned],
+                         resolution=RESOLUTION, coarse=COARSE, run_many=runner)
+    return tuple(TrainingRun(motion, estimate, f.results, f.runs, effect_of(f.runs, value),
+                             f.trials, f.blind_trials)
+                 for (motion, estimate, value), f in zip(planned, found, strict=True))
 
 
 def run_testing(scenario, scene, models, body, effect: EffectModel, trained,

@@ -58,7 +58,7 @@ from replication.experiments import (
     train_models,
     trial_job,
 )
-from robot.confirmation import success_set
+from robot.confirmation import success_sets
 from robot.demonstrations import load_primitive, load_scenes
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import TrialResult
@@ -162,26 +162,34 @@ def training_parameters():
     return np.array([(u, v) for v in TRAINING_GRID for u in TRAINING_GRID])
 
 
-def _success_set(scene: ScenarioScene, motion, estimate_value, runner):
-    return success_set(lambda v: trial_job(scene, motion, v), scene.value_range, estimate_value,
-                       resolution=RESOLUTION, coarse=COARSE, run_many=runner)
+def _success_sets(searches, runner):
+    """The success sets of ``(scene, motion, estimate value)`` searches, searched together."""
+    return success_sets([(lambda v, scene=scene, motion=motion: trial_job(scene, motion, v),
+                          scene.value_range, value) for scene, motion, value in searches],
+                        resolution=RESOLUTION, coarse=COARSE, run_many=runner)
 
 
 def run_training(scene: FourWayScene, models, body, runner=run_many):
-    """Every training mixture generated, estimated and its success sets found."""
-    rows = []
+    """Every training mixture generated, estimated and its success sets found: every
+    mixture's widths together, then the heights of those that lifted a box."""
+    planned = []
     for t in training_parameters():
         coefficients = FAMILY.coefficients(t[None])[0]
         motion = generate_motion(models, CORNERS, coefficients, body, GENERATION_SEEDS[0])
-        estimate = estimate_grasp(body, motion.trajectory, motion.times)
-        widths = _success_set(scene.width_scene(estimate.box_height), motion, estimate.box_size,
-                              runner)
-        width = effect_of(widths.runs, estimate.box_size)
-        heights, height = {}, None
-        if width is not None:
-            found = _success_set(scene.height_scene(width), motion, estimate.box_height, runner)
-            heights, height = found.results, effect_of(found.runs, estimate.box_height)
-        rows.append(GridRow(t, motion, estimate, widths.results, width, heights, height))
+        planned.append((t, motion, estimate_grasp(body, motion.trajectory, motion.times)))
+    widths = _success_sets([(scene.width_scene(e.box_height), m, e.box_size)
+                            for _, m, e in planned], runner)
+    width = [effect_of(w.runs, e.box_size) for w, (_, _, e) in zip(widths, planned, strict=True)]
+    lifted = [k for k, w in enumerate(width) if w is not None]
+    heights = dict(zip(lifted, _success_sets(
+        [(scene.height_scene(width[k]), planned[k][1], planned[k][2].box_height)
+         for k in lifted], runner), strict=True))
+    rows = []
+    for k, (t, motion, estimate) in enumerate(planned):
+        found = heights.get(k)
+        rows.append(GridRow(t, motion, estimate, widths[k].results, width[k],
+                            found.results if found else {},
+                            effect_of(found.runs, estimate.box_height) if found else None))
     return tuple(rows)
 
 

@@ -26,7 +26,8 @@ Trials are run through ``run_many(jobs) -> results`` (default: in this
 process, one after another), so a caller can pass a parallel or cached map
 (e.g. ``replication.compute.parallel_map``); ``job_at(value)`` gives the
 arguments of :func:`robot.grasp.trial` for a grid value. Which trials run does
-not depend on ``run_many``.
+not depend on ``run_many``. :func:`success_sets` runs many searches round by
+round together, so that each call of ``run_many`` holds many trials.
 """
 
 from __future__ import annotations
@@ -111,28 +112,66 @@ def success_set(job_at: Callable[[float], tuple], value_range, estimate, *,
     grid value in metres; ``estimate`` is the FK value (metres) the coarse
     scan is aligned on.
     """
-    values = grid(value_range, resolution)
+    return success_sets([(job_at, value_range, estimate)], resolution=resolution,
+                        coarse=coarse, run_many=run_many)[0]
+
+
+def success_sets(searches, *, resolution=RESOLUTION, coarse=COARSE,
+                 run_many: Callable[[list], list] = run_in_process) -> list[SuccessSet]:
+    """:func:`success_set` of each ``(job_at, value_range, estimate)`` of ``searches``.
+
+    The searches advance together: each round (the coarse scans, then each
+    bisection step) is one ``run_many`` call with the trials of every search
+    still running, so a parallel or cluster map gets many trials at once
+    instead of a few per call. Each search tries exactly the values it would
+    alone.
+    """
     if isinstance(coarse, bool) or int(coarse) != coarse or coarse < 1:
         raise ValueError(f"coarse must be an integer >= 1 grid steps; got {coarse!r}")
-    if not (_number(estimate) and np.isfinite(estimate)):
-        raise ValueError(f"estimate must be finite metres; got {estimate!r}")
-    n = len(values)
-    seed = int(np.clip(np.rint((estimate - values[0]) / resolution), 0, n - 1))
+    coarse = int(coarse)
+    prepared = []
+    for job_at, value_range, estimate in searches:
+        values = grid(value_range, resolution)
+        if not (_number(estimate) and np.isfinite(estimate)):
+            raise ValueError(f"estimate must be finite metres; got {estimate!r}")
+        seed = int(np.clip(np.rint((estimate - values[0]) / resolution), 0, len(values) - 1))
+        prepared.append((job_at, values, float(estimate), seed))
+    searching = {k: _search(len(values), seed, coarse)
+                 for k, (_, values, _, seed) in enumerate(prepared)}
+    asked = {k: next(search) for k, search in searching.items()}
+    found = {}
+    while asked:
+        wanted = [(k, i) for k, indices in asked.items() for i in indices]
+        outcomes = run_many([prepared[k][0](float(prepared[k][1][i])) for k, i in wanted])
+        if len(outcomes) != len(wanted):
+            raise ValueError(f"run_many returned {len(outcomes)} results for {len(wanted)} jobs")
+        answers = {k: [] for k in asked}
+        for (k, _), outcome in zip(wanted, outcomes, strict=True):
+            answers[k].append(outcome)
+        for k, answer in answers.items():
+            try:
+                asked[k] = searching[k].send(answer)
+            except StopIteration as stop:
+                found[k] = stop.value
+                del asked[k]
+    return [_success_set(values, found[k], estimate, seed, resolution, coarse)
+            for k, (_, values, estimate, seed) in enumerate(prepared)]
+
+
+def _search(n, seed, coarse):
+    """The search of the module docstring over grid indices ``0..n-1``, as a generator: it
+    yields the indices to try next, is sent their results, and returns ``{index: result}``."""
     results = {}
 
     def run(indices):
         indices = [i for i in dict.fromkeys(indices) if i not in results]
-        outcomes = run_many([job_at(float(values[i])) for i in indices])
-        if len(outcomes) != len(indices):
-            raise ValueError(f"run_many returned {len(outcomes)} results for {len(indices)} jobs")
-        results.update(zip(indices, outcomes, strict=True))
+        results.update(zip(indices, (yield indices), strict=True))
 
-    coarse = int(coarse)
-    run(sorted({0, n - 1, *range(seed % coarse, n, coarse)}))
+    yield from run(sorted({0, n - 1, *range(seed % coarse, n, coarse)}))
     edges = [(a, b) for a, b in zip(sorted(results)[:-1], sorted(results)[1:], strict=True)
              if results[a].success != results[b].success]
     while edges:
-        run([(a + b) // 2 for a, b in edges if b - a > 1])
+        yield from run([(a + b) // 2 for a, b in edges if b - a > 1])
         narrowed = []
         for a, b in edges:
             if b - a > 1:
@@ -140,6 +179,12 @@ def success_set(job_at: Callable[[float], tuple], value_range, estimate, *,
                 a, b = (mid, b) if results[mid].success == results[a].success else (a, mid)
             narrowed.append((a, b))
         edges = [(a, b) for a, b in narrowed if b - a > 1]
+    return results
+
+
+def _success_set(values, results, estimate, seed, resolution, coarse):
+    """The :class:`SuccessSet` of the tried grid indices ``results`` of ``values``."""
+    n = len(values)
     tried = sorted(results)
     success = np.zeros(n, dtype=bool)
     for a, b in zip(tried[:-1], tried[1:], strict=True):
@@ -148,7 +193,7 @@ def success_set(job_at: Callable[[float], tuple], value_range, estimate, *,
     for i in tried:
         success[i] = results[i].success
     return SuccessSet(
-        runs=_runs(values, success), estimate=float(estimate), seed=float(values[seed]),
+        runs=_runs(values, success), estimate=estimate, seed=float(values[seed]),
         trials=len(results), blind_trials=n, resolution=float(resolution), coarse=coarse,
         value_range=(float(values[0]), float(values[-1])),
         results={float(values[i]): results[i] for i in tried},

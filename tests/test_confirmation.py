@@ -7,7 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from robot.confirmation import blind_scan, grid, success_set
+from robot.confirmation import blind_scan, grid, success_set, success_sets
 from robot.grasp import Box, Stand, trial
 from robot.icub import load_icub
 from robot.scripted import scripted_grasp
@@ -54,6 +54,37 @@ def test_a_run_shorter_than_the_coarse_step_between_coarse_points_is_missed():
     run_many, _ = synthetic((0.10, 0.14), (0.21, 0.215))
     finer = success_set(value, (0.05, 0.50), estimate=0.20, coarse=1, run_many=run_many)
     assert finer.runs == ((0.10, 0.14), (0.21, 0.215)) and finer.trials == 91
+
+
+def test_searches_run_together_find_what_each_finds_alone():
+    """success_sets: the same trials and sets as one search at a time, in one call per round."""
+    cases = [((0.10, 0.14), (0.30, 0.345)), ((0.21, 0.215),), (), ((0.0, 1.0),),
+             ((0.05, 0.06), (0.4, 0.5))]
+    searches, alone, rounds = [], [], []
+
+    for k, runs in enumerate(cases):
+        def job_at(v, k=k):
+            return (k, v)
+
+        searches.append((job_at, (0.05, 0.50), 0.12 + 0.03 * k))
+        run_many, calls = synthetic(*runs)
+        alone.append(success_set(value, (0.05, 0.50), 0.12 + 0.03 * k, run_many=run_many))
+        rounds.append(len(calls))
+
+    calls = []
+
+    def run_many(jobs):
+        calls.append(len(jobs))
+        return [SimpleNamespace(success=any(lo - 1e-9 <= v <= hi + 1e-9 for lo, hi in cases[k]))
+                for k, v in jobs]
+
+    together = success_sets(searches, run_many=run_many)
+    for mine, single in zip(together, alone, strict=True):
+        assert mine.runs == single.runs and mine.trials == single.trials
+        assert mine.results.keys() == single.results.keys() and mine.seed == single.seed
+    assert len(calls) == max(rounds) < sum(rounds)
+    assert sum(calls) == sum(s.trials for s in alone)
+    assert success_sets([], run_many=run_many) == []
 
 
 def test_no_success_and_success_everywhere():
