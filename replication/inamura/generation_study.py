@@ -19,7 +19,7 @@ import numpy as np
 from mimesis.discrete import fit_proto_symbols, generate_by_averaging, generation_error, mean_motion
 from mimesis.elements import MotionElements
 from mimesis.genetic import GeneticSettings, best_path, generate_by_ga
-from replication.compute import cached
+from replication.compute import cached, parallel_map
 from replication.inamura.recognition import ELEMENT_PARAMS, N_NODES
 from replication.inamura.results import RESULTS_DIR
 from replication.output import write_csv
@@ -92,26 +92,31 @@ def generation_rows(learned: Learned, train, seeds=SEEDS, settings: GeneticSetti
     again; ``e_theta`` (rad) against the time-normalised mean of the
     behaviour's training recordings; ``generations`` the GA generations run.
     Timings are measured by ``bench/bench_genetic.py``, not here: every column
-    is the same on every run.
+    is the same on every run. The behaviours run in parallel (both cores, or a
+    Dask cluster: :func:`replication.compute.parallel_map`).
     """
-    rows = []
-    for behaviour in behaviours:
-        proto = learned.proto_symbols[behaviour]
-        dhmm = proto.dhmm
-        reference = mean_motion(train[behaviour])
-        length = motion_length(train[behaviour])
-        best = best_path(dhmm.self_transition_, dhmm.emission_, length)
-        rows.append(_row(behaviour, "dp", "", best.log_likelihood,
-                         learned.elements.decode(best.labels), proto, reference, best, ""))
-        runs = [("ga", seed, settings) for seed in seeds] + [("ga_long", seeds[0], LONG_SETTINGS)]
-        for method, seed, ga_settings in runs:
-            motion, result = generate_by_ga(proto, length, ga_settings, random_state=seed)
-            rows.append(_row(behaviour, method, seed, result.log_likelihood, motion, proto,
-                             reference, best, len(result.history) - 1))
-        for seed in seeds:
-            motion = generate_by_averaging(proto, N_AVERAGED, random_state=seed)
-            rows.append(_row(behaviour, "averaging", seed, proto.score(motion), motion, proto,
-                             reference, best, ""))
+    jobs = [(learned, train[b], b, seeds, settings) for b in behaviours]
+    return [row for rows in parallel_map(behaviour_rows, jobs, desc="GA study") for row in rows]
+
+
+def behaviour_rows(learned: Learned, recordings, behaviour, seeds, settings):
+    """:func:`generation_rows` of one behaviour, whose training ``recordings`` are given."""
+    proto = learned.proto_symbols[behaviour]
+    dhmm = proto.dhmm
+    reference = mean_motion(recordings)
+    length = motion_length(recordings)
+    best = best_path(dhmm.self_transition_, dhmm.emission_, length)
+    rows = [_row(behaviour, "dp", "", best.log_likelihood,
+                 learned.elements.decode(best.labels), proto, reference, best, "")]
+    runs = [("ga", seed, settings) for seed in seeds] + [("ga_long", seeds[0], LONG_SETTINGS)]
+    for method, seed, ga_settings in runs:
+        motion, result = generate_by_ga(proto, length, ga_settings, random_state=seed)
+        rows.append(_row(behaviour, method, seed, result.log_likelihood, motion, proto,
+                         reference, best, len(result.history) - 1))
+    for seed in seeds:
+        motion = generate_by_averaging(proto, N_AVERAGED, random_state=seed)
+        rows.append(_row(behaviour, "averaging", seed, proto.score(motion), motion, proto,
+                         reference, best, ""))
     return rows
 
 
