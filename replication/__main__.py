@@ -66,8 +66,7 @@ def add_instruct(commands):
 
 
 def instruct_command(args):
-    from mimesis import InstructionError
-    from replication.instructions import instruct_once, write_results
+    from replication.instructions import NoEffectModelError, instruct_once, write_results
 
     if args.write:
         try:  # checked before any computing
@@ -82,10 +81,10 @@ def instruct_command(args):
     try:
         print(instruct_once(args.text, args.scenario, args.start, args.regressor,
                             args.effect_model))
-    except InstructionError as error:
-        raise SystemExit(f"error: {error}") from None
-    except ValueError as error:  # no effect model: too few mixtures lifted a box
+    except NoEffectModelError as error:
         raise SystemExit(f"error: {error} (try --effect-model fk)") from None
+    except ValueError as error:  # a refused instruction (InstructionError) or a bad --from
+        raise SystemExit(f"error: {error}") from None
     return 0
 
 

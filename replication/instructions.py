@@ -102,6 +102,10 @@ SESSIONS = {"height": ("height", "low_box", "high_box"), "width": ("size", "smal
 
 #: Where a session's step sizes come from (module docstring).
 EFFECT_MODELS = ("confirmed", "fk")
+
+
+class NoEffectModelError(ValueError):
+    """Too few training mixtures lifted a box to learn the confirmed effect model."""
 #: The success tests a session is judged by (module docstring).
 SUCCESS_TESTS = {
     "nominal": TRIAL_SETTINGS,
@@ -129,8 +133,8 @@ def labelled_space(scenario: Scenario, training, models, regressor="linear",
     effect = (fit_regressor(training, regressor) if effect_model == "confirmed"
               else fk_effect(scenario, training, regressor))
     if effect is None:
-        raise ValueError(f"too few {scenario.name} training mixtures lifted a box for a "
-                         f"{regressor} effect model")
+        raise NoEffectModelError(f"too few {scenario.name} training mixtures lifted a box "
+                                 f"for a {regressor} effect model")
     names = list(scenario.primitives)
     return LabelledSpace(names, {n: LABELS[n] for n in names}, effect,
                          [EFFECTS[scenario.quantity]],

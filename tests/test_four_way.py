@@ -107,6 +107,23 @@ def test_the_instruct_command_refuses_a_bad_instruction_before_computing():
         main(["instruct"])
 
 
+def test_the_instruct_command_suggests_the_fk_model_only_when_the_model_is_missing(monkeypatch):
+    from replication.__main__ import main
+
+    def missing(*args):
+        raise instructions.NoEffectModelError("too few height training mixtures lifted a box")
+
+    def bad_start(*args):
+        raise ValueError("coefficient row 0 [0.5, 0.7] sums to 1.2, not 1")
+
+    monkeypatch.setattr(instructions, "instruct_once", missing)
+    with pytest.raises(SystemExit, match=r"lifted a box \(try --effect-model fk\)$"):
+        main(["instruct", "go higher"])
+    monkeypatch.setattr(instructions, "instruct_once", bad_start)
+    with pytest.raises(SystemExit, match=r"^error: coefficient row 0 .* not 1$"):
+        main(["instruct", "go higher", "--from", "0.5", "0.7"])
+
+
 def test_the_four_way_scene_tests_widths_at_a_height_and_heights_with_a_width():
     scene = four_way.FourWayScene(depth=0.1, height=0.08, x=-0.3)
     box, centre = scene.width_scene(0.7).placement(0.12)
