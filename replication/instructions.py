@@ -235,9 +235,14 @@ def csv_rows(sessions, variants=None) -> list[dict]:
     for key, session in sessions.items():
         rows += _attempt_rows(session)
         if variants and key in variants:
-            lifted = sum(result.success for _, result in variants[key])
-            rows[-1]["variants_lifted"] = f"{lifted} of {len(variants[key])}"
+            rows[-1]["variants_lifted"] = variants_lifted(variants[key])
     return rows
+
+
+def variants_lifted(results) -> str:
+    """"k of n": of the ``(variant name, TrialResult)`` pairs of one session's lifting
+    attempt (:func:`lifting_attempts_under_variants`), under how many it lifts too."""
+    return f"{sum(result.success for _, result in results)} of {len(results)}"
 
 
 def _attempt_rows(session) -> list[dict]:
