@@ -2,8 +2,8 @@
 
 Jupyter Book 1.x executes its notebooks one after another, and on this kind of
 machine (two cores) most chapters keep one core busy at most: the Inamura
-chapters' hidden Markov models and genetic algorithms run in one process, and a
-MuJoCo sweep leaves a core idle between its rounds. :func:`execute_book` executes
+chapters' hidden Markov models and genetic algorithms run in one process, and so
+does everything the Huang chapters compute between their MuJoCo sweeps. :func:`execute_book` executes
 every notebook of the book's table of contents that its notebook cache (the
 jupyter-cache folder named in ``_config.yml``) does not hold yet, ``workers`` at a
 time, and stores each executed notebook in that cache the way myst-nb's ``cache``
