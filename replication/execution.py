@@ -1,16 +1,17 @@
 """Execute the book's chapters two at a time, before Jupyter Book renders them.
 
 Jupyter Book 1.x executes its notebooks one after another, and on this kind of
-machine (two cores) most chapters keep one core busy at most: the Inamura
-chapters' hidden Markov models and genetic algorithms run in one process, and so
-does everything the Huang chapters compute between their MuJoCo sweeps. :func:`execute_book` executes
-every notebook of the book's table of contents that its notebook cache (the
-jupyter-cache folder named in ``_config.yml``) does not hold yet, ``workers`` at a
-time, and stores each executed notebook in that cache the way myst-nb's ``cache``
-mode does (the same ``single_nb_execution`` call, the same working folder, the
-same hash of the code cells and kernel). The ``jupyter-book build`` that follows
-finds every notebook cached and only renders it; a notebook this step did not
-execute (none, unless it failed) is executed by the build as before.
+machine (two cores) most chapters keep one core busy at most: the Inamura chapters'
+hidden Markov models and genetic algorithms run in one process, and so does
+everything the Huang chapters compute between their MuJoCo sweeps.
+:func:`execute_book` executes every notebook of the book's table of contents that
+its notebook cache (the jupyter-cache folder named in ``_config.yml``) does not hold
+yet, ``workers`` at a time, and stores each executed notebook in that cache the way
+myst-nb's ``cache`` mode does (the same ``single_nb_execution`` call, the same
+working folder, the same hash of the code cells and kernel). The
+``jupyter-book build`` that follows finds every notebook cached and only renders it;
+a notebook this step did not execute (none, unless it failed) is executed by the
+build as before.
 
 Chapters read each other's heavy results from the results cache
 (:mod:`replication.compute`); a result that two chapters ask for at once is
