@@ -85,6 +85,33 @@ def population_log_likelihood(self_transition, emission, population):
     return _forward(log_b, log_stay, log_move)[-1, :, -1] + log_move[-1]
 
 
+def memoised_fitness(self_transition, emission):
+    """:func:`population_log_likelihood` that computes each distinct chromosome once.
+
+    Returns ``fitness(population) -> (P,)``. A GA population repeats itself: elites,
+    children equal to a parent, converged individuals (about half of a search's
+    chromosomes were seen before, chapter 11's models). Each row of the batched forward
+    pass depends on that row alone, so a remembered value equals, bit for bit, what
+    evaluating the chromosome again would give (``tests/test_genetic.py``).
+    """
+    known = {}
+
+    def fitness(population):
+        population = np.ascontiguousarray(population, dtype=np.int64)
+        keys = [row.tobytes() for row in population]
+        new = {}
+        for k, key in enumerate(keys):
+            if key not in known:
+                new.setdefault(key, k)
+        if new:
+            values = population_log_likelihood(self_transition, emission,
+                                               population[list(new.values())])
+            known.update(zip(new, values.tolist(), strict=True))
+        return np.array([known[key] for key in keys])
+
+    return fitness
+
+
 @dataclass(frozen=True)
 class BestPath:
     """What :func:`best_path` returns (Inamura Sec. 3.3's objective, solved where it is exact).
@@ -139,7 +166,8 @@ class GeneticSettings:
     ----------
     population_size : int
         Chromosomes per generation (100: the fitness of a whole population costs
-        one vectorised forward pass, a few ms for l = 100, N = 20).
+        one vectorised forward pass over its new chromosomes, a few ms for l = 100,
+        N = 20).
     n_generations : int
         Upper limit on generations (200).
     patience : int
@@ -245,7 +273,8 @@ def genetic_search(self_transition, emission, length, settings=None, random_stat
 
     A generational GA over chromosomes of ``length`` labels in [0, M), numpy
     vectorised over the population: fitness the forward log P(O) with the exit
-    (:func:`population_log_likelihood`); tournament selection, two-point
+    (:func:`population_log_likelihood`, each distinct chromosome computed once:
+    :func:`memoised_fitness`); tournament selection, two-point
     crossover, per-gene mutation from the emissions of the node at the gene's
     relative position, elitism (see :class:`GeneticSettings`). The initial
     population is sampled from the model along random admissible paths.
@@ -266,7 +295,8 @@ def genetic_search(self_transition, emission, length, settings=None, random_stat
     node_at = _expected_nodes(a, length)
 
     population = _initial_population(n, a, length, cumulative, rng)
-    fitness = population_log_likelihood(a, b, population)
+    evaluate = memoised_fitness(a, b)
+    fitness = evaluate(population)
     history = [fitness.max()]
     stale = 0
     for _ in range(settings.n_generations):
@@ -289,7 +319,7 @@ def genetic_search(self_transition, emission, length, settings=None, random_stat
         elite = np.argsort(fitness)[::-1][: settings.n_elite]
         children[: settings.n_elite] = population[elite]
         population = children
-        fitness = population_log_likelihood(a, b, population)
+        fitness = evaluate(population)
         best = fitness.max()
         stale = 0 if best > history[-1] else stale + 1
         history.append(best)

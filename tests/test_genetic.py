@@ -8,6 +8,7 @@ from mimesis.genetic import (
     best_path,
     genetic_search,
     label_log_b,
+    memoised_fitness,
     population_log_likelihood,
 )
 from mimesis.left_to_right import log_likelihood, viterbi
@@ -42,6 +43,32 @@ def test_population_forward_equals_the_one_sequence_forward():
     population = np.random.default_rng(1).integers(7, size=(9, 12))
     expected = [log_likelihood(label_log_b(b, row), a) for row in population]
     np.testing.assert_allclose(population_log_likelihood(a, b, population), expected, rtol=1e-12)
+
+
+def test_memoised_fitness_equals_the_whole_batch_bit_for_bit_and_computes_each_row_once(
+        monkeypatch):
+    import mimesis.genetic as genetic
+
+    a, b = random_model(6, 9, seed=4)
+    b[:, 8] = 0.0  # a label of zero probability: rows of -inf are remembered too
+    b /= b.sum(axis=1, keepdims=True)
+    rng = np.random.default_rng(2)
+    pool = rng.integers(9, size=(40, 25))
+    evaluated = []
+    real = genetic.population_log_likelihood
+    monkeypatch.setattr(genetic, "population_log_likelihood",
+                        lambda a, b, rows: evaluated.append(len(rows)) or real(a, b, rows))
+    fitness = memoised_fitness(a, b)
+    seen = set()
+    for size in (30, 1, 57, 30):  # batches drawn with repeats from one pool
+        population = pool[rng.integers(len(pool), size=size)]
+        expected = real(a, b, population)
+        got = fitness(population)
+        assert np.array_equal(got, expected)  # bit for bit, -inf included
+        new = {row.tobytes() for row in population} - seen
+        assert evaluated.pop() == len(new) if new else not evaluated
+        seen |= new
+    assert np.isneginf(fitness(np.full((2, 25), 8))).all()
 
 
 def test_a_label_of_zero_probability_gives_minus_infinity():
