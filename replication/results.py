@@ -31,6 +31,7 @@ from replication.notebook import markdown_table
 from replication.paper import paper_effect, paper_table
 from replication.scene_sensitivity import NOT_WIDER, scene_sensitivity
 from robot.palm_arrival import palm_arrival
+from robot.support import support
 
 CM = 100.0  #: centimetres per metre
 
@@ -374,6 +375,50 @@ def arrival_text(rows) -> str:
             "the second palm touched it (or by the end, if it never did).")
 
 
+def support_rows(result: ScenarioResult) -> list[dict]:
+    """``support.csv``: what carried every lifted box of the primary run, training (every seed,
+    every value the searches tried) and testing (:func:`robot.support.support`, over the
+    success test's final hold).
+
+    Per part: lifted trials; the smallest and the median palm friction capacity over the
+    box's weight (each trial's smallest over its hold); trials in which an arm or the body
+    touched the box in the hold, and the largest such normal force over the weight.
+    """
+    parts = {"training": [t for run in result.training for t in run.results.values()],
+             "testing": [run.trial for run in result.testing]}
+    rows = []
+    for part, trials in parts.items():
+        held = [support(t.record, TRIAL_SETTINGS.min_hold) for t in trials
+                if t.success and t.record is not None]
+        capacity = [h.palm_capacity for h in held]
+        touched = [h.arm_force for h in held if h.arm_contact > 0]
+        rows.append({
+            "scenario": result.scenario.name, "trials": part, "lifted": len(held),
+            "palm_capacity_min": round(min(capacity), 2) if held else None,
+            "palm_capacity_median": round(float(np.median(capacity)), 2) if held else None,
+            "arm_or_body_contact": len(touched),
+            "arm_or_body_force_max": round(max(touched), 3) if touched else None,
+        })
+    return rows
+
+
+def support_text(rows) -> str:
+    """The book's sentence on :func:`support_rows` of one scenario, computed."""
+    held = [r for r in rows if r["lifted"]]
+    if not held:
+        return "No trial lifted a box."
+    lifted = sum(r["lifted"] for r in held)
+    weakest = min(r["palm_capacity_min"] for r in held)
+    touched = sum(r["arm_or_body_contact"] for r in held)
+    forces = [r["arm_or_body_force_max"] for r in held if r["arm_or_body_force_max"] is not None]
+    text = (f"In every sample of the final hold of all {lifted} lifted trials, the palms' "
+            f"squeeze could hold at least {weakest:.1f} times the box's weight by friction; ")
+    if not touched:
+        return text + "no arm and not the body touched any of these boxes in the hold."
+    return text + (f"an arm or the body touched the box in the hold in {touched} of them, "
+                   f"with at most {max(forces):.2f} times its weight.")
+
+
 def scene_verdict_text(scenario_name, cells, arrivals) -> str:
     """What the stand's top says about one scenario's failures, computed: the map cells the
     top decides (the scene's failures), those no top rescues, and the primary run's failures
@@ -544,7 +589,8 @@ def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
     tables: dict[str, list[dict]] = {"seeds.csv": [], "robustness.csv": [],
                                      "robustness_counts.csv": [], "thresholds.csv": [],
                                      "claims.csv": [], "scene_sensitivity.csv": [],
-                                     "scene_sensitivity_counts.csv": [], "palm_arrival.csv": []}
+                                     "scene_sensitivity_counts.csv": [], "palm_arrival.csv": [],
+                                     "support.csv": []}
     lines = []
     for name, scenario in SCENARIOS.items():
         result = run_scenario(name, seeds)
@@ -562,6 +608,7 @@ def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
         tables["scene_sensitivity.csv"] += sensitivity_rows(cells, name)
         tables["scene_sensitivity_counts.csv"] += sensitivity_counts(cells, name)
         tables["palm_arrival.csv"] += arrival_rows(result)
+        tables["support.csv"] += support_rows(result)
         lines.append(effect_summary(result))
     tables["effect_lines.csv"] = lines
     return tables

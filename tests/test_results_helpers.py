@@ -251,3 +251,32 @@ def test_threshold_text_names_the_change_that_lifts_most():
     assert "slope is +13.9 cm with R^2 0.50, and 6 of 20 test runs lift." in text
     assert text.endswith("Box height: 4 of 25 training runs lift with the nominal thresholds, "
                          "and no threshold moved by x0.5 or x1.5 lifts more.")
+
+
+def test_support_rows_summarise_the_lifted_trials_and_skip_the_others():
+    from robot.support import GRAVITY
+    from tests.test_support import record
+
+    def lifted(**kwargs):
+        return replace(failure("lifted"), success=True, reason="lifted", record=record(**kwargs))
+
+    weight = 0.15 * GRAVITY
+    training = (SimpleNamespace(results={0.1: lifted(left=2.0, right=2.0),
+                                         0.2: lifted(left=5.0, right=5.0, arm=0.3, arm_from=40),
+                                         0.3: replace(failure("slipped"), record=record())}),
+                SimpleNamespace(results={0.1: outcome("no contact")}))
+    testing = (SimpleNamespace(trial=lifted(left=1.0, right=1.0)),)
+    result = SimpleNamespace(scenario=SCENARIOS["size"], training=training, testing=testing)
+    rows = {r["trials"]: r for r in rs.support_rows(result)}
+    assert rows["training"]["lifted"] == 2
+    assert rows["training"]["palm_capacity_min"] == round(4.0 / weight, 2)
+    assert rows["training"]["palm_capacity_median"] == round(7.0 / weight, 2)
+    assert rows["training"]["arm_or_body_contact"] == 1
+    assert rows["training"]["arm_or_body_force_max"] == round(0.3 / weight, 3)
+    assert rows["testing"]["lifted"] == 1 and rows["testing"]["arm_or_body_contact"] == 0
+    text = rs.support_text(list(rows.values()))
+    assert "all 3 lifted trials" in text and f"{2.0 / weight:.1f} times" in text
+    assert "in 1 of them" in text
+    none = rs.support_rows(SimpleNamespace(scenario=SCENARIOS["size"], training=(),
+                                           testing=()))
+    assert rs.support_text(none) == "No trial lifted a box."
