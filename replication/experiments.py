@@ -40,6 +40,7 @@ from robot.grasp import Box, Stand, TrialSettings, arm_reach, judge, trial
 from robot.human import ANTHROPOMETRY, BODY_HEIGHT
 from robot.icub import load_icub
 from robot.kinematics import Body, LimitViolation
+from robot.support import support
 
 #: States per proto symbol. Huang 2013 uses ten, "determined by five-fold cross
 #: validation"; chapter 3 runs that cross-validation on our demonstrations.
@@ -547,7 +548,11 @@ def variant_job(job: tuple, variant: Variant) -> tuple:
 
 @dataclass(frozen=True)
 class RobustnessTrial:
-    """One final row (``table``, ``row``, ``seed``) at ``value`` metres under ``variant``."""
+    """One final row (``table``, ``row``, ``seed``) at ``value`` metres under ``variant``.
+
+    ``trial`` is kept without its record; ``support`` is what carried the box in the final
+    hold (:func:`robot.support.support`, read from the record) if it was lifted, else None.
+    """
 
     variant: str
     table: int
@@ -555,6 +560,7 @@ class RobustnessTrial:
     seed: int
     value: float
     trial: object
+    support: object = None
 
 
 def final_rows(result: ScenarioResult):
@@ -578,7 +584,9 @@ def robustness(name, seeds=GENERATION_SEEDS, variants=VARIANTS) -> list[Robustne
     plan = [(Variant("nominal"), row) for row in rows]
     plan += [(variant, row) for variant in variants for row in rows]
     trials = run_many([variant_job(row[4], variant) for variant, row in plan], "robustness")
-    return [RobustnessTrial(variant.name, table, row, seed, value, replace(result, record=None))
+    return [RobustnessTrial(variant.name, table, row, seed, value, replace(result, record=None),
+                            support(result.record, TRIAL_SETTINGS.min_hold)
+                            if result.success else None)
             for (variant, (table, row, seed, value, _)), result in zip(plan, trials, strict=True)]
 
 

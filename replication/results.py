@@ -375,27 +375,33 @@ def arrival_text(rows) -> str:
             "the second palm touched it (or by the end, if it never did).")
 
 
-def support_rows(result: ScenarioResult) -> list[dict]:
+def support_rows(result: ScenarioResult, robust=()) -> list[dict]:
     """``support.csv``: what carried every lifted box of the primary run, training (every seed,
-    every value the searches tried) and testing (:func:`robot.support.support`, over the
-    success test's final hold).
+    every value the searches tried) and testing, and of its final rows under the physics
+    variants (``robust``, :func:`~replication.experiments.robustness`'s trials; the nominal
+    ones are training and testing trials already), by :func:`robot.support.support` over the
+    success test's final hold.
 
     Per part: lifted trials; the smallest and the median palm friction capacity over the
     box's weight (each trial's smallest over its hold); trials in which an arm or the body
     touched the box in the hold, and the largest such normal force over the weight.
     """
-    parts = {"training": [t for run in result.training for t in run.results.values()],
-             "testing": [run.trial for run in result.testing]}
-    rows = []
-    for part, trials in parts.items():
-        held = [support(t.record, TRIAL_SETTINGS.min_hold) for t in trials
+    def held(trials):
+        return [support(t.record, TRIAL_SETTINGS.min_hold) for t in trials
                 if t.success and t.record is not None]
-        capacity = [h.palm_capacity for h in held]
-        touched = [h.arm_force for h in held if h.arm_contact > 0]
+
+    parts = {"training": held(t for run in result.training for t in run.results.values()),
+             "testing": held(run.trial for run in result.testing),
+             "physics variants": [r.support for r in robust
+                                  if r.variant != "nominal" and r.trial.success]}
+    rows = []
+    for part, supports in parts.items():
+        capacity = [h.palm_capacity for h in supports]
+        touched = [h.arm_force for h in supports if h.arm_contact > 0]
         rows.append({
-            "scenario": result.scenario.name, "trials": part, "lifted": len(held),
-            "palm_capacity_min": round(min(capacity), 2) if held else None,
-            "palm_capacity_median": round(float(np.median(capacity)), 2) if held else None,
+            "scenario": result.scenario.name, "trials": part, "lifted": len(supports),
+            "palm_capacity_min": round(min(capacity), 2) if supports else None,
+            "palm_capacity_median": round(float(np.median(capacity)), 2) if supports else None,
             "arm_or_body_contact": len(touched),
             "arm_or_body_force_max": round(max(touched), 3) if touched else None,
         })
@@ -408,11 +414,13 @@ def support_text(rows) -> str:
     if not held:
         return "No trial lifted a box."
     lifted = sum(r["lifted"] for r in held)
+    parts = ", ".join(f"{r['lifted']} {r['trials']}" for r in held)
     weakest = min(r["palm_capacity_min"] for r in held)
     touched = sum(r["arm_or_body_contact"] for r in held)
     forces = [r["arm_or_body_force_max"] for r in held if r["arm_or_body_force_max"] is not None]
-    text = (f"In every sample of the final hold of all {lifted} lifted trials, the palms' "
-            f"squeeze could hold at least {weakest:.1f} times the box's weight by friction; ")
+    text = (f"In every sample of the final hold of all {lifted} lifted trials ({parts}), the "
+            f"palms' squeeze could hold at least {weakest:.1f} times the box's weight by "
+            "friction; ")
     if not touched:
         return text + "no arm and not the body touched any of these boxes in the hold."
     return text + (f"an arm or the body touched the box in the hold in {touched} of them, "
@@ -608,7 +616,7 @@ def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
         tables["scene_sensitivity.csv"] += sensitivity_rows(cells, name)
         tables["scene_sensitivity_counts.csv"] += sensitivity_counts(cells, name)
         tables["palm_arrival.csv"] += arrival_rows(result)
-        tables["support.csv"] += support_rows(result)
+        tables["support.csv"] += support_rows(result, robustness(name, seeds))
         lines.append(effect_summary(result))
     tables["effect_lines.csv"] = lines
     return tables

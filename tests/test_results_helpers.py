@@ -254,7 +254,7 @@ def test_threshold_text_names_the_change_that_lifts_most():
 
 
 def test_support_rows_summarise_the_lifted_trials_and_skip_the_others():
-    from robot.support import GRAVITY
+    from robot.support import GRAVITY, support
     from tests.test_support import record
 
     def lifted(**kwargs):
@@ -267,16 +267,26 @@ def test_support_rows_summarise_the_lifted_trials_and_skip_the_others():
                 SimpleNamespace(results={0.1: outcome("no contact")}))
     testing = (SimpleNamespace(trial=lifted(left=1.0, right=1.0)),)
     result = SimpleNamespace(scenario=SCENARIOS["size"], training=training, testing=testing)
-    rows = {r["trials"]: r for r in rs.support_rows(result)}
+    variant = replace(failure("lifted"), success=True, reason="lifted")
+    robust = [RobustnessTrial("nominal", 2, 1, 0, 0.07, variant, support(record(), 1.0)),
+              RobustnessTrial("mass x 2", 2, 1, 0, 0.07, variant,
+                              support(record(left=0.5, right=0.5, arm=1.0), 1.0)),
+              RobustnessTrial("friction x 0.5", 2, 1, 0, 0.07, outcome("slipped"))]
+    rows = {r["trials"]: r for r in rs.support_rows(result, robust)}
     assert rows["training"]["lifted"] == 2
     assert rows["training"]["palm_capacity_min"] == round(4.0 / weight, 2)
     assert rows["training"]["palm_capacity_median"] == round(7.0 / weight, 2)
     assert rows["training"]["arm_or_body_contact"] == 1
     assert rows["training"]["arm_or_body_force_max"] == round(0.3 / weight, 3)
     assert rows["testing"]["lifted"] == 1 and rows["testing"]["arm_or_body_contact"] == 0
+    # the nominal physics' trials are training and testing trials already: not counted twice
+    assert rows["physics variants"]["lifted"] == 1
+    assert rows["physics variants"]["palm_capacity_min"] == round(1.0 / weight, 2)
+    assert rows["physics variants"]["arm_or_body_force_max"] == round(1.0 / weight, 3)
     text = rs.support_text(list(rows.values()))
-    assert "all 3 lifted trials" in text and f"{2.0 / weight:.1f} times" in text
-    assert "in 1 of them" in text
+    assert "all 4 lifted trials (2 training, 1 testing, 1 physics variants)" in text
+    assert f"{1.0 / weight:.1f} times" in text
+    assert "in 2 of them" in text and f"{1.0 / weight:.2f} times its weight" in text
     none = rs.support_rows(SimpleNamespace(scenario=SCENARIOS["size"], training=(),
                                            testing=()))
     assert rs.support_text(none) == "No trial lifted a box."
