@@ -484,6 +484,15 @@ def grip_index(record: TrialRecord) -> int | None:
     return int(apart[-1] + 1) if len(apart) else 0
 
 
+def final_hold(record: TrialRecord, min_hold: float) -> np.ndarray:
+    """``(n,)`` bool: the samples of the record's last ``min_hold`` seconds, on which
+    :func:`judge` judges the lift; none if the trial stopped early."""
+    t = record.times
+    if not len(t) or record.stopped:
+        return np.zeros(len(t), dtype=bool)
+    return t >= t[-1] - min_hold + 1e-9
+
+
 def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialResult:
     """Decide a recorded trial's outcome with ``settings``' thresholds (module docstring).
 
@@ -505,7 +514,7 @@ def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialRe
         reason = "penetrates at start" if record.penetrates else "unstable"
         return TrialResult(False, reason, nan, nan, nan, 0.0, 0.0, False, False,
                            record.violations, record)
-    t, f = record.times, record.pair
+    f = record.pair
     rise = record.box_position[:, 2] - record.start[2]
     in_palms = (f("box", "left hand") > 0) & (f("box", "right hand") > 0)
     touched = sum(f("box", c) for c in _ROBOT) > 0
@@ -516,9 +525,7 @@ def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialRe
     last_rest = np.flatnonzero(on_stand)
     last_rest = int(last_rest[-1]) if len(last_rest) else -1
     squeeze = (f("box", "left hand") + f("box", "right hand")) / 2
-    final = t >= t[-1] - s.min_hold + 1e-9
-    if record.stopped:
-        final[:] = False
+    final = final_hold(record, s.min_hold)
 
     grip = grip_index(record)
     slip = tilt = nan

@@ -19,9 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
-from robot.grasp import TrialRecord
+from robot.grasp import TrialRecord, _finite, final_hold
 
 #: m / s^2: MuJoCo's default gravity, which :mod:`robot.scene` keeps.
 GRAVITY = 9.81
@@ -47,14 +45,11 @@ class Support:
 def support(record: TrialRecord, min_hold: float) -> Support:
     """The :class:`Support` of ``record`` over its final ``min_hold`` seconds.
 
-    The hold is chosen as :func:`robot.grasp.judge` chooses it: the samples in the
-    last ``min_hold`` seconds, none if the trial stopped early.
+    The hold is :func:`robot.grasp.final_hold`, the samples the success test judges the
+    lift on; none if the trial stopped early. ``min_hold`` seconds must be positive.
     """
-    if not (isinstance(min_hold, (int, float, np.integer, np.floating))
-            and not isinstance(min_hold, bool) and np.isfinite(min_hold) and min_hold > 0):
-        raise ValueError(f"min_hold must be a positive number of seconds; got {min_hold!r}")
-    t = record.times
-    final = t >= t[-1] - min_hold + 1e-9 if len(t) and not record.stopped else t < -np.inf
+    _finite("min_hold", min_hold)
+    final = final_hold(record, min_hold)
     if not final.any():
         nan = float("nan")
         return Support(nan, nan, nan, 0)
