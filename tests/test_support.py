@@ -67,3 +67,9 @@ def test_a_box_lifted_by_the_palms_alone_needs_at_least_its_weight_in_palm_frict
                                                       * settings.record_every))
     assert held.arm_contact == 0.0
     assert held.palm_capacity >= 1.0
+
+
+def test_gravity_is_the_scenes_own():
+    from robot.grasp import scene_for
+
+    np.testing.assert_array_equal(scene_for().model.opt.gravity, [0.0, 0.0, -GRAVITY])
