@@ -200,7 +200,7 @@ class Development:
 
 
 def develop(database, target, *, learn, generate, limit, judge, reference, n_loops=80,
-            n_candidates=1, random_state=0):
+            n_candidates=1, random_state=0, models=None):
     """Run the mimesis loop (Inamura Sec. 4.2, steps 1-4) ``n_loops`` times.
 
     Parameters
@@ -226,6 +226,10 @@ def develop(database, target, *, learn, generate, limit, judge, reference, n_loo
         the lowest V is added; the paper generates one).
     random_state : int
         Seed; each candidate has its own stream.
+    models : optional
+        What ``learn(database)`` returns for D^0, when the caller has it already
+        (it calibrated the judge on them, say): the first loop starts from these
+        instead of learning them again. ``learn`` then runs once per accepted motion.
 
     A loop whose every candidate is rejected leaves the database and models as
     they were and is logged as such; the run always ends after ``n_loops``
@@ -240,7 +244,7 @@ def develop(database, target, *, learn, generate, limit, judge, reference, n_loo
         raise TypeError(f"limit must be a JointLimit, got {type(limit).__name__}")
     database = {name: list(motions) for name, motions in database.items()}
     sources = {name: ["observed"] * len(motions) for name, motions in database.items()}
-    models = learn(database)
+    models = learn(database) if models is None else models
     streams = np.random.SeedSequence(random_state).spawn(n_loops * n_candidates)
     records = []
     for loop in range(n_loops):

@@ -32,7 +32,8 @@ def averaged(models, target, rng):
     return generate(models.proto_symbols[target], n_samples=30, random_state=rng)
 
 
-def run(limit, n_loops=6, threshold=3.0):
+def run(limit, n_loops=6, threshold=3.0, learn=learn, given=False):
+    """The loop on the toy body; ``given``: D^0's models passed in (``models=``)."""
     database = behaviours()
     reference = np.mean(database["step"], axis=0)
     start = learn(database)
@@ -41,7 +42,8 @@ def run(limit, n_loops=6, threshold=3.0):
     r0 = recognize(first, start.proto_symbols).margin
     judge = Judge(alpha=1 / max(e0, 1e-3), beta=r0, threshold=threshold)
     return develop(database, "step", learn=learn, generate=averaged, limit=limit, judge=judge,
-                   reference=reference, n_loops=n_loops, random_state=1)
+                   reference=reference, n_loops=n_loops, random_state=1,
+                   models=start if given else None)
 
 
 def knee_limit(upper=0.7):
@@ -67,6 +69,26 @@ def test_with_a_limit_the_within_limit_fraction_rises_and_recognition_stays():
         for motion in motions[:2]:
             assert recognize(motion, result.models.proto_symbols).label == name
     assert result.sources["step"].count("self") == sum(r.accepted for r in result.records)
+
+
+def test_d0_models_passed_in_are_not_learnt_again_and_change_nothing():
+    calls = []
+
+    def counted(database):
+        calls.append(len(database["step"]))
+        return learn(database)
+
+    learnt = run(knee_limit(), learn=counted)
+    learnt_calls, calls[:] = list(calls), []
+    given = run(knee_limit(), learn=counted, given=True)
+    accepted = sum(r.accepted for r in given.records)
+    assert accepted >= 2
+    # the helper's own start (for the judge), develop's D^0, then one per accepted motion
+    assert learnt_calls == [6, 6, *range(7, 7 + accepted)]
+    assert calls == learnt_calls[1:] and calls.count(6) == 1
+    for a, b in zip(learnt.records, given.records, strict=True):
+        assert (a.accepted, a.judgement.value) == (b.accepted, b.judgement.value)
+        np.testing.assert_array_equal(a.executed, b.executed)
 
 
 def test_a_loop_that_rejects_everything_finishes_and_says_so():

@@ -86,14 +86,25 @@ def ga_generator(length, settings=LOOP_SETTINGS):
     return generate
 
 
-def calibrate(learned, target, limit, reference, length, n_runs=N_CALIBRATION):
-    """alpha = 1 / median E_theta, beta = median R of ``n_runs`` clipped GA motions from D^0."""
-    generate = ga_generator(length)
-    e, r = [], []
-    for seed in range(n_runs):
-        motion = limit.apply(generate(learned, target, np.random.default_rng(seed)))
-        e.append(generation_error(reference, motion))
-        r.append(recognize(motion, learned.proto_symbols).margin)
+@cached(depends=("replication.inamura.development_study",), data=(DATA_DIR,))
+def calibration_motions(target=STEP, n_runs=N_CALIBRATION):
+    """The GA motions from D^0's models that calibrate the judge, before any limit.
+
+    ``n_runs`` motions ``(l, 20)`` radians, seeds 0 to ``n_runs`` - 1, generated as
+    the loop generates (:func:`ga_generator`). Cached: the same motions serve every
+    learner and rule :func:`run` is asked for; only the limit applied to them differs.
+    """
+    train, _ = load_split()
+    generate = ga_generator(motion_length(train[target]))
+    learned = learn(train)
+    return [generate(learned, target, np.random.default_rng(seed)) for seed in range(n_runs)]
+
+
+def calibrate(motions, limit, reference, proto_symbols):
+    """``(alpha, beta)``: 1 / median E_theta and median R of ``motions`` clipped by ``limit``."""
+    clipped = [limit.apply(motion) for motion in motions]
+    e = [generation_error(reference, motion) for motion in clipped]
+    r = [recognize(motion, proto_symbols).margin for motion in clipped]
     return 1.0 / float(np.median(e)), float(np.median(r))
 
 
@@ -103,24 +114,24 @@ def max_knee_deg(motion):
 
 
 @cached(depends=("replication.inamura.development_study",), data=(DATA_DIR,))
-def run(n_loops=N_LOOPS, limit_deg=KNEE_LIMIT_DEG, rule="below", target=STEP, seed=SEED,
-        start=None):
+def run(n_loops=N_LOOPS, limit_deg=KNEE_LIMIT_DEG, rule="below", target=STEP, seed=SEED):
     """The loop end to end; returns ``(development, setup)``, setup a dict of what it used.
 
-    ``limit_deg`` None is a learner without a knee limit; ``start`` the models
-    learnt from D^0 (:func:`~replication.inamura.generation_study.learn`), to
-    reuse them between runs.
+    ``limit_deg`` None is a learner without a knee limit. The models learnt from
+    D^0 and the calibration's motions come from the results cache, so runs that
+    differ only in the limit, the rule or the loops share them.
     """
     train, held_out = load_split()
-    start = learn(train) if start is None else start
+    start = learn(train)
     reference = mean_motion(train[target])
     length = motion_length(train[target])
     limit = knee_limit(limit_deg) if limit_deg is not None else JointLimit.free(20)
-    alpha, beta = calibrate(start, target, limit, reference, length)
+    alpha, beta = calibrate(calibration_motions(target), limit, reference, start.proto_symbols)
     judge = Judge(alpha, beta, V_THRESHOLD, rule=rule)
     development = develop(train, target, learn=relearner(start, target),
                           generate=ga_generator(length), limit=limit, judge=judge,
-                          reference=reference, n_loops=n_loops, random_state=seed)
+                          reference=reference, n_loops=n_loops, random_state=seed,
+                          models=start)
     return development, {"start": start, "train": train, "held_out": held_out,
                          "reference": reference, "limit": limit, "judge": judge}
 

@@ -55,11 +55,13 @@ def load_split(behaviours=BEHAVIOURS):
     return split(load_all(behaviours))
 
 
+@cached(depends=("replication.inamura.generation_study",))
 def learn(train, **dhmm_params) -> Learned:
     """B_C and B_D (Inamura Eq. 10, 11) on ``{behaviour: [(T, 20) radians]}``.
 
     The elements and nodes of Chapter 9-10 (:data:`ELEMENT_PARAMS`, :data:`N_NODES`),
-    the codebook made of every behaviour learnt (the stepping included).
+    the codebook made of every behaviour learnt (the stepping included). Cached:
+    chapters 11 and 12 and each run of the mimesis loop learn D^0 once between them.
     """
     elements = MotionElements(**ELEMENT_PARAMS).fit(train)
     return Learned(elements, fit_proto_symbols(elements, train, N_NODES, **dhmm_params))
