@@ -90,8 +90,22 @@ def test_bad_input(data):
         recognition.split(data, 11)
     with pytest.raises(ValueError, match="codebook must be one of"):
         recognition.proto_symbols(data, codebook="everything")
-    with pytest.raises(ValueError, match="model must be 'discrete' or 'continuous'"):
+    with pytest.raises(ValueError, match=r"model must be one of \['discrete', 'continuous'\], "
+                                         "got 'neural'"):
         recognition.fold(data, 1, model="neural")
+    # named before any fold is learnt
+    with pytest.raises(ValueError, match="model must be one of .*got 'neural'"):
+        recognition.leave_one_out.uncached(data, model="neural")
+    with pytest.raises(ValueError, match="codebook must be one of .*got 'everything'"):
+        recognition.leave_one_out.uncached(data, codebook="everything")
+
+
+def test_a_fold_scored_with_its_cached_elements_is_the_fold(data, last_fold):
+    train, _ = recognition.split(data, N_REPETITIONS)
+    again = recognition.fold(data, N_REPETITIONS,
+                             elements=recognition.motion_elements(train, "observed"))
+    np.testing.assert_array_equal(again.log_likelihoods, last_fold.log_likelihoods)
+    assert again.labels == last_fold.labels
 
 
 def test_the_texts_reading_crawling_unknown(data):

@@ -1,4 +1,4 @@
-"""``python -m replication.inamura [--out DIR] [--jobs N]``: write data/results/inamura/."""
+"""``python -m replication.inamura [--out DIR]``: write data/results/inamura/."""
 
 import argparse
 
@@ -9,9 +9,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m replication.inamura",
                                      description="Inamura et al.: Table 1 and Fig. 8 results")
     parser.add_argument("--out", default=str(RESULTS_DIR), help="output directory")
-    parser.add_argument("--jobs", type=int, default=2, help="worker processes")
     args = parser.parse_args(argv)
-    for path in write(args.out, args.jobs):
+    for path in write(args.out):
         print(path)
 
 

@@ -16,12 +16,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from joblib import Parallel, delayed
 
 from mimesis import LeftToRightHMM, recognize
 from mimesis.discrete import fit_proto_symbols
 from mimesis.elements import MotionElements
-from replication.compute import cached
+from replication.compute import cached, parallel_map
 from robot.whole_body import KNOWN, UNKNOWN
 
 #: Our choices (the paper gives none): elements from 8-state, 3-mixture CHMMs (the
@@ -32,6 +31,8 @@ N_NODES = 10
 N_CONTINUOUS_STATES = 10
 INPUTS = KNOWN + (UNKNOWN,)
 CODEBOOKS = {"observed": KNOWN + (UNKNOWN,), "known": KNOWN}
+#: The models a fold is scored with.
+MODELS = ("discrete", "continuous")
 #: The paper's text (Sec. 5.1) treats (a)-(e) as known and crawling as unknown.
 TEXT_KNOWN = KNOWN[:5]
 
@@ -57,6 +58,23 @@ def split(data, holdout):
     return train, {b: seqs[holdout - 1] for b, seqs in data.items()}
 
 
+def _check(name, value, choices):
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {list(choices)}, got {value!r}")
+
+
+@cached(depends=("replication.inamura.recognition",))
+def motion_elements(train, codebook="observed", element_params=None) -> MotionElements:
+    """The motion elements learnt from ``train``'s ``codebook`` behaviours (:data:`CODEBOOKS`).
+
+    Cached: the chapter's looks at one fold read the elements :func:`leave_one_out`
+    learnt for it.
+    """
+    _check("codebook", codebook, CODEBOOKS)
+    return MotionElements(**(element_params or ELEMENT_PARAMS)).fit(
+        {b: train[b] for b in CODEBOOKS[codebook]})
+
+
 def proto_symbols(train, codebook="observed", n_nodes=N_NODES, element_params=None,
                   known=KNOWN):
     """The motion elements and the proto-symbols of ``known`` (default the six) of a training set.
@@ -64,10 +82,7 @@ def proto_symbols(train, codebook="observed", n_nodes=N_NODES, element_params=No
     ``known=TEXT_KNOWN`` gives the reading of the paper's text: five proto-symbols,
     crawling unknown.
     """
-    if codebook not in CODEBOOKS:
-        raise ValueError(f"codebook must be one of {list(CODEBOOKS)}, got {codebook!r}")
-    elements = MotionElements(**(element_params or ELEMENT_PARAMS)).fit(
-        {b: train[b] for b in CODEBOOKS[codebook]})
+    elements = motion_elements(train, codebook, element_params)
     return elements, fit_proto_symbols(elements, {b: train[b] for b in known}, n_nodes)
 
 
@@ -84,28 +99,44 @@ def score_fold(models, test, holdout, inputs=INPUTS):
                 tuple(r.label for r in results), np.array([r.margin for r in results]))
 
 
-def fold(data, holdout, model="discrete", codebook="observed"):
+def fold(data, holdout, model="discrete", codebook="observed", elements=None):
     """Train without repetition ``holdout`` and score it: a :class:`Fold`.
 
-    ``model`` is ``"discrete"`` (proto-symbols over motion elements) or
-    ``"continuous"`` (LeftToRightHMM on the joint angles; ``codebook`` unused).
+    ``model`` is ``"discrete"`` (proto-symbols over motion elements; ``elements``
+    the fold's :func:`motion_elements` when already learnt) or ``"continuous"``
+    (LeftToRightHMM on the joint angles; ``codebook`` and ``elements`` unused).
     """
-    if model not in ("discrete", "continuous"):
-        raise ValueError(f"model must be 'discrete' or 'continuous', got {model!r}")
+    _check("model", model, MODELS)
     train, test = split(data, holdout)
-    models = (proto_symbols(train, codebook)[1] if model == "discrete"
-              else continuous_models(train))
+    if model == "continuous":
+        models = continuous_models(train)
+    else:
+        if elements is None:
+            elements = motion_elements.uncached(train, codebook)
+        models = fit_proto_symbols(elements, {b: train[b] for b in KNOWN}, N_NODES)
     return score_fold(models, test, holdout)
 
 
 @cached(depends=("replication.inamura.recognition",))
-def leave_one_out(data, model="discrete", codebook="observed", holdouts=None, n_jobs=1):
-    """:func:`fold` for every repetition (or ``holdouts``), in ``n_jobs`` processes.
+def leave_one_out(data, model="discrete", codebook="observed", holdouts=None):
+    """:func:`fold` for every repetition (or ``holdouts``), over both cores or a Dask cluster.
 
-    Every fold is deterministic, so the result does not depend on ``n_jobs``.
+    The discrete folds' motion elements are learnt first, each kept in the results
+    cache (:func:`motion_elements`); every fold is deterministic, so the result does
+    not depend on the backend.
     """
-    holdouts = range(1, min(len(v) for v in data.values()) + 1) if holdouts is None else holdouts
-    return Parallel(n_jobs=n_jobs)(delayed(fold)(data, h, model, codebook) for h in holdouts)
+    holdouts = list(range(1, min(len(v) for v in data.values()) + 1) if holdouts is None
+                    else holdouts)
+    _check("model", model, MODELS)
+    _check("codebook", codebook, CODEBOOKS)
+    if model == "discrete":
+        elements = parallel_map(motion_elements, [(split(data, h)[0], codebook) for h in holdouts],
+                                desc=f"motion elements ({codebook})")
+    else:
+        elements = [None] * len(holdouts)
+    return parallel_map(fold, [(data, h, model, codebook, e) for h, e in zip(holdouts, elements,
+                                                                             strict=True)],
+                        desc=f"leave-one-out ({model})")
 
 
 def accuracy(folds):

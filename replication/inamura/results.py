@@ -40,11 +40,11 @@ def fold_rows(fold, paper=None, **extra):
     return rows
 
 
-def compute(data=None, n_jobs=2):
+def compute(data=None):
     """``{file name: rows}`` of every result file."""
     data = load_all(KNOWN + (UNKNOWN,)) if data is None else data
     paper = paper_table1()
-    folds = {v: leave_one_out(data, v[0], v[1] if v[1] != "none" else "observed", n_jobs=n_jobs)
+    folds = {v: leave_one_out(data, v[0], v[1] if v[1] != "none" else "observed")
              for v in VARIANTS}
     last = folds[VARIANTS[0]][-1]
     assert last.holdout == N_REPETITIONS
@@ -54,7 +54,7 @@ def compute(data=None, n_jobs=2):
             "nodes.csv": node_errors(data, swing_elements(data))}
 
 
-def write(out_dir=RESULTS_DIR, n_jobs=2):
+def write(out_dir=RESULTS_DIR):
     """Compute every result and write it under ``out_dir``; returns the paths.
 
     The folder is checked before computing, and the files are written as one set
@@ -62,5 +62,5 @@ def write(out_dir=RESULTS_DIR, n_jobs=2):
     files as they were.
     """
     out_dir = check_out_dir(out_dir)
-    tables = compute(n_jobs=n_jobs)
+    tables = compute()
     return write_results(out_dir, {name: csv_writer(rows) for name, rows in tables.items()})
