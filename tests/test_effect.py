@@ -125,8 +125,9 @@ def test_extrapolation_warns():
     with pytest.warns(UserWarning, match=r"effect \[0.5\] outside the trained range"):
         model.inverse(0.5)
     gp = EffectModel("gp").fit(PAIRS, 0.1 + 0.1 * C2)
-    with pytest.warns(UserWarning, match=r"effect \[0.5\] is not reached inside the trained "
-                                         r"range: the nearest prediction is"):
+    with pytest.warns(UserWarning, match=r"effect \[0.5\] outside the trained range"), \
+            pytest.warns(UserWarning, match=r"effect \[0.5\] is not reached inside the trained "
+                                            r"range: the nearest prediction is"):
         gp.inverse(0.5)
 
 

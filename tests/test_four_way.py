@@ -49,6 +49,9 @@ def _rows(effect_of):
     return rows
 
 
+# The linear and GP fits predict some training effects a little outside the observed
+# range, so the inverse says it extrapolates: true, and not what this test is about.
+@pytest.mark.filterwarnings("ignore:effect .* outside the trained range:UserWarning")
 @pytest.mark.parametrize("regressor", ["linear", "quadratic", "gp"])
 def test_two_output_inverse_round_trips_on_its_training_points(regressor):
     rows = _rows(lambda t: (0.07 + 0.13 * t[0] + 0.02 * t[0] * t[1], 0.6 + 0.2 * t[1]))

@@ -91,7 +91,8 @@ def test_a_bit_moves_less_than_much():
 
 def test_past_the_proto_symbol_is_extrapolation_and_eq8_refuses():
     space = height_space(durations=np.array([[2.0, 3.0], [3.0, 4.0]]))
-    with pytest.warns(UserWarning, match=r"'go higher' gives coefficients \[1.1.*extrapolating"):
+    with pytest.warns(UserWarning, match=r"'go higher' gives coefficients \[1.1.*extrapolating"), \
+            pytest.warns(UserWarning, match=r"c_2 = \[-0.1.*\] outside the trained range"):
         step = space.instruct("go higher", [1.0, 0.0])
     assert step.after[0] > 1 and step.after[1] < 0
     assert step.predicted_after[0] == pytest.approx(step.predicted_before[0] + 0.05)
@@ -141,7 +142,12 @@ def test_four_way_moves_toward_the_named_corner():
     for text, name, j, sign in [("go higher", "high_box", 1, 1), ("a bit smaller", "small_box",
                                                                   0, -1),
                                 ("much wider", "big_box", 0, 1), ("lower", "low_box", 1, -1)]:
-        step = space.instruct(text, start)
+        if text == "much wider":  # from the middle this leaves the demonstrated square
+            with pytest.warns(UserWarning, match="extrapolating beyond the demonstrated"), \
+                    pytest.warns(UserWarning, match=r"parameters \[\[1.2.*outside the trained"):
+                step = space.instruct(text, start)
+        else:
+            step = space.instruct(text, start)
         k = space.names.index(name)
         assert step.after[k] > start[k]
         change = step.predicted_after[j] - step.predicted_before[j]
