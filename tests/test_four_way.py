@@ -61,9 +61,14 @@ def test_two_output_inverse_round_trips_on_its_training_points(regressor):
     np.testing.assert_allclose(back, c, atol=1e-4)
 
 
-def test_regressors_without_enough_lifted_mixtures_are_left_out():
+def test_regressors_without_enough_lifted_mixtures_are_left_out(monkeypatch):
+    # Which regressors are fitted, not the fits (each GP fit refits it once per point):
+    # fit stands in as (its name, the lifted rows it was given).
+    monkeypatch.setattr(four_way, "fit", lambda rows, name: (
+        name, sum(r.effect is not None for r in rows)))
     rows = _rows(lambda t: (0.07 + 0.13 * t[0], 0.6 + 0.2 * t[1]))
-    assert set(four_way.learn(rows)) == {"linear", "quadratic", "gp"}
+    n = len(rows)
+    assert four_way.learn(rows) == {name: (name, n) for name in ("linear", "quadratic", "gp")}
     for k in (0, 1, 2, 3):
         rows[k] = four_way.GridRow(rows[k].parameters, rows[k].motion, None, {}, None, {}, None)
     assert set(four_way.learn(rows)) == {"linear", "gp"}  # 5 lifted: a quadratic needs 7
