@@ -11,14 +11,6 @@ READY  := $(VENV)/.installed
 JOBS   ?= 2
 CACHE  := $(or $(MIMESIS_CACHE),.cache)
 SCHEDULER ?=
-# The cores are shared out between processes (two notebooks at a time, two sweep workers,
-# two pytest workers); a BLAS or OpenMP thread pool in each process on top oversubscribes
-# them, and OpenBLAS's waiting threads take time from the other processes (a Gaussian
-# process fit beside one busy core: 5.8 s with two BLAS threads, 2.4 s with one). One
-# thread per process, unless set already; results are the same (tests/test_compute.py).
-export OPENBLAS_NUM_THREADS ?= 1
-export OMP_NUM_THREADS ?= 1
-export MKL_NUM_THREADS ?= 1
 ifneq ($(SCHEDULER),)
 export MIMESIS_SCHEDULER := $(SCHEDULER)
 endif
