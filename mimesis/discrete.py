@@ -22,8 +22,38 @@ from sklearn.exceptions import NotFittedError
 
 from .elements import _check_params, baum_welch, check_labels
 from .generation import time_normalise
-from .hmm import check_positive_integer, check_sequences
+from .hmm import (
+    check_positive_integer,
+    check_random_state,
+    check_real,
+    check_sampled_frames,
+    check_sequences,
+)
 from .left_to_right import even_segments, initial_self_transition, log_likelihood, viterbi
+
+
+def check_proto_symbol(self_transition, emission):
+    """Validate a left-to-right DHMM given as arrays; return them as float arrays.
+
+    ``self_transition`` is ``(N,)`` a_ii in [0, 1); ``emission`` ``(N, M)``, rows
+    non-negative and summing to 1. Raises ``ValueError`` naming the bad value.
+    """
+    a = np.asarray(self_transition, dtype=float)
+    b = np.asarray(emission, dtype=float)
+    if a.ndim != 1 or b.ndim != 2 or b.shape[0] != a.shape[0]:
+        raise ValueError(f"self_transition must be (N,) and emission (N, M); got shapes "
+                         f"{a.shape} and {b.shape}")
+    bad = np.flatnonzero(~((a >= 0) & (a < 1)))
+    if bad.size:
+        raise ValueError(f"self_transition of state {bad[0]} must lie in [0, 1), got {a[bad[0]]}")
+    if not np.isfinite(b).all() or (b < 0).any():
+        i, m = np.argwhere(~np.isfinite(b) | (b < 0))[0]
+        raise ValueError(f"emission[{i}, {m}] = {b[i, m]} is not a probability")
+    sums = b.sum(axis=1)
+    bad = np.flatnonzero(np.abs(sums - 1) > 1e-6)
+    if bad.size:
+        raise ValueError(f"emission row {bad[0]} sums to {sums[bad[0]]}, not 1")
+    return a, b
 
 
 class LeftToRightDHMM(BaseEstimator):
@@ -79,7 +109,8 @@ class LeftToRightDHMM(BaseEstimator):
     def _validate(self):
         _check_params(self)
         check_positive_integer("n_symbols", self.n_symbols)
-        if not 0 < self.emission_floor < 1.0 / self.n_symbols:
+        check_real("emission_floor", self.emission_floor, positive=True)
+        if not self.emission_floor < 1.0 / self.n_symbols:
             raise ValueError(f"emission_floor must lie in (0, 1/n_symbols), got "
                              f"{self.emission_floor!r}")
 
@@ -89,19 +120,11 @@ class LeftToRightDHMM(BaseEstimator):
 
     @classmethod
     def from_parameters(cls, emission, self_transition, **params):
-        """A model with ``(N, M)`` emission rows and ``(N,)`` a_ii in [0, 1), untrained."""
-        emission = np.asarray(emission, dtype=float)
-        self_transition = np.asarray(self_transition, dtype=float)
-        if emission.ndim != 2 or self_transition.shape != (len(emission),):
-            raise ValueError(f"emission must be (N, M) and self_transition (N,), got "
-                             f"{emission.shape} and {self_transition.shape}")
-        if not np.allclose(emission.sum(axis=1), 1.0) or (emission < 0).any():
-            raise ValueError(f"emission rows must be probabilities summing to 1, got sums "
-                             f"{emission.sum(axis=1)}")
-        bad = np.flatnonzero((self_transition < 0) | (self_transition >= 1))
-        if bad.size:
-            raise ValueError(f"self_transition of state {bad[0]} must lie in [0, 1), got "
-                             f"{self_transition[bad[0]]}")
+        """A model with ``(N, M)`` emission rows and ``(N,)`` a_ii in [0, 1), untrained.
+
+        Raises ``ValueError`` naming a bad entry (:func:`check_proto_symbol`).
+        """
+        self_transition, emission = check_proto_symbol(self_transition, emission)
         model = cls(n_states=len(emission), n_symbols=emission.shape[1], **params)
         model._validate()
         model.emission_, model.self_transition_ = emission, self_transition
@@ -129,9 +152,16 @@ class LeftToRightDHMM(BaseEstimator):
     def fit(self, sequences):
         """Baum-Welch (B_D, Eq. 10) on a list of ``(T_k,)`` int label arrays, each T_k >= N."""
         self._validate()
+        warm = self.warm_start and hasattr(self, "emission_")
+        if warm:
+            for name, fitted in zip(("n_states", "n_symbols"), self.emission_.shape, strict=True):
+                if getattr(self, name) != fitted:
+                    raise ValueError(f"warm_start: {name} = {getattr(self, name)} does not match "
+                                     f"the fitted emission_ of shape {self.emission_.shape}; set "
+                                     f"{name}={fitted} or warm_start=False")
         sequences = self._check_sequences(sequences)
         n, m = self.n_states, self.n_symbols
-        if self.warm_start and hasattr(self, "emission_"):
+        if warm:
             stay = self.self_transition_
         else:
             counts = np.array([np.bincount(part, minlength=m)
@@ -184,11 +214,17 @@ class LeftToRightDHMM(BaseEstimator):
         return viterbi(self._log_b(labels), self.self_transition_)
 
     def sample(self, n_sequences=1, random_state=None):
-        """Label sequences ``[(T_k,) int]``: each state a geometric number of frames, then exit."""
+        """Label sequences ``[(T_k,) int]``: each state a geometric number of frames, then exit.
+
+        Raises ``ValueError`` when they would be more than
+        :data:`mimesis.hmm.MAX_SAMPLED_FRAMES` frames in all.
+        """
         self._check_fitted()
         check_positive_integer("n_sequences", n_sequences)
-        rng = np.random.default_rng(self.random_state if random_state is None else random_state)
+        rng = check_random_state(self.random_state if random_state is None else random_state)
         stays = rng.geometric(1.0 - self.self_transition_, size=(n_sequences, self.n_states))
+        check_sampled_frames(stays.sum(), f"{n_sequences} sampled label sequences",
+                             self.self_transition_)
         cumulative = np.cumsum(self.emission_, axis=1)
         out = []
         for stay in stays:
@@ -207,6 +243,8 @@ class ProtoSymbol:
     """
 
     def __init__(self, elements, dhmm):
+        if not isinstance(dhmm, LeftToRightDHMM):
+            raise TypeError(f"dhmm must be a fitted LeftToRightDHMM, got {dhmm!r:.80}")
         dhmm._check_fitted()
         if dhmm.n_symbols != elements.n_elements_:
             raise ValueError(f"the DHMM has {dhmm.n_symbols} symbols, the motion elements "
@@ -224,15 +262,25 @@ class ProtoSymbol:
     @classmethod
     def fit(cls, elements, sequences, n_states=10, **params):
         """Quantise ``(T_k, D)`` motions and train a DHMM of ``n_states`` on their labels."""
-        labels = [elements.quantize(s) for s in sequences]
+        labels = [elements.quantize(s) for s in check_sequences(sequences)]
         dhmm = LeftToRightDHMM(n_states, elements.n_elements_, **params).fit(labels)
         return cls(elements, dhmm)
 
 
 def fit_proto_symbols(elements, sequences_by_behaviour, n_states=10, **params):
     """``{behaviour: ProtoSymbol}``, one DHMM per behaviour over the shared elements."""
+    if not isinstance(sequences_by_behaviour, dict):
+        raise TypeError("sequences_by_behaviour must be a dict behaviour -> list of (T, D) "
+                        f"arrays, got {type(sequences_by_behaviour).__name__}")
     return {b: ProtoSymbol.fit(elements, seqs, n_states, **params)
             for b, seqs in sequences_by_behaviour.items()}
+
+
+def check_is_proto_symbol(proto_symbol):
+    """Raise ``TypeError`` unless ``proto_symbol`` is a :class:`ProtoSymbol`."""
+    if not isinstance(proto_symbol, ProtoSymbol):
+        raise TypeError(f"proto_symbol must be a mimesis.discrete.ProtoSymbol, got "
+                        f"{proto_symbol!r:.80}")
 
 
 def generate_by_averaging(proto_symbol, n_samples=30, random_state=None):
@@ -242,6 +290,7 @@ def generate_by_averaging(proto_symbol, n_samples=30, random_state=None):
     decoded to the element means; all are resampled to T_u, the rounded mean
     sampled length (:func:`mimesis.generation.time_normalise`), and averaged.
     """
+    check_is_proto_symbol(proto_symbol)
     check_positive_integer("n_samples", n_samples)
     labels = proto_symbol.dhmm.sample(n_samples, random_state)
     lengths = np.array([len(s) for s in labels])
@@ -255,7 +304,7 @@ def generate_by_averaging(proto_symbol, n_samples=30, random_state=None):
 def mean_motion(sequences, n_frames=None):
     """The time-normalised mean of ``(T_k, D)`` motions (theta_in of Eq. 12): ``(n_frames, D)``.
 
-    ``n_frames`` defaults to the rounded mean length.
+    ``n_frames`` (a positive integer) defaults to the rounded mean length.
     """
     sequences = check_sequences(sequences)
     lengths = np.array([len(s) for s in sequences])
@@ -272,7 +321,7 @@ def generation_error(theta_in, theta_out):
     ``theta_out`` is first time-normalised to the length of ``theta_in``
     (both ``(T, D)``, same D), so the integral is over the same 0..T.
     """
-    theta_in, theta_out = check_sequences([theta_in, theta_out])
+    theta_in, theta_out = check_sequences([theta_in, theta_out], names=("theta_in", "theta_out"))
     resampled = (theta_out if len(theta_out) == len(theta_in) else
                  time_normalise(theta_out[None], [len(theta_out)], len(theta_in))[0])
     return float(np.mean(np.linalg.norm(theta_in - resampled, axis=1)))

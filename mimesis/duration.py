@@ -7,6 +7,8 @@ and the generated motion's length T_u is the rounded mean of ``n_samples``
 sample lengths (Eq. 12).
 """
 
+from collections.abc import Iterable
+
 import numpy as np
 
 from .generation import generate
@@ -33,4 +35,6 @@ def length_sd(model, n_samples):
 
 def generated_lengths(model, n_samples, seeds):
     """Length in frames of the motion :func:`~mimesis.generate` makes with each seed, ``(S,)``."""
+    if not isinstance(seeds, Iterable):
+        raise TypeError(f"seeds must be an iterable of random states, got {seeds!r}")
     return np.array([len(generate(model, n_samples, random_state=s)) for s in seeds])

@@ -132,7 +132,7 @@ class EffectModel(RegressorMixin, BaseEstimator):
                              f"{effects.shape}")
         if not np.all(np.isfinite(effects)):
             raise ValueError(f"effects must be finite, got {effects.tolist()}")
-        return effects
+        return effects[:, 0] if effects.ndim == 2 and effects.shape[1] == 1 else effects
 
     @staticmethod
     def _ranges(values):
@@ -141,11 +141,15 @@ class EffectModel(RegressorMixin, BaseEstimator):
     # -- fitting -------------------------------------------------------------------------
 
     def fit(self, coefficients, effects):
-        """Fit on 2-D coefficients (class docstring) and ``(n,)`` or ``(n, k)`` effects."""
+        """Fit on 2-D coefficients (class docstring) and ``(n,)`` or ``(n, k)`` effects.
+
+        An ``(n, 1)`` column is one effect, as ``(n,)``.
+        """
         if self.regressor not in REGRESSORS:
             raise ValueError(f"unknown regressor {self.regressor!r}; choose one of {REGRESSORS}")
         family = Segment() if self.family is None else self.family
-        if not all(hasattr(family, a) for a in ("coefficients", "parameters", "n_parameters")):
+        if isinstance(family, type) or not all(
+                hasattr(family, a) for a in ("coefficients", "parameters", "n_parameters")):
             raise ValueError(f"family must be a mimesis.family family, got {family!r}")
         t = self._to_parameters(coefficients, family)
         effects = self._check_effects(effects, len(t))

@@ -22,8 +22,15 @@ import numpy as np
 from hmmlearn.stats import log_multivariate_normal_density
 from scipy.cluster.vq import ClusterError, kmeans2
 from sklearn.base import BaseEstimator, clone
+from sklearn.utils.validation import check_is_fitted
 
-from .hmm import check_positive_integer, check_sequences
+from .hmm import (
+    _overflow_error,
+    check_positive_integer,
+    check_random_state,
+    check_real,
+    check_sequences,
+)
 from .left_to_right import (
     even_segments,
     forward_backward_many,
@@ -79,6 +86,7 @@ def baum_welch(log_emissions, m_step, self_transition, n_iter, tol):
 def _check_params(estimator):
     for name in ("n_states", "n_iter"):
         check_positive_integer(name, getattr(estimator, name))
+    check_real("tol", estimator.tol, positive=False)
 
 
 class MixtureCHMM(BaseEstimator):
@@ -95,7 +103,7 @@ class MixtureCHMM(BaseEstimator):
         applied at the start and after every M-step.
     n_iter, tol : int, float
         At most ``n_iter`` EM iterations; stop when the log-likelihood gains < ``tol`` nats.
-    random_state : int or None
+    random_state : int, numpy Generator or None
         Seed of the k-means start.
 
     Attributes
@@ -130,11 +138,14 @@ class MixtureCHMM(BaseEstimator):
         pooled = even_segments(sequences, n)
         D = sequences[0].shape[1]
         means, variances, weights = np.empty((n, m, D)), np.empty((n, m, D)), np.empty((n, m))
-        rng = np.random.default_rng(self.random_state)
+        rng = check_random_state(self.random_state)
         for i, frames in enumerate(pooled):
             if len(frames) < m:
                 raise ValueError(f"state {i} starts with {len(frames)} frames, fewer than the "
                                  f"{m} Gaussians of its mixture")
+            with np.errstate(over="ignore"):
+                if not np.all(np.isfinite(frames.var(axis=0))):
+                    raise _overflow_error(sequences)
             distinct = len(np.unique(frames, axis=0))
             try:
                 if distinct < m:
@@ -153,22 +164,35 @@ class MixtureCHMM(BaseEstimator):
         self.variances_ = np.maximum(variances, self.variance_floor)
         return initial_self_transition(sequences, n)
 
-    def _log_components(self, X):
-        """log c_ij N_ij(x_t): ``(T, N, m)``."""
+    def _log_components(self, X, sequences):
+        """log c_ij N_ij(x_t): ``(T, N, m)``; ``X`` holds the frames of ``sequences``."""
         n, m, D = self.means_.shape
         dens = diagonal_log_density(X, self.means_.reshape(-1, D), self.variances_.reshape(-1, D))
+        if not np.all(np.isfinite(dens)):
+            raise _overflow_error(sequences)
         return dens.reshape(len(X), n, m) + np.log(self.weights_)
 
     def log_emission(self, X):
-        """log b_i(x_t) (Eq. 7) of a ``(T, D)`` sequence: ``(T, N)``."""
-        return _logsumexp(self._log_components(X), axis=2)[..., 0]
+        """log b_i(x_t) (Eq. 7) of a ``(T, D)`` sequence: ``(T, N)``.
+
+        Raises ``NotFittedError`` before :meth:`fit`.
+        """
+        check_is_fitted(self, "self_transition_",
+                        msg="this MixtureCHMM is not fitted yet: call fit()")
+        (X,) = check_sequences([X])
+        if X.shape[1] != self.means_.shape[2]:
+            raise ValueError(f"sequence has {X.shape[1]} columns, the model "
+                             f"{self.means_.shape[2]}")
+        return _logsumexp(self._log_components(X, [X]), axis=2)[..., 0]
+
+    def _check_params(self):
+        _check_params(self)
+        check_positive_integer("n_mix", self.n_mix)
+        check_real("variance_floor", self.variance_floor, positive=True)
 
     def fit(self, sequences):
         """Baum-Welch on a list of ``(T_k, D)`` arrays, each at least N frames."""
-        _check_params(self)
-        check_positive_integer("n_mix", self.n_mix)
-        if not self.variance_floor > 0:
-            raise ValueError(f"variance_floor must be > 0, got {self.variance_floor!r}")
+        self._check_params()
         sequences = check_sequences(sequences, min_length=self.n_states)
         stay = self._initialise(sequences)
         frames = np.concatenate(sequences)
@@ -176,7 +200,7 @@ class MixtureCHMM(BaseEstimator):
         components = []  # log c_ij N_ij(x_t) of every frame, (sum T_k, N, m)
 
         def log_emissions():
-            components[:] = [self._log_components(frames)]
+            components[:] = [self._log_components(frames, sequences)]
             return np.split(_logsumexp(components[0], axis=2)[..., 0], splits)
 
         def m_step(posteriors):
@@ -203,11 +227,10 @@ class MixtureCHMM(BaseEstimator):
         return self
 
     def score(self, sequence):
-        """log P(O) (nats) of one ``(T, D)`` sequence, forward with the exit."""
-        (sequence,) = check_sequences([sequence])
-        if sequence.shape[1] != self.means_.shape[2]:
-            raise ValueError(f"sequence has {sequence.shape[1]} columns, the model "
-                             f"{self.means_.shape[2]}")
+        """log P(O) (nats) of one ``(T, D)`` sequence, forward with the exit.
+
+        Raises ``NotFittedError`` before :meth:`fit`.
+        """
         return log_likelihood(self.log_emission(sequence), self.self_transition_)
 
 
@@ -239,16 +262,25 @@ class MotionElements(BaseEstimator):
         self.tol = tol
 
     def fit(self, sequences_by_behaviour):
-        """Train one MixtureCHMM per behaviour: ``{behaviour: [(T_k, D) arrays]}``."""
+        """Train one MixtureCHMM per behaviour: ``{behaviour: [(T_k, D) arrays]}``.
+
+        A bad sequence raises the error of :func:`mimesis.hmm.check_sequences`,
+        prefixed with its behaviour.
+        """
         if not isinstance(sequences_by_behaviour, dict) or not sequences_by_behaviour:
             raise ValueError("sequences_by_behaviour must be a non-empty dict behaviour -> "
                              f"list of (T, D) arrays, got {type(sequences_by_behaviour).__name__}")
-        dims = {b: np.shape(s[0])[-1] if len(s) else None
-                for b, s in sequences_by_behaviour.items()}
+        self._chmm()._check_params()
+        checked = {}
+        for b, seqs in sequences_by_behaviour.items():
+            try:
+                checked[b] = check_sequences(seqs, min_length=self.n_states)
+            except (TypeError, ValueError) as error:
+                raise type(error)(f"behaviour {b!r}: {error}") from None
+        dims = {b: s[0].shape[1] for b, s in checked.items()}
         if len(set(dims.values())) != 1:
             raise ValueError(f"behaviours have different numbers of columns: {dims}")
-        return self._assemble({b: self._chmm().fit(seqs)
-                               for b, seqs in sequences_by_behaviour.items()})
+        return self._assemble({b: self._chmm().fit(seqs) for b, seqs in checked.items()})
 
     def refit(self, behaviour, sequences):
         """A new MotionElements: ``behaviour``'s CHMM refit on ``sequences`` (list of
@@ -327,9 +359,12 @@ def check_labels(labels, n_symbols, name="labels"):
     if array.ndim != 1 or not len(array):
         raise ValueError(f"{name} must be a non-empty 1-D sequence, got shape {array.shape}")
     if not np.issubdtype(array.dtype, np.integer):
-        if not (np.issubdtype(array.dtype, np.floating) and np.all(array == np.round(array))):
+        if not np.issubdtype(array.dtype, np.floating):
             raise ValueError(f"{name} must be integers, got {array.dtype} values such as "
                              f"{array[0]!r}")
+        bad = np.flatnonzero(~np.isfinite(array) | (array != np.round(array)))
+        if bad.size:
+            raise ValueError(f"{name} must be integers, got {array[bad[0]]} at index {bad[0]}")
         array = array.astype(int)
     bad = np.flatnonzero((array < 0) | (array >= n_symbols))
     if bad.size:

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .hmm import check_fitted, check_positive_integer, sample_paths
+from .hmm import check_fitted, check_positive_integer, check_random_state, sample_paths
 
 
 def time_normalise(outputs, lengths, n_frames):
@@ -11,9 +11,18 @@ def time_normalise(outputs, lengths, n_frames):
     ``outputs`` is ``(K, T_max, D)`` with sequence k valid on its first
     ``lengths[k]`` frames; frame t of the result is sequence k at time
     t (T_k - 1) / (n_frames - 1), so first and last frames map onto each other.
-    Returns ``(K, n_frames, D)``.
+    Returns ``(K, n_frames, D)``. Raises ``ValueError`` unless ``n_frames`` is a
+    positive integer and each length an integer in 1..T_max.
     """
+    check_positive_integer("n_frames", n_frames)
     lengths = np.asarray(lengths)
+    if lengths.shape != (len(outputs),) or not np.issubdtype(lengths.dtype, np.integer):
+        raise ValueError(f"lengths must be {len(outputs)} integers, one per sequence of outputs, "
+                         f"got {lengths.dtype} values of shape {lengths.shape}")
+    bad = np.flatnonzero((lengths < 1) | (lengths > outputs.shape[1]))
+    if bad.size:
+        raise ValueError(f"lengths[{bad[0]}] = {lengths[bad[0]]} must lie in "
+                         f"1..{outputs.shape[1]}, the frames of outputs")
     if n_frames == 1:
         return outputs[:, :1]
     source = np.linspace(0.0, 1.0, n_frames)[None, :] * (lengths[:, None] - 1)
@@ -34,7 +43,7 @@ def sample_normalised(model, n_samples=30, random_state=None):
     """
     check_fitted(model)
     check_positive_integer("n_samples", n_samples)
-    rng = np.random.default_rng(model.random_state if random_state is None else random_state)
+    rng = check_random_state(model.random_state if random_state is None else random_state)
     outputs, lengths = sample_paths(model, n_samples, rng)
     normalised = time_normalise(outputs, lengths, int(round(lengths.mean())))
     return [out[:n] for out, n in zip(outputs, lengths, strict=True)], normalised

@@ -28,31 +28,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .discrete import check_is_proto_symbol, check_proto_symbol
+from .hmm import check_positive_integer, check_random_state, check_real
 from .left_to_right import _forward, log_likelihood, viterbi
-
-
-def check_proto_symbol(self_transition, emission):
-    """Validate a left-to-right DHMM given as arrays; return them as float arrays.
-
-    ``self_transition`` is ``(N,)`` a_ii in [0, 1); ``emission`` ``(N, M)``, rows
-    non-negative and summing to 1. Raises ``ValueError`` naming the bad value.
-    """
-    a = np.asarray(self_transition, dtype=float)
-    b = np.asarray(emission, dtype=float)
-    if a.ndim != 1 or b.ndim != 2 or b.shape[0] != a.shape[0]:
-        raise ValueError(f"self_transition must be (N,) and emission (N, M); got shapes "
-                         f"{a.shape} and {b.shape}")
-    bad = np.flatnonzero(~((a >= 0) & (a < 1)))
-    if bad.size:
-        raise ValueError(f"self_transition of state {bad[0]} must lie in [0, 1), got {a[bad[0]]}")
-    if not np.isfinite(b).all() or (b < 0).any():
-        i, m = np.argwhere(~np.isfinite(b) | (b < 0))[0]
-        raise ValueError(f"emission[{i}, {m}] = {b[i, m]} is not a probability")
-    sums = b.sum(axis=1)
-    bad = np.flatnonzero(np.abs(sums - 1) > 1e-6)
-    if bad.size:
-        raise ValueError(f"emission row {bad[0]} sums to {sums[bad[0]]}, not 1")
-    return a, b
 
 
 def _check_length(length, n_states):
@@ -194,26 +172,26 @@ class GeneticSettings:
     mutation_rate: float | None = None
 
     def __post_init__(self):
-        def positive_int(name, value, low=1):
-            if not (isinstance(value, int | np.integer) and value >= low):
-                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
-
-        positive_int("population_size", self.population_size, 2)
-        positive_int("n_generations", self.n_generations)
-        positive_int("patience", self.patience)
-        positive_int("tournament_size", self.tournament_size)
+        for name in ("population_size", "n_generations", "patience", "tournament_size",
+                     "n_elite"):
+            check_positive_integer(name, getattr(self, name))
+        if self.population_size < 2:
+            raise ValueError(f"population_size must be an integer >= 2, got "
+                             f"{self.population_size!r}")
         if self.tournament_size > self.population_size:
             raise ValueError(f"tournament_size {self.tournament_size} exceeds the population "
                              f"of {self.population_size}")
-        if not (isinstance(self.n_elite, int | np.integer)
-                and 1 <= self.n_elite < self.population_size):
+        if not self.n_elite < self.population_size:
             raise ValueError(f"n_elite must be an integer in [1, population_size) (elitism keeps "
                              f"the best fitness from decreasing), got {self.n_elite!r}")
-        if not 0 <= self.crossover_rate <= 1:
+        check_real("crossover_rate", self.crossover_rate, positive=False)
+        if not self.crossover_rate <= 1:
             raise ValueError(f"crossover_rate must lie in [0, 1], got {self.crossover_rate!r}")
-        if self.mutation_rate is not None and not 0 < self.mutation_rate <= 1:
-            raise ValueError(f"mutation_rate must lie in (0, 1] or be None, "
-                             f"got {self.mutation_rate!r}")
+        if self.mutation_rate is not None:
+            check_real("mutation_rate", self.mutation_rate, positive=True)
+            if not self.mutation_rate <= 1:
+                raise ValueError(f"mutation_rate must lie in (0, 1] or be None, "
+                                 f"got {self.mutation_rate!r}")
 
 
 @dataclass(frozen=True)
@@ -279,8 +257,8 @@ def genetic_search(self_transition, emission, length, settings=None, random_stat
     relative position, elitism (see :class:`GeneticSettings`). The initial
     population is sampled from the model along random admissible paths.
     Seeded by ``random_state`` (int, Generator or None). Returns a
-    :class:`GeneticResult`. Raises ``ValueError`` for bad settings or a
-    ``length`` below the number of nodes.
+    :class:`GeneticResult`. Raises ``ValueError`` for bad settings, a bad
+    ``random_state`` or a ``length`` below the number of nodes.
     """
     settings = GeneticSettings() if settings is None else settings
     if not isinstance(settings, GeneticSettings):
@@ -288,7 +266,7 @@ def genetic_search(self_transition, emission, length, settings=None, random_stat
     a, b = check_proto_symbol(self_transition, emission)
     n_states = len(a)
     _check_length(length, n_states)
-    rng = np.random.default_rng(random_state)
+    rng = check_random_state(random_state)
     n = settings.population_size
     cumulative = np.cumsum(b, axis=1)
     rate = 1.0 / length if settings.mutation_rate is None else settings.mutation_rate
@@ -333,12 +311,12 @@ def genetic_search(self_transition, emission, length, settings=None, random_stat
 def generate_by_ga(proto_symbol, length, settings=None, random_state=None):
     """A ``(length, D)`` motion from a proto symbol by GA (Inamura Sec. 3.3).
 
-    ``proto_symbol`` has ``.dhmm`` (fitted ``self_transition_``, ``emission_``)
-    and ``.elements`` (``decode(labels)`` -> element means), as
-    :class:`mimesis.discrete.ProtoSymbol`. The GA's best label sequence is
-    decoded frame by frame to its elements' means (no smoothing: the motion is
-    piecewise constant at the sampling rate). Returns ``(motion, GeneticResult)``.
+    ``proto_symbol`` is a :class:`mimesis.discrete.ProtoSymbol` (else ``TypeError``).
+    The GA's best label sequence is decoded frame by frame to its elements' means
+    (no smoothing: the motion is piecewise constant at the sampling rate). Returns
+    ``(motion, GeneticResult)``.
     """
+    check_is_proto_symbol(proto_symbol)
     dhmm = proto_symbol.dhmm
     result = genetic_search(dhmm.self_transition_, dhmm.emission_, length, settings, random_state)
     return proto_symbol.elements.decode(result.labels), result

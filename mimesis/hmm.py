@@ -7,6 +7,7 @@ recursions of :mod:`mimesis.left_to_right`, with hmmlearn's Gaussian log-densiti
 """
 
 import numbers
+from collections.abc import Iterable
 
 import numpy as np
 from hmmlearn.stats import log_multivariate_normal_density
@@ -27,44 +28,52 @@ longest (n_sequences x T_max; 800 MB of float64 outputs at D = 20): a state with
 to 1 would otherwise ask for an output array of tens of GiB."""
 
 
-def check_sequences(sequences, min_length=1):
+def check_sequences(sequences, min_length=1, names=None):
     """Validate a list of ``(T_k, D)`` arrays and return them as float arrays.
 
-    Raises ``ValueError`` naming the sequence index (and the frame and column of a
-    non-finite value) when a sequence is not 2-D with at least one column, has no
-    frames or fewer than ``min_length`` (the model's number of states), has a
-    different number of columns from the first, or holds NaN / inf.
+    Raises ``TypeError`` when ``sequences`` is not a list (or other iterable) of
+    arrays, and ``ValueError`` naming the sequence (``names[k]``, by default
+    "sequence k"; and the frame and column of a non-finite value) when a sequence
+    is not numeric, not 2-D with at least one column, has no frames or fewer than
+    ``min_length`` (the model's number of states), has a different number of
+    columns from the first, or holds NaN / inf.
     """
     if isinstance(sequences, np.ndarray) and sequences.ndim == 2:
         raise ValueError(
             "sequences must be a list of (T_k, D) arrays, got one 2-D array of shape "
             f"{sequences.shape}; wrap a single sequence in a list"
         )
-    sequences = [np.asarray(s, dtype=float) for s in sequences]
+    if isinstance(sequences, dict | str | bytes) or not isinstance(sequences, Iterable):
+        raise TypeError("sequences must be a list of (T_k, D) arrays, got "
+                        f"{type(sequences).__name__}")
+    sequences = list(sequences)
+    names = [f"sequence {k}" for k in range(len(sequences))] if names is None else names
+    for k, seq in enumerate(sequences):
+        try:
+            sequences[k] = np.asarray(seq, dtype=float)
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"{names[k]} is not a numeric (T_k, D) array: {error}") from None
     if not sequences:
         raise ValueError("sequences is empty: need at least one (T_k, D) array")
     n_features = None
-    for k, seq in enumerate(sequences):
+    for name, seq in zip(names, sequences, strict=True):
         if seq.ndim != 2 or seq.shape[1] == 0:
-            raise ValueError(f"sequence {k} must be 2-D (T_k, D) with D >= 1, got shape "
-                             f"{seq.shape}")
+            raise ValueError(f"{name} must be 2-D (T_k, D) with D >= 1, got shape {seq.shape}")
         if n_features is None:
             n_features = seq.shape[1]
         if seq.shape[1] != n_features:
-            raise ValueError(
-                f"sequence {k} has {seq.shape[1]} columns, sequence 0 has {n_features}"
-            )
+            raise ValueError(f"{name} has {seq.shape[1]} columns, {names[0]} has {n_features}")
         if seq.shape[0] == 0:
-            raise ValueError(f"sequence {k} has no frames")
+            raise ValueError(f"{name} has no frames")
         if seq.shape[0] < min_length:
             raise ValueError(
-                f"sequence {k} has {seq.shape[0]} frames, fewer than the {min_length} "
+                f"{name} has {seq.shape[0]} frames, fewer than the {min_length} "
                 "states of the model"
             )
         bad = np.argwhere(~np.isfinite(seq))
         if bad.size:
             t, d = bad[0]
-            raise ValueError(f"sequence {k} has a non-finite value {seq[t, d]} at frame {t}, "
+            raise ValueError(f"{name} has a non-finite value {seq[t, d]} at frame {t}, "
                              f"column {d}")
     return sequences
 
@@ -83,11 +92,45 @@ def check_positive_integer(name, value):
         raise ValueError(f"{name} must be a positive integer, got {value!r}")
 
 
-def _check_real(name, value, positive):
+def check_real(name, value, positive):
+    """Raise ``ValueError`` naming ``name`` unless ``value`` is a finite real number (not a
+    bool), ``> 0`` if ``positive`` and ``>= 0`` otherwise."""
     if (isinstance(value, bool) or not isinstance(value, numbers.Real)
             or not np.isfinite(value) or value < 0 or (positive and value == 0)):
         kind = "positive" if positive else "non-negative"
         raise ValueError(f"{name} must be a finite {kind} number, got {value!r}")
+
+
+
+
+def check_random_state(value, name="random_state"):
+    """``numpy.random.default_rng(value)``, after checking that ``value`` is a seed numpy takes.
+
+    ``value`` is None (fresh entropy), a non-negative int (not a bool) or a numpy
+    ``Generator`` (used as is), ``BitGenerator``, ``SeedSequence`` or ``RandomState``;
+    anything else raises ``ValueError`` naming ``name`` and the value.
+    """
+    generators = (np.random.Generator, np.random.BitGenerator, np.random.SeedSequence,
+                  np.random.RandomState)
+    if not (value is None or isinstance(value, generators)
+            or (isinstance(value, numbers.Integral) and not isinstance(value, bool)
+                and value >= 0)):
+        raise ValueError(f"{name} must be None, a non-negative integer or a numpy Generator, "
+                         f"got {value!r}")
+    return np.random.default_rng(value)
+
+
+def check_sampled_frames(n_frames, what, self_transition):
+    """Raise ``ValueError`` naming the longest-lived state when a draw of ``n_frames`` frames
+    (``what``, e.g. "3 sampled sequences") is more than :data:`MAX_SAMPLED_FRAMES`."""
+    if n_frames > MAX_SAMPLED_FRAMES:
+        durations = 1.0 / (1.0 - self_transition)
+        i = int(np.argmax(durations))
+        raise ValueError(
+            f"{what} are {n_frames} frames, more than MAX_SAMPLED_FRAMES = "
+            f"{MAX_SAMPLED_FRAMES}: state {i} has a_ii = {float(self_transition[i])!r}, an "
+            f"expected duration of {durations[i]:.3g} frames"
+        )
 
 
 def _overflow_error(sequences):
@@ -191,8 +234,8 @@ class LeftToRightHMM(BaseEstimator):
     def _check_params(self):
         check_positive_integer("n_states", self.n_states)
         check_positive_integer("n_iter", self.n_iter)
-        _check_real("tol", self.tol, positive=False)
-        _check_real("variance_floor", self.variance_floor, positive=True)
+        check_real("tol", self.tol, positive=False)
+        check_real("variance_floor", self.variance_floor, positive=True)
 
     def _set_parameters(self, means, variances, self_transition):
         self.means_ = np.asarray(means, dtype=float)
@@ -248,8 +291,8 @@ class LeftToRightHMM(BaseEstimator):
         means = np.asarray(means, dtype=float)
         variances = np.asarray(variances, dtype=float)
         self_transition = np.asarray(self_transition, dtype=float)
-        if means.ndim != 2:
-            raise ValueError(f"means must be (N, D), got shape {means.shape}")
+        if means.ndim != 2 or means.shape[1] == 0:
+            raise ValueError(f"means must be (N, D) with D >= 1, got shape {means.shape}")
         if variances.shape != means.shape:
             raise ValueError(
                 f"variances must have the means' shape {means.shape}, got {variances.shape}"
@@ -331,7 +374,7 @@ class LeftToRightHMM(BaseEstimator):
         Returns a list of ``(T_k, D)`` arrays. ``random_state`` defaults to the
         constructor's.
         """
-        rng = np.random.default_rng(self.random_state if random_state is None else random_state)
+        rng = check_random_state(self.random_state if random_state is None else random_state)
         outputs, lengths = sample_paths(self, n_sequences, rng)
         return [out[:length] for out, length in zip(outputs, lengths, strict=True)]
 
@@ -352,14 +395,8 @@ def sample_paths(model, n_sequences, rng):
     stay = rng.geometric(1.0 - model.self_transition_, size=(n_sequences, n_states))
     lengths = stay.sum(axis=1)
     t_max = lengths.max()
-    if n_sequences * t_max > MAX_SAMPLED_FRAMES:
-        i = int(np.argmax(model.durations_))
-        raise ValueError(
-            f"{n_sequences} sampled sequences padded to {t_max} frames are "
-            f"{n_sequences * t_max} frames, more than MAX_SAMPLED_FRAMES = "
-            f"{MAX_SAMPLED_FRAMES}: state {i} has a_ii = {float(model.self_transition_[i])!r}, an "
-            f"expected duration of {model.durations_[i]:.3g} frames"
-        )
+    check_sampled_frames(n_sequences * t_max, f"{n_sequences} sampled sequences padded to "
+                         f"{t_max} frames", model.self_transition_)
     # each sequence's states, padded with the last state after its end
     pad = np.column_stack([stay, t_max - lengths])
     states = np.repeat(np.tile(np.r_[np.arange(n_states), n_states], n_sequences),

@@ -5,7 +5,17 @@ import itertools
 import numpy as np
 import pytest
 
-from mimesis.discrete import LeftToRightDHMM, generation_error, mean_motion
+from mimesis import LeftToRightHMM
+from mimesis.discrete import (
+    LeftToRightDHMM,
+    ProtoSymbol,
+    fit_proto_symbols,
+    generate_by_averaging,
+    generation_error,
+    mean_motion,
+)
+from mimesis.elements import MotionElements
+from mimesis.genetic import generate_by_ga
 
 EMISSION = np.array([[0.7, 0.2, 0.1], [0.1, 0.3, 0.6]])
 STAY = np.array([0.6, 0.3])
@@ -102,8 +112,10 @@ def test_bad_input_is_named():
         model.score([0.5, 1.0])
     with pytest.raises(ValueError, match="n_symbols must be a positive integer"):
         LeftToRightDHMM(3).fit([np.array([0, 1, 2])])
-    with pytest.raises(ValueError, match="sequence 1 has 4 columns, sequence 0 has 3"):
+    with pytest.raises(ValueError, match="theta_out has 4 columns, theta_in has 3"):
         generation_error(np.zeros((5, 3)), np.zeros((5, 4)))
+    with pytest.raises(ValueError, match="theta_in has a non-finite value nan at frame 0"):
+        generation_error(np.full((5, 3), np.nan), np.zeros((5, 3)))
 
 
 def test_the_inamura_models_are_scikit_learn_estimators():
@@ -116,3 +128,65 @@ def test_the_inamura_models_are_scikit_learn_estimators():
         copy = clone(model)
         assert copy.get_params() == model.get_params()
         assert copy is not model
+
+
+@pytest.mark.parametrize(("emission", "stay", "message"), [
+    (EMISSION, [0.6, np.nan], r"self_transition of state 1 must lie in \[0, 1\), got nan"),
+    ([[1.5, -0.5, 0.0], [0.1, 0.3, 0.6]], STAY, r"emission\[0, 1\] = -0.5 is not a probability"),
+    ([[np.nan, 0.5, 0.5], [0.1, 0.3, 0.6]], STAY, r"emission\[0, 0\] = nan is not a probability"),
+    ([[0.5, 0.6, 0.0], [0.1, 0.3, 0.6]], STAY, "emission row 0 sums to 1.1, not 1"),
+])
+def test_from_parameters_names_the_bad_entry(emission, stay, message):
+    with pytest.raises(ValueError, match=message):
+        LeftToRightDHMM.from_parameters(emission, stay)
+
+
+def test_a_state_that_is_almost_never_left_is_named_not_allocated():
+    model = LeftToRightDHMM.from_parameters([[0.5, 0.5]], [1 - 1e-13])
+    with pytest.raises(ValueError, match=r"1 sampled label sequences are \d+ frames, more than "
+                                         r"MAX_SAMPLED_FRAMES = 5000000: state 0 has a_ii = "
+                                         r"0.9999999999999"):
+        model.sample(1, random_state=0)
+
+
+@pytest.mark.parametrize(("name", "value"), [("n_states", 3), ("n_symbols", 4)])
+def test_warm_start_names_the_parameter_that_no_longer_fits(name, value):
+    model = LeftToRightDHMM.from_parameters(EMISSION, STAY, warm_start=True)
+    model.set_params(**{name: value})
+    with pytest.raises(ValueError, match=rf"warm_start: {name} = {value} does not match the "
+                                         r"fitted emission_ of shape \(2, 3\)"):
+        model.fit([np.array([0, 1, 2, 1])])
+
+
+@pytest.mark.parametrize("n_frames", [0, -3, 2.5, True])
+def test_mean_motion_names_a_bad_length(n_frames):
+    with pytest.raises(ValueError, match=f"n_frames must be a positive integer, got {n_frames!r}"):
+        mean_motion([np.zeros((5, 2))], n_frames=n_frames)
+
+
+@pytest.fixture(scope="module")
+def proto_symbol():
+    ramp = np.linspace(0.0, 1.0, 20)[:, None] * [1.0, -1.0]
+    elements = MotionElements(n_states=2, n_mix=1).fit({"up": [ramp], "down": [ramp[::-1]]})
+    return ProtoSymbol.fit(elements, [ramp], n_states=2)
+
+
+def test_a_single_motion_must_be_wrapped_in_a_list(proto_symbol):
+    with pytest.raises(ValueError, match=r"got one 2-D array of shape \(20, 2\); wrap a single "
+                                         "sequence in a list"):
+        ProtoSymbol.fit(proto_symbol.elements, np.zeros((20, 2)), n_states=2)
+
+
+@pytest.mark.parametrize(("call", "message"), [
+    (lambda ps: ProtoSymbol(ps.elements, LeftToRightHMM),
+     "dhmm must be a fitted LeftToRightDHMM, got <class 'mimesis.hmm.LeftToRightHMM'>"),
+    (lambda ps: generate_by_averaging(LeftToRightHMM(3)),
+     r"proto_symbol must be a mimesis.discrete.ProtoSymbol, got LeftToRightHMM\(n_states=3\)"),
+    (lambda ps: generate_by_ga(LeftToRightHMM(3), 10),
+     r"proto_symbol must be a mimesis.discrete.ProtoSymbol, got LeftToRightHMM\(n_states=3\)"),
+    (lambda ps: fit_proto_symbols(ps.elements, [np.zeros((20, 2))]),
+     "sequences_by_behaviour must be a dict behaviour -> list of \\(T, D\\) arrays, got list"),
+])
+def test_the_wrong_kind_of_model_is_named(proto_symbol, call, message):
+    with pytest.raises(TypeError, match=message):
+        call(proto_symbol)

@@ -34,6 +34,8 @@ def test_bad_input_is_named():
         length_sd(MODEL, True)
     with pytest.raises(NotFittedError):
         expected_length(LeftToRightHMM(n_states=3))
+    with pytest.raises(TypeError, match="seeds must be an iterable of random states, got 5"):
+        generated_lengths(MODEL, 3, 5)
 
 
 def test_generated_lengths_are_the_lengths_of_generate():

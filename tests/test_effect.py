@@ -158,3 +158,28 @@ def test_families_invert_exactly_and_have_their_corners():
     inside = t[(t >= 0).all(axis=1) & (t <= 1).all(axis=1)]
     assert (family.coefficients(inside) >= 0).all()
     np.testing.assert_allclose(Segment().coefficients(Segment().vertices), np.eye(2))
+
+
+@pytest.mark.parametrize("regressor", ["linear", "quadratic", "gp"])
+def test_a_column_of_effects_is_one_effect(regressor):
+    effects = 0.1 + 0.3 * C2 + 0.05 * C2**2
+    flat = EffectModel(regressor).fit(PAIRS, effects)
+    column = EffectModel(regressor).fit(PAIRS, effects[:, None])
+    assert column.n_outputs_ == 1
+    assert isinstance(column.loo_rmse_, float) and column.loo_rmse_ == flat.loo_rmse_
+    np.testing.assert_array_equal(column.predict(PAIRS[1:4]), flat.predict(PAIRS[1:4]))
+    np.testing.assert_array_equal(column.inverse([0.2, 0.3]), flat.inverse([0.2, 0.3]))
+    if regressor == "linear":
+        assert (column.coef_, column.intercept_) == (flat.coef_, flat.intercept_)
+
+
+def test_three_effects_are_three_outputs():
+    model = EffectModel().fit(PAIRS, np.column_stack([C2, 1 + C2, 2 - C2]))
+    assert model.predict(PAIRS).shape == (6, 3)
+    np.testing.assert_allclose(model.inverse([0.4, 1.4, 1.6]), [[0.6, 0.4]])
+
+
+def test_a_family_class_is_not_a_family():
+    with pytest.raises(ValueError, match="family must be a mimesis.family family, got <class "
+                                         "'mimesis.family.Segment'>"):
+        EffectModel(family=Segment).fit(PAIRS, C2)

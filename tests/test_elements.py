@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 from scipy.special import logsumexp
 from scipy.stats import multivariate_normal
+from sklearn.base import clone
 from sklearn.exceptions import NotFittedError
 
+from mimesis.discrete import LeftToRightDHMM
 from mimesis.elements import MixtureCHMM, MotionElements, diagonal_log_density
 
 
@@ -177,3 +179,60 @@ def test_quantize_remembers_only_the_same_bytes(elements):
     shifted[3] += 10.0  # a changed frame is quantised afresh
     expected = diagonal_log_density(shifted, elements.means_, elements.variances_).argmax(axis=1)
     np.testing.assert_array_equal(elements.quantize(shifted), expected)
+
+
+@pytest.mark.parametrize(("bad", "message"), [
+    ([np.zeros((30, 3)), np.full((30, 3), np.nan)],
+     "behaviour 'b': sequence 1 has a non-finite value nan at frame 0, column 0"),
+    ([np.zeros((3, 3))], "behaviour 'b': sequence 0 has 3 frames, fewer than the 4 states"),
+    ([np.zeros(30)], r"behaviour 'b': sequence 0 must be 2-D \(T_k, D\) with D >= 1, got shape "
+                     r"\(30,\)"),
+    ([3.0], r"behaviour 'b': sequence 0 must be 2-D .* got shape \(\)"),
+    ([], "behaviour 'b': sequences is empty"),
+])
+def test_a_bad_sequence_names_its_behaviour(bad, message):
+    with pytest.raises(ValueError, match=message):
+        MotionElements(n_states=4, n_mix=2).fit({"a": toy_behaviours()["up"], "b": bad})
+
+
+@pytest.mark.parametrize("method", ["score", "log_emission"])
+def test_an_unfitted_mixture_says_so(method):
+    with pytest.raises(NotFittedError, match="this MixtureCHMM is not fitted yet: call fit()"):
+        getattr(MixtureCHMM(n_states=3), method)(np.zeros((10, 3)))
+
+
+CHMM, DHMM = MixtureCHMM(n_states=2, n_mix=1), LeftToRightDHMM(n_states=2, n_symbols=3)
+
+
+@pytest.mark.parametrize(("model", "name", "value", "message"), [
+    (CHMM, "tol", np.nan, "tol must be a finite non-negative number, got nan"),
+    (DHMM, "tol", np.nan, "tol must be a finite non-negative number, got nan"),
+    (CHMM, "tol", "x", "tol must be a finite non-negative number, got 'x'"),
+    (DHMM, "tol", None, "tol must be a finite non-negative number, got None"),
+    (CHMM, "variance_floor", "x", "variance_floor must be a finite positive number, got 'x'"),
+    (CHMM, "variance_floor", np.inf, "variance_floor must be a finite positive number, got inf"),
+    (DHMM, "emission_floor", None, "emission_floor must be a finite positive number, got None"),
+    (DHMM, "emission_floor", "x", "emission_floor must be a finite positive number, got 'x'"),
+    (DHMM, "emission_floor", 0.5, r"emission_floor must lie in \(0, 1/n_symbols\), got 0.5"),
+])
+def test_bad_parameters_are_named(model, name, value, message):
+    data = [np.arange(12.0).reshape(6, 2)] if model is CHMM else [np.array([0, 1, 2, 1])]
+    with pytest.raises(ValueError, match=message):
+        clone(model).set_params(**{name: value}).fit(data)
+
+
+def test_non_integral_labels_are_shown():
+    with pytest.raises(ValueError, match="sequence 0 must be integers, got nan at index 1"):
+        LeftToRightDHMM(2, 4).fit([np.array([0, np.nan, 1])])
+    with pytest.raises(ValueError, match="labels must be integers, got 1.5 at index 2"):
+        LeftToRightDHMM.from_parameters([[0.5, 0.5]], [0.5]).score([0.0, 1.0, 1.5])
+
+
+def test_values_too_large_for_gaussian_statistics_are_named(elements):
+    train = toy_behaviours()["up"]
+    huge = [seq * 1e200 for seq in train]
+    with pytest.raises(ValueError, match=r"sequence \d holds [\d.]+e\+200 at frame \d+, column "
+                                         r"\d: too large for Gaussian statistics"):
+        MixtureCHMM(n_states=3, n_mix=2).fit(huge)
+    with pytest.raises(ValueError, match=r"sequence 0 holds [\d.]+e\+200 at frame \d+"):
+        elements.models_["up"].score(huge[0])

@@ -86,3 +86,17 @@ def test_the_frame_cap_counts_every_padded_sequence():
     assert len(model.sample(1, random_state=6)[0]) < MAX_SAMPLED_FRAMES
     with pytest.raises(ValueError, match=r"30 sampled sequences padded to \d+ frames"):
         generate(model, n_samples=30, random_state=6)
+
+
+@pytest.mark.parametrize(("lengths", "n_frames", "message"), [
+    ([4, 3], 0, "n_frames must be a positive integer, got 0"),
+    ([4, 3], -1, "n_frames must be a positive integer, got -1"),
+    ([4, 0], 3, r"lengths\[1\] = 0 must lie in 1..4, the frames of outputs"),
+    ([4, 8], 3, r"lengths\[1\] = 8 must lie in 1..4, the frames of outputs"),
+    ([4.0, 3.0], 3, r"lengths must be 2 integers, one per sequence of outputs, got float64"),
+    ([4], 3, r"lengths must be 2 integers, one per sequence of outputs, got int64 values of "
+             r"shape \(1,\)"),
+])
+def test_time_normalise_names_a_bad_length(lengths, n_frames, message):
+    with pytest.raises(ValueError, match=message):
+        time_normalise(np.zeros((2, 4, 1)), lengths, n_frames)

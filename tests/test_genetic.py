@@ -1,4 +1,5 @@
 import itertools
+import re
 
 import numpy as np
 import pytest
@@ -138,11 +139,13 @@ def test_seeded_search_is_reproducible():
 
 
 @pytest.mark.parametrize("field, value", [("population_size", 0), ("population_size", 1),
-                                          ("n_generations", 0), ("patience", 0),
-                                          ("n_elite", 0), ("tournament_size", 500),
-                                          ("crossover_rate", 1.5), ("mutation_rate", 0.0)])
+                                          ("n_generations", 0), ("n_generations", True),
+                                          ("patience", 0), ("n_elite", 0),
+                                          ("tournament_size", 500), ("crossover_rate", 1.5),
+                                          ("crossover_rate", "0.5"), ("crossover_rate", np.nan),
+                                          ("mutation_rate", 0.0), ("mutation_rate", "x")])
 def test_bad_settings_are_named(field, value):
-    with pytest.raises(ValueError, match=field):
+    with pytest.raises(ValueError, match=rf"{field}.*{re.escape(repr(value))}"):
         GeneticSettings(**{field: value})
 
 

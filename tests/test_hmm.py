@@ -1,4 +1,5 @@
 import itertools
+import re
 import warnings
 
 import numpy as np
@@ -294,3 +295,48 @@ def test_sample_and_score_describe_the_same_lengths():
     empirical = np.bincount(lengths, minlength=t_range[-1] + 1)[t_range] / len(lengths)
     assert np.abs(empirical - p_length).max() < 0.01  # about 4 binomial SD
     assert np.abs(np.cumsum(empirical) - np.cumsum(p_length)).max() < 0.03  # KS, 0.1 %
+
+
+@pytest.mark.parametrize("value", ["x", -1, 2.5, True])
+@pytest.mark.parametrize("call", ["sample", "constructor", "generate", "dhmm", "chmm", "ga"])
+def test_a_bad_random_state_is_named_at_every_call_site(call, value):
+    from mimesis import LeftToRightDHMM, MixtureCHMM, generate
+    from mimesis.genetic import genetic_search
+
+    run = {
+        "sample": lambda: known_model().sample(1, random_state=value),
+        "constructor": lambda: LeftToRightHMM.from_parameters(MEANS, VARIANCES, STAY,
+                                                              random_state=value).sample(1),
+        "generate": lambda: generate(known_model(), 3, random_state=value),
+        "dhmm": lambda: LeftToRightDHMM.from_parameters([[0.5, 0.5]], [0.5]).sample(1, value),
+        "chmm": lambda: MixtureCHMM(2, 1, random_state=value).fit([np.arange(12.0).reshape(6, 2)]),
+        "ga": lambda: genetic_search([0.5], [[0.5, 0.5]], 3, random_state=value),
+    }[call]
+    with pytest.raises(ValueError, match=rf"random_state must be None, a non-negative integer or "
+                                         rf"a numpy Generator, got {re.escape(repr(value))}"):
+        run()
+
+
+def test_numpy_seeds_still_seed_as_before():
+    model = known_model()
+    first = model.sample(2, random_state=5)
+    for seed in (np.int64(5), np.random.default_rng(5), np.random.SeedSequence(5)):
+        np.testing.assert_array_equal(np.concatenate(model.sample(2, random_state=seed)),
+                                      np.concatenate(first))
+
+
+@pytest.mark.parametrize(("sequences", "error", "message"), [
+    (None, TypeError, "sequences must be a list of (T_k, D) arrays, got NoneType"),
+    ({"a": np.zeros((5, 2))}, TypeError, "sequences must be a list of (T_k, D) arrays, got dict"),
+    ("abc", TypeError, "sequences must be a list of (T_k, D) arrays, got str"),
+    ([np.zeros((5, 2)), [[1.0, 2.0], [3.0]]], ValueError,
+     "sequence 1 is not a numeric (T_k, D) array: setting an array element"),
+])
+def test_what_is_not_a_list_of_arrays_is_named(sequences, error, message):
+    with pytest.raises(error, match=re.escape(message)):
+        LeftToRightHMM(n_states=2).fit(sequences)
+
+
+def test_from_parameters_needs_a_column():
+    with pytest.raises(ValueError, match=r"means must be \(N, D\) with D >= 1, got shape \(2, 0\)"):
+        LeftToRightHMM.from_parameters(np.zeros((2, 0)), np.zeros((2, 0)), [0.5, 0.5])
