@@ -29,6 +29,7 @@ under a correct header, is caught). Every failure raises
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 from dataclasses import dataclass
@@ -102,10 +103,11 @@ def read_recording(path, joint_names, regenerate=None):
     Raises :class:`DemonstrationError` naming the file and the column for a
     file that is not UTF-8 CSV, a missing, extra or misnamed column, a value
     that is not a finite number, or a time column that does not strictly
-    increase. ``regenerate`` (a command) is named when the file is missing.
+    increase; ``TypeError`` for ``joint_names`` that are not a sequence of names.
+    ``regenerate`` (a command) is named when the file is missing.
     """
     path = Path(path)
-    joint_names = tuple(joint_names)
+    joint_names = _joint_names(joint_names)
     if not path.is_file():
         raise FileNotFoundError(f"no recording {path}{_hint(regenerate)}")
     rows = _read_rows(path)
@@ -169,6 +171,24 @@ def _training(value):
     return value == "1"
 
 
+def _cutoff(value):
+    """A filtered copy's cut-off, a positive number of Hz; empty for the raw recording."""
+    if not value:
+        return None
+    cutoff = float(value)
+    if not (np.isfinite(cutoff) and cutoff > 0):
+        raise ValueError(value)
+    return cutoff
+
+
+def _joint_names(joint_names):
+    """``joint_names`` as a tuple; a string or a non-iterable raises ``TypeError`` naming it."""
+    if not isinstance(joint_names, str):
+        with contextlib.suppress(TypeError):
+            return tuple(joint_names)
+    raise TypeError(f"joint_names must be a sequence of joint names, got {joint_names!r}")
+
+
 def _file_name(value):
     """A plain file name inside the folder: no directory part, not absolute, not hidden."""
     if not value or Path(value).name != value or value in (".", "..") or "\\" in value:
@@ -181,8 +201,8 @@ def load_manifest(data_dir, regenerate=None):
 
     Raises :class:`DemonstrationError` naming the line and file for a bad value
     (``training`` must be ``0`` or ``1``; ``file`` a plain name inside
-    ``data_dir``), a file listed twice, or a recording in the folder that the
-    manifest does not list.
+    ``data_dir``; ``cutoff_hz`` empty or a positive number), a file listed twice,
+    or a recording in the folder that the manifest does not list.
     """
     data_dir = _data_dir(data_dir, regenerate)
     path = data_dir / MANIFEST
@@ -205,8 +225,7 @@ def load_manifest(data_dir, regenerate=None):
             file=_manifest_value(path, line, row, "file", _file_name),
             primitive=row["primitive"],
             repetition=_manifest_value(path, line, row, "repetition", int),
-            cutoff_hz=_manifest_value(path, line, row, "cutoff_hz",
-                                      lambda v: float(v) if v else None),
+            cutoff_hz=_manifest_value(path, line, row, "cutoff_hz", _cutoff),
             training=_manifest_value(path, line, row, "training", _training),
             seed=_manifest_value(path, line, row, "seed", int),
             generator_version=row["generator_version"],
@@ -342,7 +361,7 @@ def load_primitive(primitive, data_dir, joint_names, include_raw=False, regenera
     errors of missing files.
     """
     data_dir = _data_dir(data_dir, regenerate)
-    joint_names = tuple(joint_names)
+    joint_names = _joint_names(joint_names)
     scenes = load_scenes(data_dir, regenerate)
     if primitive not in scenes["primitives"]:
         raise ValueError(f"unknown primitive {primitive!r}; {data_dir / SCENES_FILE} has "

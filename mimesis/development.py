@@ -17,11 +17,14 @@ candidates. :class:`Judge` accepts V <= threshold by default
 (``rule="below"``) and offers the literal reading as ``rule="above"``.
 """
 
+import numbers
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .discrete import generation_error
+from .hmm import check_positive_integer, check_real, check_sequences
 from .recognition import recognize
 
 #: Joint-limit values beyond this (radians) are taken for degrees: no joint turns 2 pi.
@@ -58,13 +61,14 @@ class JointLimit:
     @classmethod
     def free(cls, n_joints):
         """No limit on any of ``n_joints`` joints."""
+        check_positive_integer("n_joints", n_joints)
         return cls(np.full(n_joints, -np.inf), np.full(n_joints, np.inf))
 
     def _check(self, motion):
         motion = np.asarray(motion, dtype=float)
         if motion.ndim != 2 or motion.shape[1] != len(self.lower):
             raise ValueError(f"the motion must be (T, {len(self.lower)}), got {motion.shape}")
-        return motion
+        return check_sequences([motion])[0]
 
     def apply(self, motion):
         """The ``(T, D)`` motion as the body executes it: each joint clipped into its limits."""
@@ -118,29 +122,39 @@ class Judge:
         demonstration and unambiguous; "above": the paper's literal "V larger
         than a certain threshold" (see the module docstring).
 
-    A motion not recognised as the target (or with R = 0) is never accepted.
+    A motion not recognised as the target (or with R = 0) is never accepted. Bad
+    arguments raise ``ValueError`` naming them.
     """
 
     def __init__(self, alpha, beta, threshold, rule="below"):
-        for name, value in (("alpha", alpha), ("beta", beta)):
-            if not (np.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a positive number, got {value!r}")
-        if not np.isfinite(threshold):
-            raise ValueError(f"threshold must be finite, got {threshold!r}")
+        check_real("alpha", alpha, positive=True)
+        check_real("beta", beta, positive=True)
+        if (isinstance(threshold, bool) or not isinstance(threshold, numbers.Real)
+                or not np.isfinite(threshold)):
+            raise ValueError(f"threshold must be a finite number, got {threshold!r}")
         if rule not in ("below", "above"):
             raise ValueError(f"rule must be 'below' or 'above', got {rule!r}")
         self.alpha, self.beta, self.threshold, self.rule = alpha, beta, threshold, rule
 
     def value(self, e, margin):
-        """V (Eq. 13) of an E_theta and an R."""
+        """V (Eq. 13) of an E_theta and an R (both >= 0; R may be inf)."""
+        check_real("E_theta", e, positive=False)
+        if not margin >= 0:  # NaN fails too
+            raise ValueError(f"R must be >= 0, got {margin!r}")
         return self.alpha * e + (self.beta / margin if margin > 0 else np.inf)
 
     def __call__(self, motion, reference, models, target):
         """Judge a ``(T, D)`` executed motion against the ``reference`` of ``target``.
 
-        ``models`` maps each behaviour to a proto symbol with ``.score(motion)``.
+        ``models`` maps each behaviour to a proto symbol with ``.score(motion)``;
+        ``target`` must be one of its labels and ``reference`` ``(T', D)``.
         """
+        if np.ndim(reference) != 2 or np.shape(reference)[1:] != np.shape(motion)[1:]:
+            raise ValueError(f"reference must be (T, D) with the motion's D, got shape "
+                             f"{np.shape(reference)} for a motion of shape {np.shape(motion)}")
         recognition = recognize(motion, models)
+        if target not in models:
+            raise ValueError(f"target {target!r} is not a label of the models {list(models)}")
         e = generation_error(reference, motion)
         v = self.value(e, recognition.margin)
         good_side = v <= self.threshold if self.rule == "below" else v > self.threshold
@@ -199,6 +213,18 @@ class Development:
     outcome: str = field(default="")
 
 
+def _checked(models, target):
+    """``models``, once their ``proto_symbols`` are a mapping that has ``target``."""
+    proto_symbols = getattr(models, "proto_symbols", None)
+    if not isinstance(proto_symbols, Mapping):
+        raise TypeError(f"the models (learn's result or models=) need .proto_symbols, a dict "
+                        f"behaviour -> proto symbol; got {type(models).__name__}")
+    if target not in proto_symbols:
+        raise ValueError(f"target {target!r} has no proto symbol in the models: their labels "
+                         f"are {list(proto_symbols)}")
+    return models
+
+
 def develop(database, target, *, learn, generate, limit, judge, reference, n_loops=80,
             n_candidates=1, random_state=0, models=None):
     """Run the mimesis loop (Inamura Sec. 4.2, steps 1-4) ``n_loops`` times.
@@ -234,17 +260,24 @@ def develop(database, target, *, learn, generate, limit, judge, reference, n_loo
     A loop whose every candidate is rejected leaves the database and models as
     they were and is logged as such; the run always ends after ``n_loops``
     loops, and :attr:`Development.outcome` says how many were accepted.
+    Arguments of the wrong type raise ``TypeError``, bad values (a ``target``
+    missing from the database or from the models' proto symbols) ``ValueError``.
     """
-    for name, value in (("n_loops", n_loops), ("n_candidates", n_candidates)):
-        if not (isinstance(value, int | np.integer) and value >= 1):
-            raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    check_positive_integer("n_loops", n_loops)
+    check_positive_integer("n_candidates", n_candidates)
+    if not isinstance(database, Mapping):
+        raise TypeError(f"database must be a dict behaviour -> motions, got "
+                        f"{type(database).__name__}")
+    for name, value in (("learn", learn), ("generate", generate), ("judge", judge)):
+        if not callable(value):
+            raise TypeError(f"{name} must be callable, got {value!r}")
     if target not in database:
         raise ValueError(f"target {target!r} is not in the database ({sorted(database)})")
     if not isinstance(limit, JointLimit):
         raise TypeError(f"limit must be a JointLimit, got {type(limit).__name__}")
     database = {name: list(motions) for name, motions in database.items()}
     sources = {name: ["observed"] * len(motions) for name, motions in database.items()}
-    models = learn(database) if models is None else models
+    models = _checked(learn(database) if models is None else models, target)
     streams = np.random.SeedSequence(random_state).spawn(n_loops * n_candidates)
     records = []
     for loop in range(n_loops):
@@ -262,7 +295,7 @@ def develop(database, target, *, learn, generate, limit, judge, reference, n_loo
         if accepted:
             database[target].append(executed)
             sources[target].append("self")
-            models = learn(database)
+            models = _checked(learn(database), target)
         records.append(LoopRecord(
             loop=loop, accepted=bool(accepted), judgement=judgement,
             n_rejected=len(candidates) - len(accepted), database_size=len(database[target]),

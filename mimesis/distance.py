@@ -27,13 +27,14 @@ def bhattacharyya(mean_p, cov_p, mean_q, cov_q):
 
     ``mean_*`` are ``(D,)``; ``cov_*`` are ``(D, D)`` covariance matrices or ``(D,)``
     vectors of variances (a diagonal covariance). BD = -log of the integral of
-    sqrt(p q): 0 for identical Gaussians, symmetric, and >= 0. Means or
-    covariances that are not finite raise ``ValueError`` naming them.
+    sqrt(p q): 0 for identical Gaussians, symmetric, and >= 0. Empty means, means
+    or covariances that are not finite, or covariances of the wrong shape or not
+    positive definite raise ``ValueError`` naming them.
     """
     mean_p = np.atleast_1d(np.asarray(mean_p, dtype=float))
     mean_q = np.atleast_1d(np.asarray(mean_q, dtype=float))
-    if mean_p.ndim != 1 or mean_q.shape != mean_p.shape:
-        raise ValueError(f"means must be two (D,) vectors of one length, got shapes "
+    if mean_p.ndim != 1 or mean_q.shape != mean_p.shape or not mean_p.size:
+        raise ValueError(f"means must be two (D,) vectors of one length D >= 1, got shapes "
                          f"{mean_p.shape} and {mean_q.shape}")
     for name, mean in (("mean_p", mean_p), ("mean_q", mean_q)):
         if not np.isfinite(mean).all():

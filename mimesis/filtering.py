@@ -16,6 +16,8 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
+from .hmm import check_real
+
 #: Order of the Butterworth filter (the paper's "second-order").
 ORDER = 2
 
@@ -31,20 +33,24 @@ def lowpass(x, cutoff_hz, sample_rate_hz):
         The -3 dB frequency, Hz; must lie strictly between 0 and Nyquist.
     sample_rate_hz : float
         Sampling rate, Hz (the recording's: no default, the model knows no sensor).
+
+    Raises ``ValueError`` naming the shape of a signal that is not ``(T, D)`` with
+    ``T, D >= 1``, a non-finite sample, or a rate or cut-off that is not a number in range.
     """
     x = np.asarray(x, dtype=float)
     one_d = x.ndim == 1
     if one_d:
         x = x[:, None]
-    if x.ndim != 2 or len(x) == 0:
-        raise ValueError(f"the signal must be a non-empty (T, D) array; got shape {x.shape}")
+    if x.ndim != 2 or 0 in x.shape:
+        raise ValueError(f"the signal must be a (T, D) array with T, D >= 1; got shape "
+                         f"{x.shape}")
     if not np.isfinite(x).all():
         t, d = np.argwhere(~np.isfinite(x))[0]
         raise ValueError(f"the signal has {x[t, d]} at sample {t}, column {d}")
-    if not (np.isfinite(sample_rate_hz) and sample_rate_hz > 0):
-        raise ValueError(f"sample_rate_hz must be positive; got {sample_rate_hz!r}")
+    check_real("sample_rate_hz", sample_rate_hz, positive=True)
+    check_real("cutoff_hz", cutoff_hz, positive=True)
     nyquist = sample_rate_hz / 2.0
-    if not (np.isfinite(cutoff_hz) and 0 < cutoff_hz < nyquist):
+    if not 0 < cutoff_hz < nyquist:
         raise ValueError(
             f"cutoff_hz must lie in (0, {nyquist}) Hz (Nyquist at {sample_rate_hz} Hz); "
             f"got {cutoff_hz!r}"

@@ -7,7 +7,8 @@ higher to grasp" should give "a motion closer to the motion labeled by 'grasp
 high box'". The paper gives no grammar; this module fixes a small one (no
 language model) and its meaning.
 
-Grammar (case and punctuation ignored; words separated by spaces)::
+Grammar (case and punctuation ignored; a word is a run of letters, digits and
+apostrophes, or a decimal number: "5", "3.5" and "höher" are words, unknown ones)::
 
     instruction := phrase ( ("," | "and" | "then") phrase )*
     phrase      := [filler] ( complaint | command )
@@ -75,6 +76,8 @@ UNSUPPORTED = frozenset("left right forward forwards backward backwards back fro
                         "closer nearer further farther sideways faster slower".split())
 #: Words that join phrases.
 JOINERS = frozenset({"and", "then"})
+#: A word: a decimal number, or a run of letters, digits and apostrophes (not "_").
+TOKEN = re.compile(r"\d+(?:\.\d+)+|(?:[^\W_]|')+")
 #: How far past a proto symbol a move may go, in family parameters (extrapolation).
 EXTRAPOLATION_LIMIT = 0.5
 #: Points of each of the two scans that find how far a move goes (coarse, then the
@@ -111,7 +114,7 @@ def parse(text) -> Instruction:
     """Parse ``text`` by the module's grammar, or raise :class:`InstructionError` saying why."""
     if not isinstance(text, str):
         raise InstructionError(f"an instruction is a string; got {text!r}")
-    tokens = re.findall(r"[a-z']+", text.lower())
+    tokens = TOKEN.findall(text.lower())
     if not tokens:
         raise InstructionError(f"empty instruction {text!r}; say e.g. 'go higher'")
     mentions, degrees = [], set()
@@ -191,10 +194,18 @@ class LabelledSpace:
     durations : ndarray (m, N) or None
         Expected stay of each proto symbol in each state, frames (Eq. 5), to refuse
         coefficients that violate Eq. 8; ``None`` skips that check.
+
+    Raises ``ValueError`` naming the argument for names listed twice, labels or outputs
+    that do not match the effect model, or durations that are not a finite ``(m, N)``
+    array.
     """
 
     def __init__(self, names, labels, effect, outputs, durations=None):
         self.names = list(names)
+        twice = [n for k, n in enumerate(self.names) if n in self.names[:k]]
+        if twice:
+            raise ValueError(f"names must be distinct; {twice[0]!r} is listed twice in "
+                             f"{self.names}")
         self.labels = dict(labels)
         self.effect = effect
         self.outputs = list(outputs)
@@ -223,9 +234,12 @@ class LabelledSpace:
             self.targets[effect_name, sign] = name
         self.family = family
         self.durations = None if durations is None else np.asarray(durations, dtype=float)
-        if self.durations is not None and self.durations.shape[0] != len(self.names):
-            raise ValueError(f"need durations of {len(self.names)} proto symbols, got shape "
-                             f"{self.durations.shape}")
+        if self.durations is not None:
+            if self.durations.ndim != 2 or self.durations.shape[0] != len(self.names):
+                raise ValueError(f"durations must be ({len(self.names)}, N): one row per proto "
+                                 f"symbol, got shape {self.durations.shape}")
+            if not np.isfinite(self.durations).all():
+                raise ValueError(f"durations must be finite, got {self.durations.tolist()}")
 
     def supported_words(self):
         """The effect words this space's labels give a direction to."""

@@ -21,7 +21,11 @@ def check_coefficients(coefficients, n_models):
     Negative coefficients (extrapolation, Huang Sec. II-C) are allowed with a
     ``UserWarning``: the result may lie outside what was demonstrated.
     """
-    coefficients = np.asarray(coefficients, dtype=float)
+    try:
+        coefficients = np.asarray(coefficients, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"need {n_models} mixing coefficients, one number per model, got "
+                         f"{coefficients!r}") from None
     if coefficients.shape != (n_models,):
         raise ValueError(f"need {n_models} mixing coefficients, one per model, got "
                          f"{coefficients.tolist()}")
@@ -80,13 +84,23 @@ def linear_variance_mixture(models, coefficients):
     return LeftToRightHMM.from_parameters(mixed.means_, variances, mixed.self_transition_)
 
 
+def _two_models(models):
+    """``models`` as a list, checked to be two fitted HMMs of one shape."""
+    models = list(models)
+    if len(models) != 2:
+        raise ValueError(f"need exactly two models, got {len(models)}")
+    _stack(models)
+    return models
+
+
 def mixed_stay_times(models, coefficients):
     """Stay times s_i (frames, ``(K, N)``) of ``models[0]`` mixed with ``models[1]``.
 
     Row k is :func:`mimesis.interpolate` with coefficients ``(c_k, 1 - c_k)`` for the
-    ``K`` values of ``coefficients`` (Eq. 6: linear in c).
+    ``K`` values of ``coefficients`` (Eq. 6: linear in c). ``models`` must be two
+    fitted models of one shape.
     """
-    first, second = models
+    first, second = _two_models(models)
     return np.array([interpolate([first, second], [c, 1.0 - c]).durations_
                      for c in coefficients])
 
@@ -96,9 +110,10 @@ def eq8_interval(models):
 
     Every mixed stay time s_i(c) = s_i^(2) + c (s_i^(1) - s_i^(2)) must be at least one
     frame. Returns ``(lo, hi)``, with ``-inf`` / ``inf`` where no state sets a bound;
-    it always contains [0, 1], since every s_i^(j) >= 1.
+    it always contains [0, 1], since every s_i^(j) >= 1. ``models`` must be two fitted
+    models of one shape.
     """
-    first, second = (np.asarray(m.durations_, dtype=float) for m in models)
+    first, second = (np.asarray(m.durations_, dtype=float) for m in _two_models(models))
     slope = first - second
     bound = np.divide(1.0 - second, slope, out=np.zeros_like(slope), where=slope != 0)
     lo = bound[slope > 0].max(initial=-np.inf)

@@ -144,8 +144,11 @@ def summed_selection(selections):
 
     ``selections`` are :class:`~mimesis.StateSelection` over the same candidates;
     the primitives' folds are independent, so their standard errors add in quadrature.
+    Raises ``ValueError`` for no selections or selections over different candidates.
     """
     selections = list(selections)
+    if not selections:
+        raise ValueError("selections is empty: need at least one StateSelection")
     candidates = selections[0].candidates
     for s in selections[1:]:
         if not np.array_equal(s.candidates, candidates):

@@ -308,6 +308,26 @@ def test_a_symlink_out_of_the_data_folder_is_rejected(data_copy, tmp_path):
         load_primitive("small_box", data_copy)
 
 
+@pytest.mark.parametrize("value", ["nan", "-5", "0", "inf", "five"])
+def test_a_cutoff_must_be_a_positive_number_or_empty(data_copy, value):
+    _manifest_row(data_copy, "small_box_rep1_lp05hz.csv",
+                  lambda line: line.replace(",5,1,2014,", f",{value},1,2014,"))
+    with pytest.raises(DemonstrationError,
+                       match=rf"line 4 \(file 'small_box_rep1_lp05hz\.csv'\): column 'cutoff_hz' "
+                             rf"has '{value}'"):
+        load_manifest(data_copy)
+
+
+@pytest.mark.parametrize("names", [None, "a", 5])
+def test_joint_names_that_are_not_a_sequence_of_names_are_named(tmp_path, names):
+    path = _write(tmp_path, ["time,a", "0,0.5"])
+    with pytest.raises(TypeError, match=rf"joint_names must be a sequence of joint names, got "
+                                        rf"{names!r}"):
+        loader.read_recording(path, names)
+    with pytest.raises(TypeError, match="joint_names"):
+        loader.load_primitive("small_box", DATA_DIR, names)
+
+
 @pytest.mark.parametrize("value", ["yes", "2", "", "true"])
 def test_training_must_be_0_or_1(data_copy, value):
     _manifest_row(data_copy, "small_box_rep1_lp05hz.csv",

@@ -145,3 +145,52 @@ def test_bad_loop_arguments_are_named():
                 judge=Judge(1.0, 1.0, 1.0), reference=np.zeros((3, 2)))
     with pytest.raises(ValueError, match="rule"):
         Judge(1.0, 1.0, 1.0, rule="larger")
+
+
+def two_models():
+    return {name: LeftToRightHMM.from_parameters(np.full((1, 2), mean), np.ones((1, 2)),
+                                                 np.array([0.5]))
+            for name, mean in (("a", 0.0), ("b", 8.0))}
+
+
+@pytest.mark.parametrize("call, error, message", [
+    (lambda: JointLimit.free(-1), ValueError, "n_joints must be a positive integer, got -1"),
+    (lambda: JointLimit.free(2.5), ValueError, "n_joints must be a positive integer, got 2.5"),
+    (lambda: knee_limit().apply(np.full((3, 2), np.nan)), ValueError, "non-finite value nan"),
+    (lambda: knee_limit().within_fraction(np.zeros((0, 2))), ValueError, "has no frames"),
+    (lambda: Judge("1", 1.0, 1.0), ValueError, "alpha must be a finite positive number, got '1'"),
+    (lambda: Judge(1.0, None, 1.0), ValueError, "beta must be a finite positive number, got None"),
+    (lambda: Judge(1.0, 1.0, None), ValueError, "threshold must be a finite number, got None"),
+    (lambda: Judge(1.0, 1.0, True), ValueError, "threshold must be a finite number, got True"),
+    (lambda: Judge(1.0, 1.0, 1.0).value(0.1, np.nan), ValueError, "R must be >= 0, got nan"),
+    (lambda: Judge(1.0, 1.0, 1.0)(np.zeros((4, 2)), np.zeros((4, 2)), two_models(), "zzz"),
+     ValueError, r"target 'zzz' is not a label of the models \['a', 'b'\]"),
+    (lambda: Judge(1.0, 1.0, 1.0)(np.zeros((4, 2)), np.zeros((4, 1)), two_models(), "a"),
+     ValueError, r"reference must be \(T, D\) with the motion's D, got shape \(4, 1\)"),
+])
+def test_bad_limit_and_judge_arguments_are_named(call, error, message):
+    with pytest.raises(error, match=message):
+        call()
+
+
+def toy_loop(**changes):
+    database = {name: motions[:2] for name, motions in behaviours(n=2).items()}
+    arguments = dict(learn=learn, generate=averaged, limit=JointLimit.free(2),
+                     judge=Judge(1.0, 1.0, 100.0), reference=database["step"][0], n_loops=1)
+    arguments.update(changes)
+    return develop(arguments.pop("database", database), arguments.pop("target", "step"),
+                   **arguments)
+
+
+@pytest.mark.parametrize("changes, error, message", [
+    ({"database": [[np.zeros((3, 2))]]}, TypeError, "database must be a dict .*, got list"),
+    ({"judge": None}, TypeError, "judge must be callable, got None"),
+    ({"learn": lambda database: object()}, TypeError,
+     r"need \.proto_symbols, a dict behaviour -> proto symbol; got object"),
+    ({"learn": lambda database: SimpleNamespace(proto_symbols={"wave": None})}, ValueError,
+     r"target 'step' has no proto symbol in the models: their labels are \['wave'\]"),
+    ({"n_loops": True}, ValueError, "n_loops must be a positive integer, got True"),
+])
+def test_bad_develop_arguments_are_named(changes, error, message):
+    with pytest.raises(error, match=message):
+        toy_loop(**changes)

@@ -114,3 +114,8 @@ def test_a_covariance_that_is_not_finite_is_named():
         bhattacharyya([0, 0], [np.nan, 1.0], [0, 0], [1.0, 1.0])
     with pytest.raises(ValueError, match=r"cov_q must be finite"):
         bhattacharyya([0, 0], np.eye(2), [0, 0], [[1.0, np.inf], [np.inf, 1.0]])
+
+
+def test_empty_means_are_refused():
+    with pytest.raises(ValueError, match=r"D >= 1, got shapes \(0,\) and \(0,\)"):
+        bhattacharyya([], [], [], [])

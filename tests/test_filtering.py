@@ -65,3 +65,21 @@ def test_rejects_bad_shapes_and_rates():
         lowpass(np.zeros((2, 2, 2)), 5.0, FS)
     with pytest.raises(ValueError, match="sample_rate_hz"):
         lowpass(np.zeros((10, 2)), 5.0, sample_rate_hz=0.0)
+
+
+@pytest.mark.parametrize("cutoff, rate, message", [
+    (None, FS, "cutoff_hz must be a finite positive number, got None"),
+    ("5", FS, "cutoff_hz must be a finite positive number, got '5'"),
+    ([1.0, 2.0], FS, r"cutoff_hz must be a finite positive number, got \[1.0, 2.0\]"),
+    (True, FS, "cutoff_hz must be a finite positive number, got True"),
+    (5.0, None, "sample_rate_hz must be a finite positive number, got None"),
+])
+def test_cutoffs_and_rates_that_are_not_numbers_are_named(cutoff, rate, message):
+    with pytest.raises(ValueError, match=message):
+        lowpass(np.zeros((10, 2)), cutoff, rate)
+
+
+@pytest.mark.parametrize("shape", [(5, 0), (0, 2), (0,)])
+def test_signals_without_samples_or_columns_name_their_shape(shape):
+    with pytest.raises(ValueError, match=rf"T, D >= 1; got shape \({shape[0]},"):
+        lowpass(np.zeros(shape), 5.0, FS)

@@ -56,10 +56,27 @@ def test_grammar():
     ("go", r"names no effect"),
     ("not higher", r"'not' must be followed by an effect word and 'enough'"),
     ("", r"empty instruction"),
+    ("go 5 higher", r"unknown word '5'; understood words"),
+    ("go higher 10", r"unknown word '10'"),
+    ("go 3.5 cm higher", r"unknown word '3.5'"),
+    ("go höher", r"unknown word 'höher'"),
 ])
 def test_bad_instructions_say_why(text, match):
     with pytest.raises(InstructionError, match=match):
         parse(text)
+
+
+@pytest.mark.parametrize("names, durations, message", [
+    (["high_box", "high_box"], None, r"names must be distinct; 'high_box' is listed twice"),
+    (["high_box", "low_box"], [[2.0, np.nan], [3.0, 4.0]],
+     r"durations must be finite, got \[\[2.0, nan\], \[3.0, 4.0\]\]"),
+    (["high_box", "low_box"], [2.0, 3.0],
+     r"durations must be \(2, N\): one row per proto symbol, got shape \(2,\)"),
+])
+def test_bad_spaces_are_named(names, durations, message):
+    labels = {"high_box": "high", "low_box": "low"}
+    with pytest.raises(ValueError, match=message):
+        LabelledSpace(names, labels, height_effect("linear"), ["height"], durations)
 
 
 @pytest.mark.parametrize("regressor", ["linear", "quadratic", "gp"])

@@ -2,6 +2,7 @@ import warnings
 
 import numpy as np
 import pytest
+from sklearn.exceptions import NotFittedError
 from toy_models import A, B
 
 from mimesis import LeftToRightHMM, interpolate
@@ -125,3 +126,21 @@ def test_linear_variance_mixture_differs_from_interpolate_only_in_variances():
     np.testing.assert_allclose(control.means_, mixed.means_)
     np.testing.assert_allclose(control.self_transition_, mixed.self_transition_)
     np.testing.assert_allclose(control.variances_, 0.3 * 0.05 + 0.7 * 0.2)
+
+
+@pytest.mark.parametrize("two_model_function", [
+    eq8_interval, lambda models: mixed_stay_times(models, [0.5])])
+@pytest.mark.parametrize("models, error, message", [
+    ([A, B, A], ValueError, "need exactly two models, got 3"),
+    ([A, LeftToRightHMM(3)], NotFittedError, "not fitted"),
+    ([A, LeftToRightHMM.from_parameters(np.zeros((4, 2)), np.ones((4, 2)), np.full(4, 0.5))],
+     ValueError, "model 1 has 4 states x 2 dimensions, model 0 has 3 x 2"),
+])
+def test_the_two_model_helpers_name_bad_models(two_model_function, models, error, message):
+    with pytest.raises(error, match=message):
+        two_model_function(models)
+
+
+def test_coefficients_that_are_not_numbers_are_named():
+    with pytest.raises(ValueError, match=r"one number per model, got \{'a': 0.5, 'b': 0.5\}"):
+        interpolate([A, B], {"a": 0.5, "b": 0.5})

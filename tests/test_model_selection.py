@@ -93,6 +93,8 @@ def test_summed_selection_refuses_different_candidates():
     with pytest.raises(ValueError, match=r"candidates differ: \[2, 6\]"):
         summed_selection([selection([1, 2], [0, 0]),
                                   selection([1, 2], [0, 0], candidates=(2, 6))])
+    with pytest.raises(ValueError, match="selections is empty"):
+        summed_selection([])
 
 
 def held_out_demonstrations(truth, name, n_reps=3):
