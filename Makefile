@@ -2,14 +2,14 @@
 #   make book   build the book (HTML in book/_build/html); needs no browser
 #   make test   the whole test suite (ruff, the book, pytest with the browser check, nbval
 #               strict over the stored notebooks); installs Chromium first if it is missing
-# Both read and fill the results cache (.cache/, or $MIMESIS_CACHE); `make clean` empties it.
+# Both read and fill the results cache (.cache/, or $MIMESIS_CACHE if not empty); `make clean`
+# removes it.
 # SCHEDULER=tcp://host:8786 runs the sweeps on that Dask scheduler instead of the local cores.
 PYTHON ?= python3.11
 VENV   := .venv
 BIN    := $(VENV)/bin
 READY  := $(VENV)/.installed
 JOBS   ?= 2
-CACHE  := $(or $(MIMESIS_CACHE),.cache)
 SCHEDULER ?=
 ifneq ($(SCHEDULER),)
 export MIMESIS_SCHEDULER := $(SCHEDULER)
@@ -80,6 +80,19 @@ reproduce: $(READY)
 bench: $(READY)
 	$(BIN)/python -m bench
 
-# The built book and the results cache.
+# The built book and the results cache, whose path is read from the environment (never pasted
+# into the command). A folder is removed as the cache only if it is one: tagged by
+# replication.compute (CACHEDIR.TAG), or, a cache from before the tag, joblib's .gitignore and
+# locks/ beside folders only. Anything else is refused, and nothing is removed.
 clean:
-	rm -rf book/_build $(CACHE)
+	@cache="$${MIMESIS_CACHE:-.cache}"; \
+	if [ ! -e "$$cache" ] || \
+	        grep -qs '^# A results cache of replication.compute' "$$cache/CACHEDIR.TAG"; then :; \
+	elif [ -d "$$cache/locks" ] && grep -qs '^# Created by joblib' "$$cache/.gitignore" && \
+	        [ -z "$$(cd -- "$$cache" && find . -mindepth 1 -maxdepth 1 ! -type d ! -name .gitignore)" ]; \
+	        then :; \
+	else \
+	    echo "make clean: $$cache (MIMESIS_CACHE, or .cache when unset) is not a results" \
+	         "cache: nothing removed" >&2; exit 1; \
+	fi; \
+	echo "rm -rf book/_build $$cache"; rm -rf -- book/_build "$$cache"

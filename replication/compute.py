@@ -9,6 +9,10 @@ declares, and ``requirements.txt`` (the pinned library versions). Editing
 it; the others keep their results. This module's own source is in no key.
 Two processes asking for one result at once compute it once: the call holds a
 lock (a file in ``CACHE_DIR/locks``) while it is looked up and computed.
+``CACHE_DIR`` is ``.cache/`` in the repository, or the environment variable
+``MIMESIS_CACHE`` if set and not empty (as in the Makefile). It is checked on first
+use (an error naming it if it is not a folder this process can write), and tagged as
+a results cache (``CACHEDIR.TAG``) if it is new: ``make clean`` removes only a cache.
 
 :func:`parallel_map` runs a list of jobs over both cores (joblib's ``loky``
 processes), or on a Dask cluster when a scheduler address is set
@@ -41,8 +45,15 @@ import joblib
 from tqdm import tqdm
 
 ROOT = Path(__file__).resolve().parents[1]
-#: Where results are kept; ``make clean`` empties it. Override with ``MIMESIS_CACHE``.
-CACHE_DIR = Path(os.environ.get("MIMESIS_CACHE", ROOT / ".cache"))
+#: Where results are kept; ``make clean`` removes it. Override with ``MIMESIS_CACHE``
+#: (empty counts as unset).
+CACHE_DIR = Path(os.environ.get("MIMESIS_CACHE") or ROOT / ".cache")
+#: Written into a results cache this module creates: the Cache Directory Tagging
+#: Specification's tag (backup tools skip the folder), and ``make clean``'s proof that
+#: the folder holds results only.
+CACHE_TAG = ("Signature: 8a477f597d28d172789f06886806bc55\n"
+             "# A results cache of replication.compute: `make clean` removes this folder.\n"
+             "# For information about cache directory tags, see https://bford.info/cachedir/\n")
 #: Processes of the default (loky) backend: the machine has two cores.
 N_JOBS = 2
 #: Files whose content is part of every key: the pinned library versions.
@@ -57,6 +68,7 @@ logging.getLogger("joblib").setLevel(logging.ERROR)
 _scheduler: str | None = os.environ.get("MIMESIS_SCHEDULER") or None
 _clients: dict = {}
 _file_hashes: dict = {}
+_checked_caches: set = set()
 
 
 # --------------------------------------------------------------------------- keys
@@ -194,6 +206,17 @@ def sources_stamp(root=ROOT, sources=BOOK_SOURCES) -> str:
     return digest.hexdigest()
 
 
+#: What jupyter-cache keeps in its folder: its database (with SQLite's journal beside it
+#: while a write is under way), the database's version and the executed notebooks.
+NOTEBOOK_CACHE = ("global.db", "global.db-journal", "__version__.txt", "executed")
+
+
+def _is_notebook_cache(folder: Path) -> bool:
+    """Whether ``folder`` (a directory) is empty or holds a jupyter-cache and nothing else."""
+    names = {p.name for p in folder.iterdir()}
+    return not names or ("global.db" in names and names <= set(NOTEBOOK_CACHE))
+
+
 def guard_notebook_cache(folder, root=ROOT) -> bool:
     """Empty the book's notebook cache (jupyter-cache in ``folder``) if the sources changed.
 
@@ -202,9 +225,13 @@ def guard_notebook_cache(folder, root=ROOT) -> bool:
     those (:func:`sources_stamp`) is kept beside the cache; when it differs,
     the cache is removed so that every notebook is executed again (reading
     unchanged heavy results from this module's cache). Returns whether it was
-    emptied.
+    emptied. A ``ValueError`` if ``folder`` exists and is neither empty nor a
+    jupyter-cache folder (nothing is removed then).
     """
     folder = Path(folder)
+    if folder.exists() and not (folder.is_dir() and _is_notebook_cache(folder)):
+        raise ValueError(f"{folder} is neither empty nor a jupyter-cache folder (global.db, "
+                         "__version__.txt, executed/): not removed")
     stamp = folder.with_name(folder.name + ".sources")
     current = sources_stamp(root)
     if stamp.is_file() and stamp.read_text() == current and folder.exists():
@@ -216,6 +243,28 @@ def guard_notebook_cache(folder, root=ROOT) -> bool:
 
 
 # -------------------------------------------------------------------------- cache
+
+
+def _cache_dir() -> Path:
+    """:data:`CACHE_DIR`, checked on its first use: created (and tagged) if missing or empty.
+
+    An ``OSError`` naming it (and ``MIMESIS_CACHE``) if it is not a folder this
+    process can write: a file, a read-only place, a path that cannot be created.
+    """
+    folder = Path(CACHE_DIR)
+    if folder not in _checked_caches:
+        try:
+            new = not folder.exists() or not any(folder.iterdir())
+            folder.mkdir(parents=True, exist_ok=True)
+            if not os.access(folder, os.W_OK | os.X_OK):
+                raise PermissionError("not writable")
+            if new:
+                (folder / "CACHEDIR.TAG").write_text(CACHE_TAG)
+        except OSError as error:
+            raise OSError(f"the results cache {folder} (MIMESIS_CACHE, or .cache/ when unset) "
+                          f"is not a folder this process can write: {error}") from None
+        _checked_caches.add(folder)
+    return folder
 
 
 def _module_name(function) -> str:
@@ -241,7 +290,7 @@ def _store(function):
     entry.__module__ = _module_name(function)
     entry.__name__ = function.__name__
     entry.__qualname__ = function.__qualname__
-    return joblib.Memory(CACHE_DIR, verbose=0).cache(entry, ignore=["compute"])
+    return joblib.Memory(_cache_dir(), verbose=0).cache(entry, ignore=["compute"])
 
 
 @contextlib.contextmanager
@@ -263,7 +312,7 @@ def _computing(function, key, args, kwargs):
     nested locks cannot deadlock.
     """
     call = joblib.hash((_module_name(function), function.__qualname__, key, args, kwargs))
-    path = CACHE_DIR / "locks" / f"{call}.lock"
+    path = _cache_dir() / "locks" / f"{call}.lock"
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "a") as handle:
         locked = True
@@ -350,13 +399,32 @@ def connect():
     return None if _scheduler is None else _client(_scheduler)
 
 
+def _check_address(address: str) -> None:
+    """A ``ValueError`` naming ``address`` unless distributed can connect to such an address.
+
+    Checked before a ``Client`` is made: one that fails on its address is closed at
+    exit, after a 20 s wait and an ignored ``TimeoutError``. Accepted: a protocol
+    distributed knows (``tcp://``, ``tls://``, ``inproc://``, ``ucx://``, ``ws://``,
+    ``wss://``) or none (``host:port`` is TCP), and a port but for ``inproc://``.
+    """
+    from distributed.comm.addressing import parse_address, parse_host_port
+    from distributed.comm.registry import get_backend
+
+    try:
+        scheme, location = parse_address(address)
+        get_backend(scheme)
+        if scheme != "inproc" and not 0 < parse_host_port(location)[1] < 65536:
+            raise ValueError("the port is not in 1-65535")
+    except ValueError as error:
+        raise ValueError(f"Dask scheduler address {address!r} is malformed: {error}; "
+                         "expected e.g. 'tcp://host:8786'") from None
+
+
 def _client(address: str):
     if address not in _clients:
         from distributed import Client
 
-        if "://" not in address:
-            raise ValueError(f"Dask scheduler address {address!r} has no protocol; "
-                             "expected e.g. 'tcp://host:8786'")
+        _check_address(address)
         try:
             _clients[address] = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
         except (OSError, TimeoutError, ValueError) as error:
@@ -446,8 +514,18 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
         bar.close()
 
 
-if __name__ == "__main__":  # python -m replication.compute guard-notebook-cache FOLDER
-    if len(sys.argv) != 3 or sys.argv[1] != "guard-notebook-cache":
+def main(argv=None) -> None:
+    """``python -m replication.compute guard-notebook-cache FOLDER`` (``make book``)."""
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 2 or argv[0] != "guard-notebook-cache":
         sys.exit("usage: python -m replication.compute guard-notebook-cache FOLDER")
-    if guard_notebook_cache(sys.argv[2]):
-        print(f"{sys.argv[2]}: sources changed (or no cache yet): every notebook runs")
+    try:
+        emptied = guard_notebook_cache(argv[1])
+    except (OSError, ValueError) as error:
+        sys.exit(f"replication.compute guard-notebook-cache: {error}")
+    if emptied:
+        print(f"{argv[1]}: sources changed (or no cache yet): every notebook runs")
+
+
+if __name__ == "__main__":
+    main()

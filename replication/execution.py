@@ -39,11 +39,26 @@ import yaml
 WORKERS = 2
 
 
+def _settings(path: Path) -> dict:
+    """The mapping YAML file ``path`` holds; a ``ValueError`` naming it if it holds none."""
+    try:
+        settings = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as error:
+        raise ValueError(f"{path} is not valid YAML: {error}") from None
+    if not isinstance(settings, dict):
+        raise ValueError(f"{path} holds no settings (a YAML mapping); got {settings!r}")
+    return settings
+
+
 def book_notebooks(book) -> list[Path]:
     """The notebooks of ``book``'s ``_toc.yml`` (root first, then each chapter), in order."""
     book = Path(book)
-    toc = yaml.safe_load((book / "_toc.yml").read_text())
-    files = [toc["root"], *(entry["file"] for entry in toc.get("chapters") or ())]
+    toc = _settings(book / "_toc.yml")
+    try:
+        files = [toc["root"], *(entry["file"] for entry in toc.get("chapters") or ())]
+    except (KeyError, TypeError):
+        raise ValueError(f"{book / '_toc.yml'} needs a root and chapters (a list of file: "
+                         f"entries); got {toc!r}") from None
     paths = [book / f"{name}.ipynb" for name in files]
     missing = [str(p) for p in paths if not p.is_file()]
     if missing:
@@ -54,11 +69,13 @@ def book_notebooks(book) -> list[Path]:
 
 def execution_config(book) -> dict:
     """The ``execute`` section of ``book``'s ``_config.yml``, checked for ``cache`` mode."""
-    config = yaml.safe_load((Path(book) / "_config.yml").read_text()).get("execute", {})
-    if config.get("execute_notebooks") != "cache" or not config.get("cache"):
-        raise ValueError(f"{Path(book) / '_config.yml'}: execute.execute_notebooks must be "
-                         "'cache' with an execute.cache folder for the book to use the "
-                         f"notebooks executed here; got {config!r}")
+    path = Path(book) / "_config.yml"
+    config = _settings(path).get("execute")
+    if (not isinstance(config, dict) or config.get("execute_notebooks") != "cache"
+            or not config.get("cache")):
+        raise ValueError(f"{path}: execute.execute_notebooks must be 'cache' with an "
+                         "execute.cache folder for the book to use the notebooks executed "
+                         f"here; got execute: {config!r}")
     return config
 
 
@@ -125,10 +142,20 @@ def execute_book(book, workers: int = WORKERS, log=None) -> list[Path]:
     return pending
 
 
-if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: python -m replication.execution BOOK_FOLDER")
+def main(argv=None) -> None:
+    """``python -m replication.execution BOOK_FOLDER``: :func:`execute_book`, errors as messages."""
+    argv = sys.argv[1:] if argv is None else argv
+    usage = "usage: python -m replication.execution BOOK_FOLDER"
+    if argv in (["-h"], ["--help"]):
+        print(usage)
+        return
+    if len(argv) != 1:
+        sys.exit(usage)
     try:
-        execute_book(sys.argv[1])
-    except (RuntimeError, ValueError, FileNotFoundError) as error:
+        execute_book(argv[0])
+    except (RuntimeError, ValueError, OSError) as error:
         sys.exit(f"replication.execution: {error}")
+
+
+if __name__ == "__main__":
+    main()

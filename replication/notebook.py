@@ -132,13 +132,18 @@ def _cell(value: object, decimals: int) -> str:
 def execute_in_place(path: str | Path, timeout: int = 1800) -> None:
     """Run a notebook top to bottom in its own directory and store it with its outputs.
 
-    ``timeout`` is the longest a cell may take, in seconds.
+    ``timeout`` is the longest a cell may take, in seconds. A ``ValueError`` naming
+    ``path`` if it holds no notebook; a notebook whose execution fails is left as it was.
     """
     import nbformat
     from nbclient import NotebookClient
 
     path = Path(path)
-    notebook = nbformat.read(path, as_version=4)
+    try:
+        notebook = nbformat.read(path, as_version=4)
+    except (ValueError, TypeError, AttributeError, nbformat.ValidationError) as error:
+        # not text, not JSON, or JSON of another shape than a notebook's
+        raise ValueError(f"{path} is not a Jupyter notebook: {error}") from None
     for cell in notebook.cells:
         cell.metadata.pop("execution", None)
     NotebookClient(
@@ -148,7 +153,27 @@ def execute_in_place(path: str | Path, timeout: int = 1800) -> None:
     nbformat.write(notebook, path)
 
 
-if __name__ == "__main__":
-    for name in sys.argv[1:]:
-        execute_in_place(name)
+def main(argv=None) -> None:
+    """``python -m replication.notebook NOTEBOOK...``: :func:`execute_in_place` on each in turn.
+
+    Stops at the first that cannot be read or executed, naming it (it is left as it was).
+    """
+    argv = sys.argv[1:] if argv is None else argv
+    usage = "usage: python -m replication.notebook NOTEBOOK.ipynb [NOTEBOOK.ipynb ...]"
+    if argv in (["-h"], ["--help"]):
+        print(usage)
+        return
+    if not argv:
+        sys.exit(usage)
+    from nbclient.exceptions import CellExecutionError
+
+    for name in argv:
+        try:
+            execute_in_place(name)
+        except (OSError, ValueError, CellExecutionError) as error:
+            sys.exit(f"replication.notebook: {name} not executed: {error}")
         print(f"executed and stored: {name}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,6 +1,10 @@
 """The results cache and the sweep runner (replication.compute)."""
 
 import importlib
+import os
+import re
+import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -8,7 +12,7 @@ import numpy as np
 import pytest
 
 from replication import compute
-from replication.compute import cached, parallel_map, use_scheduler
+from replication.compute import cached, connect, parallel_map, use_scheduler
 
 CALLS = []
 
@@ -125,11 +129,30 @@ def test_bad_scheduler_address_is_a_clear_error(cache, monkeypatch):
     use_scheduler("tcp://127.0.0.1:9")
     with pytest.raises(ConnectionError, match=r"tcp://127\.0\.0\.1:9"):
         parallel_map(power, [(1, 1), (2, 2)], desc="unreachable")
-    use_scheduler("127.0.0.1:8786")
-    with pytest.raises(ValueError, match="no protocol"):
-        parallel_map(power, [(1, 1), (2, 2)], desc="no protocol")
     with pytest.raises(TypeError, match="8786"):
         use_scheduler(8786)
+
+
+@pytest.mark.parametrize("address, reason", [
+    ("http://127.0.0.1:8786", "unknown address scheme 'http'"),
+    ("127.0.0.1", "missing port number"),
+    ("tcp://127.0.0.1:port", "invalid literal"),
+    ("tcp://127.0.0.1:99999", "not in 1-65535"),
+])
+def test_a_malformed_scheduler_address_is_refused_before_any_client(cache, monkeypatch,
+                                                                    address, reason):
+    # A Client that fails on its address is closed at exit: 20 s and a TimeoutError later.
+    import distributed
+
+    def no_client(*args, **kwargs):
+        raise AssertionError("no Client for a malformed address")
+
+    monkeypatch.setattr(distributed, "Client", no_client)
+    use_scheduler(address)
+    with pytest.raises(ValueError, match=rf"{re.escape(repr(address))} is malformed: .*{reason}"):
+        connect()
+    for good in ("127.0.0.1:8786", "tls://[::1]:8786", "inproc://10.0.0.5/123/1"):
+        compute._check_address(good)
 
 
 def test_an_edit_of_grasp_py_invalidates_the_trials_and_not_the_training(monkeypatch):
@@ -172,8 +195,8 @@ def test_the_notebook_cache_is_emptied_when_the_sources_change(tmp_path):
         return compute.guard_notebook_cache(notebooks, root=tmp_path)
 
     assert guard(), "no stamp yet: every notebook runs"
-    notebooks.mkdir(parents=True)
-    (notebooks / "executed").write_text("outputs")
+    (notebooks / "executed").mkdir(parents=True)
+    (notebooks / "global.db").write_bytes(b"")
     assert not guard(), "nothing changed: the executed notebooks are kept"
     assert (notebooks / "executed").exists()
     (tmp_path / "robot" / "grasp.py").write_text("x = 2  # edited\n")
@@ -185,6 +208,97 @@ def test_the_notebook_cache_is_emptied_when_the_sources_change(tmp_path):
     assert not guard(), "byte-code is not a source"
     (tmp_path / "requirements.txt").write_text("numpy==2.5.0\n")
     assert guard()
+
+
+def test_the_notebook_cache_guard_removes_only_a_notebook_cache(tmp_path, capsys):
+    (tmp_path / "requirements.txt").write_text("numpy==2.4.6\n")
+    thesis = tmp_path / "work" / "sub" / "thesis.tex"
+    thesis.parent.mkdir(parents=True)
+    thesis.write_text("years of it")
+    with pytest.raises(ValueError, match=r"work is neither empty nor a jupyter-cache folder"):
+        compute.guard_notebook_cache(tmp_path / "work", root=tmp_path)
+    assert thesis.exists()
+    (tmp_path / "work" / "global.db").write_bytes(b"")
+    with pytest.raises(ValueError, match="not removed"):  # a database beside other things
+        compute.guard_notebook_cache(tmp_path / "work", root=tmp_path)
+    assert thesis.exists()
+    with pytest.raises(SystemExit, match=r"guard-notebook-cache: .*thesis\.tex is neither"):
+        compute.main(["guard-notebook-cache", str(thesis)])  # a file
+    assert thesis.read_text() == "years of it"
+    with pytest.raises(SystemExit, match="usage"):
+        compute.main(["guard-notebook-cache"])
+    assert capsys.readouterr().out == ""
+
+
+def test_an_empty_mimesis_cache_means_the_default_one():
+    env = {**os.environ, "MIMESIS_CACHE": "", "PYTHONPATH": str(compute.ROOT)}
+    run = subprocess.run([sys.executable, "-c", "from replication import compute; "
+                          "print(compute.CACHE_DIR)"], env=env, capture_output=True, text=True,
+                         check=True)
+    assert run.stdout.strip() == str(compute.ROOT / ".cache")
+
+
+@pytest.mark.parametrize("where", ["file", "file/cache"])
+def test_a_cache_that_cannot_be_written_is_named_before_anything_runs(tmp_path, monkeypatch,
+                                                                     where):
+    (tmp_path / "file").write_text("not a folder")
+    monkeypatch.setattr(compute, "CACHE_DIR", tmp_path / where)
+    CALLS.clear()
+    message = rf"results cache {re.escape(str(tmp_path / where))} \(MIMESIS_CACHE.*\) is not"
+    with pytest.raises(OSError, match=message):
+        cached()(power)(2)
+    with pytest.raises(OSError, match=message):
+        parallel_map(power, [(1, 1)], desc="sweep", cache_depends=())
+    assert CALLS == []
+    assert (tmp_path / "file").read_text() == "not a folder"
+
+
+def test_a_new_cache_is_tagged_as_one(cache):
+    cached()(power)(2)
+    assert (cache / "CACHEDIR.TAG").read_text() == compute.CACHE_TAG
+    assert compute.CACHE_TAG.startswith("Signature: 8a477f597d28d172789f06886806bc55\n")
+
+
+def _clean(folder, cache=None):
+    """``make clean`` run in ``folder`` (never in the repository) with ``MIMESIS_CACHE``."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("MAKE", "MFLAGS"))}
+    env.pop("MIMESIS_CACHE", None)
+    if cache is not None:
+        env["MIMESIS_CACHE"] = str(cache)
+    return subprocess.run(["make", "-s", "-C", str(folder), "-f", str(compute.ROOT / "Makefile"),
+                           "clean"], env=env, capture_output=True, text=True)
+
+
+@pytest.mark.skipif(shutil.which("make") is None, reason="no make")
+def test_make_clean_removes_a_results_cache_and_nothing_else(tmp_path, monkeypatch):
+    assert _clean(tmp_path).returncode == 0, "a fresh clone: nothing to remove"
+    (tmp_path / "book" / "_build").mkdir(parents=True)
+    home = tmp_path / "home"  # a folder once used as the cache: joblib's files beside others
+    (home / "locks").mkdir(parents=True)
+    (home / ".gitignore").write_text("# Created by joblib automatically.\n*\n")
+    (home / "thesis.tex").write_text("years of it")
+    (tmp_path / "my").mkdir()
+    (tmp_path / "my cache").mkdir()
+    (tmp_path / "my cache" / "notes.txt").write_text("mine")
+    for folder in (home, tmp_path / "my cache", home / "thesis.tex"):
+        run = _clean(tmp_path, folder)
+        assert run.returncode != 0
+        assert f"make clean: {folder} (MIMESIS_CACHE" in run.stderr
+        assert "nothing removed" in run.stderr
+    assert (home / "thesis.tex").exists() and (tmp_path / "my cache" / "notes.txt").exists()
+    assert (tmp_path / "my").exists() and (tmp_path / "book" / "_build").exists()
+
+    tagged = tmp_path / "a cache;echo INJECT"
+    monkeypatch.setattr(compute, "CACHE_DIR", tagged)
+    cached()(power)(2)  # a cache as this module makes it
+    old = tmp_path / "old cache"  # a cache from before the tag
+    shutil.copytree(tagged, old)
+    (old / "CACHEDIR.TAG").unlink()
+    for folder in (old, tagged):
+        run = _clean(tmp_path, folder)
+        assert run.returncode == 0 and "INJECT" not in run.stdout.splitlines(), run.stderr
+        assert not folder.exists()
+    assert (tmp_path / "my").exists() and not (tmp_path / "book" / "_build").exists()
 
 
 SLOW_CALL = """

@@ -6,7 +6,7 @@ import nbformat
 import pytest
 from jupyter_cache import get_cache
 
-from replication.execution import book_notebooks, execute_book, execution_config
+from replication.execution import book_notebooks, execute_book, execution_config, main
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -69,3 +69,36 @@ def test_bad_books_and_settings_are_refused(tmp_path):
     paths[0].unlink()
     with pytest.raises(FileNotFoundError, match="names notebooks that do not exist: .*c0"):
         book_notebooks(tmp_path)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("", r"_config.yml holds no settings \(a YAML mapping\); got None"),
+    ("execute: [1, 2]\n", r"must be 'cache' .*; got execute: \[1, 2\]"),
+    ("execute: {cache: [\n", r"_config.yml is not valid YAML"),
+])
+def test_a_malformed_config_is_named(tmp_path, text, message):
+    _book(tmp_path, [["pass"]])
+    (tmp_path / "_config.yml").write_text(text)
+    with pytest.raises(ValueError, match=message):
+        execute_book(tmp_path)
+
+
+@pytest.mark.parametrize("text", ["", "chapters:\n  - file: c0\n", "root: c0\nchapters: [c1]\n"])
+def test_a_malformed_table_of_contents_is_named(tmp_path, text):
+    _book(tmp_path, [["pass"]])
+    (tmp_path / "_toc.yml").write_text(text)
+    with pytest.raises(ValueError, match=r"_toc.yml (holds no settings|needs a root and chapters)"):
+        book_notebooks(tmp_path)
+
+
+def test_the_command_line_names_what_is_wrong(tmp_path, capsys):
+    main(["--help"])
+    assert capsys.readouterr().out.startswith("usage: python -m replication.execution BOOK")
+    with pytest.raises(SystemExit, match="^usage: "):
+        main([])
+    file = tmp_path / "notes.txt"
+    file.write_text("not a book")
+    with pytest.raises(SystemExit, match=r"replication.execution: .*Not a directory: .*notes.txt"):
+        main([str(file)])
+    with pytest.raises(SystemExit, match=r"No such file or directory: .*nowhere"):
+        main([str(tmp_path / "nowhere")])

@@ -9,6 +9,7 @@ import pytest
 from replication.notebook import (
     NotebookOrderError,
     execute_in_place,
+    main,
     markdown_table,
     require,
     unguarded_names,
@@ -68,3 +69,30 @@ def test_execute_in_place_stores_outputs_without_timestamps(tmp_path):
     assert [c.execution_count for c in cells] == [1, 2]
     assert cells[1].outputs[0].text == "42\n"
     assert all("execution" not in c.metadata for c in cells)
+
+
+def test_the_command_line_names_what_is_wrong(tmp_path, capsys):
+    main(["-h"])
+    assert capsys.readouterr().out.startswith("usage: python -m replication.notebook NOTEBOOK")
+    with pytest.raises(SystemExit, match="^usage: "):
+        main([])
+    with pytest.raises(SystemExit, match=r"missing.ipynb not executed: .*No such file"):
+        main([str(tmp_path / "missing.ipynb")])
+    for name, text in [("text.ipynb", "nb\n"), ("other.ipynb", '{"not": "a notebook"}'),
+                       ("list.ipynb", "[1]")]:
+        (tmp_path / name).write_text(text)
+        with pytest.raises(ValueError, match=rf"{name} is not a Jupyter notebook: "):
+            execute_in_place(tmp_path / name)
+        with pytest.raises(SystemExit, match=rf"{name} not executed: .*{name} is not a Jupyter"):
+            main([str(tmp_path / name)])
+        assert (tmp_path / name).read_text() == text
+    assert capsys.readouterr().out == ""
+
+
+def test_a_notebook_that_fails_is_named_and_left_as_it_was(tmp_path):
+    path = tmp_path / "fails.ipynb"
+    nbformat.write(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 / 0")]), path)
+    stored = path.read_text()
+    with pytest.raises(SystemExit, match=r"(?s)fails.ipynb not executed: .*ZeroDivisionError"):
+        main([str(path)])
+    assert path.read_text() == stored
