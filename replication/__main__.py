@@ -50,8 +50,13 @@ def add_instruct(commands):
 
     instruct = commands.add_parser(
         "instruct", help="apply an instruction in words to a mixture ('go higher', ...), or "
-                         "--write the closed-loop sessions and the four-way grids")
-    instruct.add_argument("text", nargs="?", help='e.g. "not high enough, go higher to grasp"')
+                         "--write the closed-loop sessions and the four-way grids",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="example (too few height training mixtures lift a box for a confirmed effect "
+               "model;\nthe forward-kinematics one sizes the step):\n"
+               '  python -m replication instruct "not high enough, go higher to grasp" '
+               "--effect-model fk")
+    instruct.add_argument("text", nargs="?", help="the instruction, in quotes (see the example)")
     instruct.add_argument("--scenario", choices=("size", "height"), default="height")
     instruct.add_argument("--from", dest="start", nargs=2, type=float, metavar=("C1", "C2"),
                           help="the mixture to start from (default: the second primitive)")

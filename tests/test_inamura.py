@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from mimesis.discrete import ProtoSymbol, generate_by_averaging, generation_error, mean_motion
-from replication.inamura import nodes, recognition
+from replication.inamura import nodes, recognition, results
+from replication.inamura.__main__ import main
 from replication.inamura.paper import paper_table1
 from replication.inamura.results import RESULTS_DIR, fold_rows
 from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all
@@ -133,3 +134,20 @@ def test_held_out_acceptance_judges_each_fold_by_the_others_threshold():
     assert recognition.held_out_acceptance(folds) == (4, 6, 2, 3)
     with pytest.raises(ValueError, match="at least 2 folds, got 1"):
         recognition.held_out_acceptance(folds[:1])
+
+
+def test_command_line_writes_under_out_and_names_a_bad_out(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(results, "compute", lambda: {"table1.csv": [{"R": 1.0}]})
+    main(["--out", str(tmp_path / "out")])
+    assert (tmp_path / "out" / "table1.csv").read_text() == "R\n1.0\n"
+    assert capsys.readouterr().out == f"{tmp_path / 'out' / 'table1.csv'}\n"
+    monkeypatch.setattr(results, "compute", lambda: pytest.fail("computed before checking --out"))
+    with pytest.raises(SystemExit) as stop:
+        main(["--help"])
+    assert stop.value.code == 0 and "--out DIR" in capsys.readouterr().out
+    for out, cause in (("/proc/x", "is not writable"), (tmp_path / "out" / "table1.csv",
+                                                          "is not a folder")):
+        with pytest.raises(SystemExit) as stop:
+            main(["--out", str(out)])
+        error = capsys.readouterr().err
+        assert stop.value.code == 2 and f"--out: results folder {out} " in error and cause in error

@@ -1,7 +1,10 @@
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
 from replication.inamura import development_study as study
+from replication.inamura import generation_study, results
 from robot.whole_body import WHOLE_BODY_JOINTS
 
 
@@ -43,3 +46,49 @@ def test_areas_follow_the_stated_rule():
                           [20, -60, 0]])   # far from both: neither
     in_a, in_b = study.areas(elements, reference, "l")
     assert in_a.tolist() == [0] and in_b.tolist() == [1, 2]
+
+
+#: Each study's command line with its computation stubbed: (module, stubs, file written).
+STUDIES = {
+    "generation": (generation_study, {"load_split": lambda: ({}, {}), "learn": lambda train: None,
+                                      "generation_rows": lambda learned, train: [{"seed": 0}]},
+                   "generation.csv"),
+    "development": (study, {"run": lambda: (SimpleNamespace(outcome="stubbed"), {}),
+                            "loop_rows": lambda development: [{"loop": 1}]}, "development.csv"),
+}
+
+
+def _stub(monkeypatch, module, stubs, computing):
+    for name, stub in stubs.items():
+        monkeypatch.setattr(module, name, stub if computing else
+                            lambda *_, name=name: pytest.fail(f"{name} ran"))
+
+
+@pytest.mark.parametrize("name", STUDIES)
+def test_a_study_writes_its_file_under_out(name, tmp_path, monkeypatch, capsys):
+    module, stubs, file = STUDIES[name]
+    _stub(monkeypatch, module, stubs, computing=True)
+    module.main(["--out", str(tmp_path / "out")])
+    assert (tmp_path / "out" / file).read_text().splitlines()[1] in ("0", "1")
+    assert f"wrote {tmp_path / 'out' / file}" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("name", STUDIES)
+def test_a_study_s_help_and_a_bad_out_stop_before_computing(name, tmp_path, monkeypatch, capsys):
+    module, stubs, _ = STUDIES[name]
+    _stub(monkeypatch, module, stubs, computing=False)
+    with pytest.raises(SystemExit) as stop:
+        module.main(["--help"])
+    assert stop.value.code == 0 and "--out DIR" in capsys.readouterr().out
+    a_file = tmp_path / "a_file"
+    a_file.write_text("x")
+    for out, cause in ((a_file, "is not a folder"), (a_file / "below", "cannot be created")):
+        with pytest.raises(SystemExit) as stop:
+            module.main(["--out", str(out)])
+        error = capsys.readouterr().err
+        assert stop.value.code == 2 and f"--out: results folder {out} " in error and cause in error
+
+
+def test_the_studies_write_to_the_results_folder_by_default(monkeypatch):
+    monkeypatch.setattr(results, "check_out_dir", lambda out: out)
+    assert results.parse_out([], "prog", "") == results.RESULTS_DIR

@@ -2,6 +2,7 @@
 
 import filecmp
 import os
+import shlex
 import signal
 import subprocess
 import sys
@@ -36,6 +37,16 @@ def test_command_line_names_its_commands(capsys):
         main(["--help"])
     assert stop.value.code == 0
     assert "reproduce" in capsys.readouterr().out
+
+
+def test_the_instruct_example_of_the_help_runs_as_given(capsys):
+    """Its training runs come from the results cache; without --write it only prints."""
+    with pytest.raises(SystemExit) as stop:
+        main(["instruct", "--help"])
+    assert stop.value.code == 0
+    example = capsys.readouterr().out.rpartition("python -m replication ")[2]
+    assert "--write" not in example and main(shlex.split(example)) == 0
+    assert "toward high_box" in capsys.readouterr().out
 
 
 @pytest.fixture

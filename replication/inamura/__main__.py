@@ -1,16 +1,12 @@
 """``python -m replication.inamura [--out DIR]``: write data/results/inamura/."""
 
-import argparse
-
-from replication.inamura.results import RESULTS_DIR, write
+from replication.inamura.results import parse_out, write
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m replication.inamura",
-                                     description="Inamura et al.: Table 1 and Fig. 8 results")
-    parser.add_argument("--out", default=str(RESULTS_DIR), help="output directory")
-    args = parser.parse_args(argv)
-    for path in write(args.out):
+    out = parse_out(argv, "python -m replication.inamura",
+                    "Inamura et al.: Table 1 and Fig. 8 results")
+    for path in write(out):
         print(path)
 
 

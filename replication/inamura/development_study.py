@@ -24,7 +24,7 @@ Choices (the paper gives none of these values):
   element is in A if it lies within :data:`AREA_RADIUS_DEG` of H and nearer H
   than S, in B if within that radius of S and nearer S than H.
 
-``python -m replication.inamura.development_study`` writes
+``python -m replication.inamura.development_study [--out DIR]`` writes
 ``data/results/inamura/development.csv`` (one row per loop).
 """
 
@@ -39,8 +39,8 @@ from mimesis.genetic import GeneticSettings, generate_by_ga
 from replication.compute import cached
 from replication.inamura.generation_study import Learned, learn, load_split, motion_length
 from replication.inamura.recognition import N_NODES
-from replication.inamura.results import RESULTS_DIR
-from replication.output import write_csv
+from replication.inamura.results import parse_out
+from replication.output import csv_writer, write_results
 from robot.whole_body import DATA_DIR, STEP, WHOLE_BODY_JOINTS, joint_limits
 
 #: The experiment's knee limit: flexion up to this many degrees (iCub sign: knee >= -40 deg).
@@ -206,9 +206,11 @@ def elements_figure(ax, elements, reference, side, selves=(), limit_deg=KNEE_LIM
     return in_a, in_b
 
 
-def main():
+def main(argv=None):
+    out = parse_out(argv, "python -m replication.inamura.development_study",
+                    "Inamura Sec. 4.2 and 5.3: write development.csv, the mimesis loop")
     development, _ = run()
-    path = write_csv(RESULTS_DIR / "development.csv", loop_rows(development))
+    path, = write_results(out, {"development.csv": csv_writer(loop_rows(development))})
     print(development.outcome)
     print(f"wrote {path}")
 

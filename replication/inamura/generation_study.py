@@ -1,7 +1,7 @@
 """Inamura Sec. 3.3 and 5.2: generation from the discrete proto symbols, by GA, by the exact
 best path and by averaging, on the synthetic whole-body behaviours.
 
-``python -m replication.inamura.generation_study`` writes
+``python -m replication.inamura.generation_study [--out DIR]`` writes
 ``data/results/inamura/generation.csv``: per behaviour, the exact best path
 (``dp``), the GA for each seed (``ga``), a GA allowed five times the generations
 for the first seed (``ga_long``) and sampling-and-averaging for each seed
@@ -21,8 +21,8 @@ from mimesis.elements import MotionElements
 from mimesis.genetic import GeneticSettings, best_path, generate_by_ga
 from replication.compute import cached, parallel_map
 from replication.inamura.recognition import ELEMENT_PARAMS, N_NODES
-from replication.inamura.results import RESULTS_DIR
-from replication.output import write_csv
+from replication.inamura.results import parse_out
+from replication.output import csv_writer, write_results
 from robot.whole_body import KNOWN, STEP, load_all
 
 #: The behaviours learnt: the six of Table 1 and the stepping of Sec. 5.2.
@@ -122,9 +122,12 @@ def behaviour_rows(learned: Learned, recordings, behaviour, seeds, settings):
     return rows
 
 
-def main():
+def main(argv=None):
+    out = parse_out(argv, "python -m replication.inamura.generation_study",
+                    "Inamura Sec. 3.3 and 5.2: write generation.csv (GA, best path, averaging)")
     train, _ = load_split()
-    path = write_csv(RESULTS_DIR / "generation.csv", generation_rows(learn(train), train))
+    rows = generation_rows(learn(train), train)
+    path, = write_results(out, {"generation.csv": csv_writer(rows)})
     print(f"wrote {path}")
 
 

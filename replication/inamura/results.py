@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from replication.inamura.nodes import node_errors, swing_elements
@@ -24,6 +25,21 @@ from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all
 RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results" / "inamura"
 #: The variants of Table 1: (model, codebook).
 VARIANTS = (("discrete", "observed"), ("discrete", "known"), ("continuous", "none"))
+
+
+def parse_out(argv, prog, description) -> Path:
+    """The checked ``--out DIR`` (default :data:`RESULTS_DIR`) of a command line ``argv``.
+
+    ``--help`` prints the usage; a folder results cannot be written to is a usage
+    error (exit 2) naming it, before any computing (:func:`check_out_dir`).
+    """
+    parser = argparse.ArgumentParser(prog=prog, description=description)
+    parser.add_argument("--out", default=RESULTS_DIR, metavar="DIR",
+                        help=f"output directory (default {RESULTS_DIR})")
+    try:
+        return check_out_dir(parser.parse_args(argv).out)
+    except ValueError as error:
+        parser.error(f"--out: {error}")
 
 
 def fold_rows(fold, paper=None, **extra):
