@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robot.grasp import Box, TrialSettings, _number, trial
+from robot.grasp import Box, TrialSettings, _count, _number, trial
 
 #: Box widths searched, metres: from 5 cm, wider than the default stand's top
 #: (:class:`robot.grasp.Stand`, 4 cm) so the palms cannot land on it, to a box
@@ -50,6 +50,9 @@ HEIGHT_RANGE = (0.30, 1.10)
 RESOLUTION = 0.005
 #: Grid steps between the points of the coarse scan (2 cm at 5 mm).
 COARSE = 4
+#: Most values of a grid: far more than the project's (97 at 5 mm), and a blind scan of
+#: them would take days of trials.
+MAX_GRID = 10**6
 
 
 def run_in_process(jobs):
@@ -90,7 +93,11 @@ class SuccessSet:
 
 
 def grid(value_range, resolution=RESOLUTION) -> np.ndarray:
-    """The grid values of ``value_range`` (lo, hi) metres at ``resolution``, both ends in."""
+    """The grid values of ``value_range`` (lo, hi) metres every ``resolution``, both ends in.
+
+    Raises ``ValueError`` unless the range is a whole number (at least 1, the grid at
+    most :data:`MAX_GRID` values) of steps of ``resolution``.
+    """
     if not (_number(resolution) and np.isfinite(resolution) and resolution > 0):
         raise ValueError(f"resolution must be positive metres; got {resolution!r}")
     ends = tuple(value_range) if isinstance(value_range, (tuple, list, np.ndarray)) else ()
@@ -98,8 +105,13 @@ def grid(value_range, resolution=RESOLUTION) -> np.ndarray:
             and ends[0] < ends[1]):
         raise ValueError(f"value_range must be finite (lo, hi) with lo < hi; got {value_range!r}")
     lo, hi = (float(v) for v in ends)
-    steps = np.arange(int(np.floor((hi - lo) / resolution + 1e-9)) + 1)
-    return np.round(lo + resolution * steps, 9)
+    ratio = (hi - lo) / resolution
+    n = np.floor(ratio + 1e-9)
+    if n < 1 or n >= MAX_GRID or ratio - n > 1e-6:
+        raise ValueError(f"value_range {value_range!r} must be a whole number of steps of "
+                         f"resolution {resolution!r} m, from 1 to {MAX_GRID - 1}; "
+                         f"it is {ratio:.6g}")
+    return np.round(lo + resolution * np.arange(int(n) + 1), 9)
 
 
 def success_set(job_at: Callable[[float], tuple], value_range, estimate, *,
@@ -126,7 +138,7 @@ def success_sets(searches, *, resolution=RESOLUTION, coarse=COARSE,
     instead of a few per call. Each search tries exactly the values it would
     alone.
     """
-    if isinstance(coarse, bool) or int(coarse) != coarse or coarse < 1:
+    if not _count(coarse):
         raise ValueError(f"coarse must be an integer >= 1 grid steps; got {coarse!r}")
     coarse = int(coarse)
     prepared = []

@@ -50,7 +50,7 @@ import pinocchio as pin
 from robot.estimate import check_times
 from robot.icub import MODEL_NAME, load_icub
 from robot.kinematics import LimitViolation
-from robot.scene import BOX_DEPTH, BOX_HEIGHT, GraspScene, Physics
+from robot.scene import BOX_DEPTH, BOX_HEIGHT, GraspScene, Physics, check_physics, check_type
 
 #: Every outcome of a trial with its definition, in the order :func:`judge` tests
 #: them; only "lifted" is a success.
@@ -84,6 +84,13 @@ FORCE_PAIRS = (
 )
 _COLUMN = {pair: k for k, pair in enumerate(FORCE_PAIRS)}
 _ROBOT = ("left hand", "right hand", "left arm", "right arm", "body")
+#: Most simulation steps of one trial: 200 s at the default 2 ms step, about 15 s of CPU
+#: here. The project's motions last at most 6.3 s (the scripted grasp; the demonstrations
+#: 4.7 s, the motions generated from them their mean length), under 8 s with the 1.5 s
+#: hold: 8000 steps at the robustness study's 1 ms, so a 0.1 ms step still fits. A trial
+#: far longer was given times in ms, or a hold_time, timestep or record_every that would
+#: run for hours or fill the memory.
+MAX_STEPS = 100_000
 
 
 def _number(value):
@@ -99,6 +106,19 @@ def _finite(name, value, *, positive=True):
         raise ValueError(f"{name} must be a {kind} finite number; got {value!r}")
 
 
+def _count(value):
+    """Whether ``value`` is a whole number >= 1 (an integer-valued float too)."""
+    return _number(value) and np.isfinite(value) and value >= 1 and int(value) == value
+
+
+def _floats(value):
+    """``value`` flattened to a tuple of floats; () if it is not numbers."""
+    try:
+        return tuple(float(v) for v in np.ravel(value))
+    except (TypeError, ValueError):
+        return ()
+
+
 @dataclass(frozen=True)
 class Box:
     """A box: ``size`` (depth x, width y, height z) metres, ``mass`` kg, sliding ``friction``.
@@ -111,7 +131,7 @@ class Box:
     friction: float = 1.0
 
     def __post_init__(self):
-        size = tuple(float(s) for s in np.ravel(self.size))
+        size = _floats(self.size)
         if len(size) != 3:
             raise ValueError(f"Box.size must be (depth, width, height); got {self.size!r}")
         for axis, s in zip(("depth", "width", "height"), size, strict=True):
@@ -122,6 +142,8 @@ class Box:
         if not (_number(self.friction) and np.isfinite(self.friction) and self.friction >= 0):
             raise ValueError(f"Box.friction must be non-negative; got {self.friction!r}")
         object.__setattr__(self, "size", size)
+        object.__setattr__(self, "mass", float(self.mass))
+        object.__setattr__(self, "friction", float(self.friction))
 
     @classmethod
     def of_width(cls, width, **kwargs):
@@ -150,8 +172,7 @@ class Stand:
     top: tuple = (0.06, 0.04)
 
     def __post_init__(self):
-        position = tuple(float(v) for v in np.ravel(self.position))
-        top = tuple(float(v) for v in np.ravel(self.top))
+        position, top = _floats(self.position), _floats(self.top)
         if len(position) != 2 or not np.isfinite(position).all():
             raise ValueError(
                 f"Stand.position must be 2 finite metres (x, y); got {self.position!r}")
@@ -218,11 +239,8 @@ class TrialSettings:
         if self.min_hold > self.hold_time:
             raise ValueError(f"TrialSettings.min_hold ({self.min_hold} s) cannot exceed the "
                              f"simulated hold_time ({self.hold_time} s)")
-        if not isinstance(self.physics, Physics):
-            raise TypeError(f"TrialSettings.physics must be a robot.scene.Physics; "
-                            f"got {type(self.physics).__name__}")
-        if isinstance(self.record_every, bool) or int(self.record_every) != self.record_every \
-                or self.record_every < 1:
+        check_type("TrialSettings.physics", self.physics, Physics)
+        if not _count(self.record_every):
             raise ValueError(f"TrialSettings.record_every must be an integer >= 1; "
                              f"got {self.record_every!r}")
         if not isinstance(self.clip, bool):
@@ -277,6 +295,13 @@ class TrialResult:
     record: TrialRecord | None = field(default=None, repr=False)
 
 
+def _settings(settings) -> TrialSettings:
+    """``settings``, or the default :class:`TrialSettings` for None; ``TypeError`` naming
+    anything else."""
+    return TrialSettings() if settings is None else check_type("settings", settings,
+                                                               TrialSettings)
+
+
 def failure(reason, violations=()) -> TrialResult:
     """A failed result with nothing recorded (e.g. "out of reach")."""
     nan = float("nan")
@@ -290,9 +315,10 @@ def scene_for(physics: Physics | None = None, model_name: str = MODEL_NAME) -> G
     :meth:`~robot.scene.Physics.structural` part (e.g. all solver variants): each
     compiled model holds the iCub's meshes (about 50 MB) and takes about a second to
     build. A later call for another such physics reconfigures the same scene;
-    :func:`simulate` configures the scene it runs on.
+    :func:`simulate` configures the scene it runs on. Raises ``TypeError`` unless
+    ``physics`` is a :class:`Physics` or None.
     """
-    physics = physics or Physics()
+    physics = check_physics(physics)
     scene = _scene(physics.structural(), model_name)
     scene.configure(physics)
     return scene
@@ -324,12 +350,23 @@ def arm_reach():
     return shoulders, float(reach)
 
 
-def check_placement(box: Box, centre):
-    """Return ``centre`` as a (3,) array, or raise naming it if the box cannot be placed there
-    (below the floor, or beyond the arms' reach)."""
-    centre = np.asarray(centre, dtype=float)
-    if centre.shape != (3,) or not np.isfinite(centre).all():
+def check_centre(centre):
+    """Return ``centre`` as a (3,) array, or raise ``ValueError`` naming it unless it is 3
+    finite metres."""
+    try:
+        array = np.asarray(centre, dtype=float)
+    except (TypeError, ValueError):
+        array = None
+    if array is None or array.shape != (3,) or not np.isfinite(array).all():
         raise ValueError(f"box centre must be 3 finite metres; got {centre!r}")
+    return array
+
+
+def check_placement(box: Box, centre):
+    """Return ``centre`` as a (3,) array, or raise ``ValueError`` naming it unless it is 3
+    finite metres (:func:`check_centre`) where the box can be placed (above the floor,
+    within the arms' reach)."""
+    centre = check_centre(centre)
     if centre[2] - box.size[2] / 2 <= 0:
         raise ValueError(
             f"box centre height {centre[2]:.3f} m puts the box bottom below the floor "
@@ -350,8 +387,7 @@ def check_placement(box: Box, centre):
 def check_stand(box: Box, centre, stand: Stand):
     """Raise naming the problem unless the box at ``centre`` rests on ``stand``'s top
     (its centre above the top) and is wider than the top."""
-    if not isinstance(stand, Stand):
-        raise TypeError(f"stand must be a robot.grasp.Stand; got {type(stand).__name__}")
+    check_type("stand", stand, Stand)
     offset = np.abs(np.asarray(centre, dtype=float)[:2] - stand.position)
     if (offset > np.asarray(stand.top) / 2).any():
         raise ValueError(
@@ -389,19 +425,26 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     limits unless ``settings.clip``. ``observer(time, scene)``, if given, is
     called at every recorded sample (``time`` in seconds since the
     trajectory's first frame), e.g. to render. A ``scene`` passed in is configured
-    for ``settings.physics`` (:meth:`~robot.scene.GraspScene.configure`).
+    for ``settings.physics`` (:meth:`~robot.scene.GraspScene.configure`). Raises
+    ``TypeError`` for a ``settings``, ``box``, ``stand`` or ``scene`` of the wrong type,
+    and ``ValueError`` for a trial of more than :data:`MAX_STEPS` simulation steps.
     """
-    settings = TrialSettings() if settings is None else settings
-    if not isinstance(settings, TrialSettings):
-        raise TypeError(f"settings must be a robot.grasp.TrialSettings; "
-                        f"got {type(settings).__name__}")
-    if not isinstance(box, Box):
-        raise TypeError(f"box must be a robot.grasp.Box; got {type(box).__name__}")
+    settings = _settings(settings)
+    check_type("box", box, Box)
     body = _body()
     trajectory = body.check_trajectory(trajectory)
     if len(trajectory) < 2:
         raise ValueError(f"a trajectory needs at least 2 frames; got {len(trajectory)}")
     times = check_times(times, len(trajectory))
+    end = float(times[-1] - times[0])
+    every = int(settings.record_every)
+    timestep = float(settings.physics.timestep)  # what configure sets m.opt.timestep to
+    n_blocks = np.ceil((end + settings.hold_time) / (timestep * every))
+    if not n_blocks * every <= MAX_STEPS:
+        raise ValueError(
+            f"a trial of {end:g} s of trajectory plus hold_time {settings.hold_time:g} s at "
+            f"timestep {timestep:g} s (record_every {every} steps) takes {n_blocks * every:.3g} "
+            f"steps, more than MAX_STEPS = {MAX_STEPS}: are the times in seconds?")
     violations = tuple(body.limit_violations(trajectory, times))
     trajectory = body.enforce_limits(trajectory, times, clip=settings.clip)
     centre = check_placement(box, centre)
@@ -410,13 +453,10 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     if scene is None:
         scene = scene_for(settings.physics)
     else:
-        scene.configure(settings.physics)
+        check_type("scene", scene, GraspScene).configure(settings.physics)
     m, d = scene.model, scene.data
     dt = m.opt.timestep
-    every = int(settings.record_every)
-    end = float(times[-1] - times[0])
-    n_blocks = int(np.ceil((end + settings.hold_time) / (dt * every)))
-    knots = np.arange(n_blocks + 1) * dt * every
+    knots = np.arange(int(n_blocks) + 1) * dt * every
     setpoints = np.column_stack([np.interp(knots, times - times[0], q) for q in trajectory.T])
     velocities = np.diff(setpoints, axis=0) / (dt * every)  # intvelocity servos integrate these
 
@@ -502,9 +542,11 @@ def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialRe
     early fails for every value: a box on the floor cannot be raised above its
     start, and an unstable one has no physics to judge. ``physics``,
     ``hold_time``, ``max_box_speed``, ``record_every`` and ``clip`` act in
-    :func:`simulate` and are ignored here.
+    :func:`simulate` and are ignored here. Raises ``TypeError`` unless ``record`` is a
+    :class:`TrialRecord` and ``settings`` a :class:`TrialSettings` or None.
     """
-    s = settings or TrialSettings()
+    check_type("record", record, TrialRecord)
+    s = _settings(settings)
     hold_length = record.planned_end - record.trajectory_end
     if s.min_hold > hold_length + 1e-9:
         raise ValueError(f"cannot judge min_hold = {s.min_hold} s on a record with a "
@@ -577,7 +619,7 @@ def run_trial(trajectory, times, box: Box, centre, *, stand: Stand | None = None
     A simulation that blows up is a failure with reason "unstable", not an
     exception; bad input raises as in :func:`simulate`.
     """
-    settings = settings or TrialSettings()
+    settings = _settings(settings)
     record = simulate(trajectory, times, box, centre, stand=stand, settings=settings,
                       scene=scene, observer=observer)
     return judge(record, settings)
@@ -587,7 +629,11 @@ def trial(trajectory, times, box: Box, centre, stand: Stand | None = None,
           settings: TrialSettings | None = None) -> TrialResult:
     """One trial for a map over jobs (picklable, top level): :func:`run_trial`'s arguments
     positionally. A box below the floor or beyond the arms' reach is a failure "out of
-    reach", not an exception; a box not on its stand still raises."""
+    reach", not an exception; malformed input (a ``box`` that is not a :class:`Box`, a
+    ``centre`` that is not 3 finite metres) and a box not on its stand raise as in
+    :func:`run_trial`."""
+    check_type("box", box, Box)
+    check_centre(centre)
     try:
         check_placement(box, centre)
     except ValueError:

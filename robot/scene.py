@@ -59,15 +59,28 @@ CATEGORIES = ("left hand", "right hand", "left arm", "right arm", "body", "box",
               "floor")
 
 
-def _number(name, value, *, positive=False, integer=False):
+#: The largest value of MuJoCo's int fields (``mjOption.noslip_iterations``).
+MAX_INT = int(np.iinfo(np.int32).max)
+
+
+def _number(name, value, *, positive=False, integer=False, at_most=np.inf):
     bad = isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating))
     if not bad:
         bad = not np.isfinite(value) or (integer and int(value) != value) or (
-            value <= 0 if positive else value < 0)
+            value <= 0 if positive else value < 0) or value > at_most
     if bad:
         kind = "a positive" if positive else "a non-negative"
         kind += " integer" if integer else " finite number"
+        kind += f" at most {at_most}" if at_most < np.inf else ""
         raise ValueError(f"Physics.{name} must be {kind}; got {value!r}")
+
+
+def check_type(name, value, cls):
+    """Return ``value``, or raise ``TypeError`` naming it unless it is a ``cls``."""
+    if not isinstance(value, cls):
+        raise TypeError(f"{name} must be a {cls.__module__}.{cls.__qualname__}; "
+                        f"got {type(value).__name__} {value!r:.80}")
+    return value
 
 
 @dataclass(frozen=True)
@@ -109,7 +122,7 @@ class Physics:
                      "servo_damping", "stand_friction", "floor_friction"):
             if name != "arm_damping" or self.arm_damping is not None:
                 _number(name, getattr(self, name))
-        _number("noslip_iterations", self.noslip_iterations, integer=True)
+        _number("noslip_iterations", self.noslip_iterations, integer=True, at_most=MAX_INT)
         for name, allowed in (("integrator", INTEGRATORS), ("cone", CONES),
                               ("held_joints", HELD_JOINTS)):
             if getattr(self, name) not in allowed:
@@ -127,6 +140,12 @@ class Physics:
         must be compiled into a model."""
         defaults = {f.name: f.default for f in fields(Physics) if f.name in RUNTIME_FIELDS}
         return replace(self, **defaults)
+
+
+def check_physics(physics) -> Physics:
+    """``physics``, or the default :class:`Physics` for None; ``TypeError`` naming anything
+    else."""
+    return Physics() if physics is None else check_type("physics", physics, Physics)
 
 
 def _quat(rotation):
@@ -148,7 +167,7 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None,
     servos (actuators after the 8 arm actuators). The hand links' geoms are
     named ``l_hand`` and ``r_hand``.
     """
-    physics = physics or Physics()
+    physics = check_physics(physics)
     posture = POSTURE if posture is None else posture
     text = urdf_path(model_name).read_text().replace("package://", f"{package_dir()}/")
     spec = mujoco.MjSpec.from_string(text)
@@ -220,7 +239,7 @@ def add_environment(spec: mujoco.MjSpec, physics: Physics | None = None) -> mujo
     box geom has contact priority, so its friction and ``condim`` govern all
     its contacts.
     """
-    physics = physics or Physics()
+    physics = check_physics(physics)
     world = spec.worldbody
     env = {"contype": ENVIRONMENT_CONTYPE, "conaffinity": ENVIRONMENT_CONTYPE | ROBOT_CONTYPE}
     world.add_light(name="sun", pos=[0, 0, 3], dir=[0, 0, -1],
@@ -267,7 +286,7 @@ class GraspScene:
 
     def __init__(self, model_name: str = MODEL_NAME, physics: Physics | None = None,
                  posture: dict | None = None):
-        physics = physics or Physics()
+        physics = check_physics(physics)
         self.posture = dict(POSTURE if posture is None else posture)
         structure = physics.structural()
         self.physics = structure
@@ -308,10 +327,10 @@ class GraspScene:
         """Set the :data:`RUNTIME_FIELDS` of ``physics`` on the compiled model.
 
         The model then equals a fresh compile with ``physics``; ``physics`` must
-        otherwise equal the scene's (``ValueError`` naming the fields that differ).
+        otherwise equal the scene's (``ValueError`` naming the fields that differ;
+        ``TypeError`` if it is not a :class:`Physics`).
         """
-        if not isinstance(physics, Physics):
-            raise TypeError(f"physics must be a robot.scene.Physics; got {type(physics).__name__}")
+        check_type("physics", physics, Physics)
         structure, compiled = physics.structural(), self.physics.structural()
         if structure != compiled:
             differ = [f.name for f in fields(Physics)

@@ -154,6 +154,12 @@ def test_single_values_at_the_ends_and_at_the_seed_are_found():
         ({"resolution": True}, "resolution must be positive metres; got True"),
         ({"value_range": (0.1,)}, r"value_range must be finite \(lo, hi\) with lo < hi"),
         ({"value_range": "ab"}, r"value_range must be finite \(lo, hi\) with lo < hi"),
+        ({"coarse": float("nan")}, "coarse must be an integer >= 1 grid steps; got nan"),
+        ({"resolution": 0.007}, r"value_range \(0.05, 0.2\) must be a whole number of steps "
+                                r"of resolution 0.007 m, from 1 to 999999; it is 21.4286"),
+        ({"resolution": 0.2}, r"\(0.05, 0.2\) must be a whole number of steps of resolution "
+                              r"0.2 m, from 1 to 999999; it is 0.75"),
+        ({"resolution": 1e-12}, r"resolution 1e-12 m, from 1 to 999999; it is 1.5e\+11"),
     ],
 )
 def test_bad_search_input_is_named(kwargs, message):
@@ -161,6 +167,16 @@ def test_bad_search_input_is_named(kwargs, message):
     with pytest.raises(ValueError, match=message):
         success_set(value, args.pop("value_range"), args.pop("estimate"),
                     run_many=synthetic()[0], **args)
+
+
+@pytest.mark.parametrize("value_range, resolution, n", [
+    ((0.05, 0.50), 0.005, 91), ((0.02, 0.50), 0.005, 97), ((0.30, 1.10), 0.005, 161),
+    ((0.135, 0.205), 0.005, 15), ((0.05, 0.065), 0.005, 4), ((0.05, 0.10), 0.05, 2),
+])
+def test_a_grid_runs_from_lo_to_hi_in_steps_of_the_resolution(value_range, resolution, n):
+    values = grid(value_range, resolution)
+    assert len(values) == n and (values[0], values[-1]) == value_range
+    np.testing.assert_allclose(np.diff(values), resolution)
 
 
 @pytest.fixture(scope="module")

@@ -3,6 +3,7 @@
 import inspect
 import re
 from dataclasses import replace
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -276,6 +277,8 @@ def test_a_warning_while_setting_up_a_trial_goes_to_the_trial(motion, tmp_path, 
         ({"friction": None}, "friction must be non-negative; got None"),
         ({"mass": "0.15"}, "mass must be positive kg; got '0.15'"),
         ({"mass": True}, "mass must be positive kg; got True"),
+        ({"size": "abc"}, r"Box.size must be \(depth, width, height\); got 'abc'"),
+        ({"size": None}, r"Box.size must be \(depth, width, height\); got None"),
     ],
 )
 def test_bad_box_is_named(kwargs, message):
@@ -289,6 +292,8 @@ def test_bad_box_is_named(kwargs, message):
         ({"top": (0.06, 0.0)}, "Stand.top must be 2 positive metres"),
         ({"top": (0.06,)}, "Stand.top must be 2 positive metres"),
         ({"position": (np.nan, 0.0)}, "Stand.position must be 2 finite metres"),
+        ({"top": None}, r"Stand.top must be 2 positive metres \(depth, width\); got None"),
+        ({"position": "ab"}, r"Stand.position must be 2 finite metres \(x, y\); got 'ab'"),
     ],
 )
 def test_bad_stand_is_named(kwargs, message):
@@ -304,11 +309,70 @@ def test_bad_stand_is_named(kwargs, message):
         ({"record_every": 2.5}, "record_every must be an integer >= 1; got 2.5"),
         ({"physics": "fast"}, "TrialSettings.physics must be a robot.scene.Physics"),
         ({"clip": "no"}, "TrialSettings.clip must be True or False; got 'no'"),
+        ({"record_every": float("nan")}, "record_every must be an integer >= 1; got nan"),
+        ({"record_every": float("inf")}, "record_every must be an integer >= 1; got inf"),
+        ({"record_every": "20"}, "record_every must be an integer >= 1; got '20'"),
     ],
 )
 def test_bad_settings_are_named(kwargs, message):
     with pytest.raises((ValueError, TypeError), match=message):
         TrialSettings(**kwargs)
+
+
+def test_a_box_holds_plain_numbers():
+    box = Box(mass=np.array(0.2), friction=np.float64(0.5))
+    assert type(box.mass) is float and type(box.friction) is float
+    assert hash(box) == hash(Box(mass=0.2, friction=0.5))
+
+
+@pytest.mark.parametrize("scale, settings", [
+    (1e3, SETTINGS),  # times in milliseconds
+    (1e6, SETTINGS),
+    (1.0, TrialSettings(record_every=10**9)),
+    (1.0, TrialSettings(hold_time=1e9)),
+    (1.0, TrialSettings(physics=Physics(timestep=1e-12))),
+    (1.0, TrialSettings(physics=Physics(timestep=1e-300))),
+])
+def test_a_trial_too_long_to_simulate_is_named(motion, scale, settings):
+    trajectory, times = motion
+    with pytest.raises(ValueError, match=r"of trajectory plus hold_time .* s at timestep .* s "
+                                         r"\(record_every \d+ steps\) takes .* steps, more "
+                                         r"than MAX_STEPS = 100000"):
+        run_trial(trajectory, times * scale, Box.of_width(0.16), CENTRE, stand=STAND,
+                  settings=settings)
+
+
+def test_max_steps_leaves_a_wide_margin_over_the_longest_motion(motion):
+    demonstrations = Path(__file__).parents[1] / "data" / "demonstrations"
+    longest = max([motion[1][-1], *(np.loadtxt(f, delimiter=",", skiprows=1, usecols=0)[-1]
+                                    for f in demonstrations.glob("*_rep*.csv"))])
+    # Its trial, with the hold, fits even at a 0.1 ms step (ten times finer than any variant's).
+    assert (longest + SETTINGS.hold_time) / 0.0001 < robot.grasp.MAX_STEPS
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda rec: judge(rec, Physics()), "settings must be a robot.grasp.TrialSettings; "
+                                        "got Physics"),
+    (lambda rec: judge(rec, "x"), "settings must be a robot.grasp.TrialSettings; got str 'x'"),
+    (lambda rec: judge(rec, {}), r"settings must be a robot.grasp.TrialSettings; got dict \{\}"),
+    (lambda rec: judge(None), "record must be a robot.grasp.TrialRecord; got NoneType None"),
+    (lambda rec: judge(rec.times), "record must be a robot.grasp.TrialRecord; got ndarray"),
+    (lambda rec: scene_for("x"), "physics must be a robot.scene.Physics; got str 'x'"),
+])
+def test_judge_and_scene_for_name_a_wrong_type(lifted, call, message):
+    with pytest.raises(TypeError, match=message):
+        call(lifted[0].record)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"settings": 0}, "settings must be a robot.grasp.TrialSettings; got int 0"),
+    ({"settings": ""}, "settings must be a robot.grasp.TrialSettings; got str ''"),
+    ({"scene": "x"}, "scene must be a robot.scene.GraspScene; got str 'x'"),
+    ({"stand": (-0.28, 0.0)}, r"stand must be a robot.grasp.Stand; got tuple \(-0.28, 0.0\)"),
+])
+def test_run_trial_names_an_argument_of_the_wrong_type(motion, kwargs, message):
+    with pytest.raises(TypeError, match=message):
+        run_trial(*motion, Box.of_width(0.16), CENTRE, **{"stand": STAND, **kwargs})
 
 
 def test_bad_trial_input_is_named(motion):
@@ -340,6 +404,21 @@ def test_bad_trial_input_is_named(motion):
         run_trial(trajectory, times, Box.of_width(0.04), CENTRE, stand=STAND)
 
 
-def test_trial_names_an_unplaceable_box_out_of_reach(motion):
-    result = trial(*motion, Box.of_width(0.16), [-1.0, 0.0, 0.65])
+@pytest.mark.parametrize("centre", [[-1.0, 0.0, 0.65], [-0.28, 0.0, 0.03]])
+def test_trial_names_an_unplaceable_box_out_of_reach(motion, centre):
+    result = trial(*motion, Box.of_width(0.16), centre)
     assert not result.success and result.reason == "out of reach" and result.record is None
+
+
+@pytest.mark.parametrize("centre, message", [
+    ([np.nan, 0.0, 0.65], r"\[nan, 0.0, 0.65\]"), ([0.0, 0.0], r"\[0.0, 0.0\]"), ("x", "'x'"),
+    (None, "None"),
+])
+def test_trial_raises_for_a_malformed_centre(motion, centre, message):
+    with pytest.raises(ValueError, match="box centre must be 3 finite metres; got " + message):
+        trial(*motion, Box.of_width(0.16), centre)
+
+
+def test_trial_raises_for_a_box_that_is_not_a_box(motion):
+    with pytest.raises(TypeError, match=r"box must be a robot.grasp.Box; got tuple \(0.12"):
+        trial(*motion, (0.12, 0.16, 0.1), CENTRE)

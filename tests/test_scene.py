@@ -119,7 +119,9 @@ def test_place_matches_a_fresh_compile(scene):
         ({"noslip_iterations": -1}, "Physics.noslip_iterations must be a non-negative integer"),
         ({"noslip_iterations": 2.5}, "Physics.noslip_iterations must be a non-negative integer"),
         ({"noslip_iterations": float("inf")}, "Physics.noslip_iterations must be a non-negative "
-                                              "integer; got inf"),
+                                              "integer at most 2147483647; got inf"),
+        ({"noslip_iterations": 10**12}, "noslip_iterations must be a non-negative integer at "
+                                        "most 2147483647; got 1000000000000"),
         ({"kp": "60"}, "Physics.kp must be a positive finite number; got '60'"),
         ({"gravity_compensation": 1}, "Physics.gravity_compensation must be True or False"),
     ],
@@ -182,6 +184,13 @@ def test_a_scene_refuses_physics_it_was_not_compiled_for(scene):
         scene.configure(Physics(kp=30.0, condim=3))
     with pytest.raises(TypeError, match="physics must be a robot.scene.Physics; got dict"):
         scene.configure({"timestep": 0.001})
+
+
+@pytest.mark.parametrize("make", [GraspScene, robot_spec, lambda physics: add_environment(
+    mujoco.MjSpec(), physics)])
+def test_a_physics_of_the_wrong_type_is_named(make):
+    with pytest.raises(TypeError, match="physics must be a robot.scene.Physics; got int 0"):
+        make(physics=0)
 
 
 def test_the_arm_joints_keep_the_models_damping_unless_it_is_set():
