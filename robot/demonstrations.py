@@ -11,7 +11,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from mimesis import demonstrations as loader
+from robot.files import check_angles
 from robot.kinematics import ARM_JOINTS
 
 #: The four primitives of Huang 2013 Sec. III, in the order of their seeds.
@@ -23,6 +26,10 @@ SAMPLE_RATE_HZ = 30.0
 
 #: The committed demonstrations, in the repository.
 DATA_DIR = Path(__file__).resolve().parent.parent / "data" / "demonstrations"
+
+#: Largest magnitude of a recorded angle, radians: a full turn; beyond it a
+#: file holds degrees.
+FULL_TURN = 2 * np.pi
 
 #: The command that regenerates them bit for bit.
 REGENERATE = "python -m robot.demonstrator"
@@ -52,5 +59,15 @@ def load_scenes(data_dir=None):
 
 
 def read_recording(path):
-    """One recording of the human's arm joints: ``(times (T,), angles (T, 8))``."""
-    return loader.read_recording(path, ARM_JOINTS, REGENERATE)
+    """One recording of the human's arm joints: ``(times (T,), angles (T, 8))``, radians.
+
+    Raises :class:`~mimesis.demonstrations.DemonstrationError` naming the file
+    for what :func:`mimesis.demonstrations.read_recording` rejects, fewer than 2
+    frames, or an angle beyond a full turn, +-2 pi (a file in degrees; see
+    :func:`robot.files.check_angles`). The joint limits of the scene file are
+    checked by :func:`load_primitive`.
+    """
+    times, angles = loader.read_recording(path, ARM_JOINTS, REGENERATE)
+    turn = np.full(len(ARM_JOINTS), FULL_TURN)
+    check_angles(angles, -turn, turn, ARM_JOINTS, path, loader.DemonstrationError)
+    return times, angles

@@ -43,10 +43,8 @@ limits.
 
 from __future__ import annotations
 
-import csv
 import json
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -55,6 +53,7 @@ from scipy.optimize import minimize
 from mimesis.demonstrations import MANIFEST, MANIFEST_COLUMNS, SCENES_FILE
 from mimesis.filtering import lowpass
 from robot.demonstrations import DATA_DIR, PRIMITIVES, SAMPLE_RATE_HZ
+from robot.files import check_out_dir, csv_text, recording_text, write_files
 from robot.human import CHEST_FRONT, PSI_POSE, load_human, shoulder_points
 from robot.kinematics import ARM_JOINTS, PALM_FRAMES
 
@@ -292,13 +291,13 @@ def _solve_vias(arms, vias, centre, box_size, lift, offsets, lean):
 
 
 def demonstrate(primitive, repetition, body=None):
-    """The clean demonstration ``repetition`` (1-based) of ``primitive``, seeded."""
-    if primitive not in PRIMITIVES:
-        raise ValueError(f"unknown primitive {primitive!r}; expected one of {PRIMITIVES}")
-    if not 1 <= repetition <= N_REPETITIONS:
-        raise ValueError(f"repetition must be 1..{N_REPETITIONS}; got {repetition!r}")
-    body = load_human() if body is None else body
+    """The clean demonstration ``repetition`` (1-based) of ``primitive``, seeded.
+
+    Raises ``ValueError`` naming an unknown primitive or a repetition that is
+    not an integer in 1..:data:`N_REPETITIONS` (see :func:`repetition_seed`).
+    """
     seed = repetition_seed(primitive, repetition)
+    body = load_human() if body is None else body
     rng = np.random.default_rng(seed)
     scene, plan = SCENES[primitive], PLANS[primitive]
     vias = [name for name, _ in plan]
@@ -352,8 +351,23 @@ def peak_angles(primitive, joints, body=None):
                      for r in range(1, N_REPETITIONS + 1)])
 
 
+def check_repetition(repetition, n_repetitions):
+    """Raise ``ValueError`` unless ``repetition`` is an int (not a bool) in 1..``n_repetitions``."""
+    if (isinstance(repetition, bool) or not isinstance(repetition, int | np.integer)
+            or not 1 <= repetition <= n_repetitions):
+        raise ValueError(f"repetition must be an integer in 1..{n_repetitions}; got "
+                         f"{repetition!r}")
+
+
 def repetition_seed(primitive, repetition):
-    """The seed of one repetition, derived from :data:`BASE_SEED`."""
+    """The seed of one repetition, derived from :data:`BASE_SEED`.
+
+    Raises ``ValueError`` naming a primitive not in :data:`PRIMITIVES` or a
+    repetition that is not an integer in 1..:data:`N_REPETITIONS`.
+    """
+    if not isinstance(primitive, str) or primitive not in PRIMITIVES:
+        raise ValueError(f"unknown primitive {primitive!r}; expected one of {PRIMITIVES}")
+    check_repetition(repetition, N_REPETITIONS)
     return BASE_SEED + 100 * PRIMITIVES.index(primitive) + repetition
 
 
@@ -458,13 +472,6 @@ def file_name(primitive, repetition, cutoff_hz):
     return f"{primitive}_rep{repetition}_{tag}.csv"
 
 
-def _csv_text(times, angles):
-    lines = [",".join(("time",) + ARM_JOINTS)]
-    lines += [f"{t:.{DECIMALS}f}," + ",".join(f"{a:.{DECIMALS}f}" for a in row)
-              for t, row in zip(times, angles, strict=True)]
-    return "\n".join(lines) + "\n"
-
-
 def _scene_entry(primitive, demos):
     scene = SCENES[primitive]
     return {
@@ -492,12 +499,14 @@ def _scene_entry(primitive, demos):
 
 
 def generate(out_dir=DATA_DIR):
-    """Write every recording, ``manifest.csv`` and ``scenes.json`` to ``out_dir``.
+    """Write every recording, ``scenes.json`` and ``manifest.csv`` to ``out_dir``.
 
-    Returns the clean demonstrations, ``{primitive: [Demonstration, ...]}``.
+    The folder is checked first (:func:`robot.files.check_out_dir`), every
+    file is computed, and the set is then written whole or not at all
+    (:func:`robot.files.write_files`). Returns the clean demonstrations,
+    ``{primitive: [Demonstration, ...]}``.
     """
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    out_dir = check_out_dir(out_dir)
     body = load_human()
     manifest = [MANIFEST_COLUMNS]
     scenes = {"generator_version": GENERATOR_VERSION, "base_seed": BASE_SEED,
@@ -507,34 +516,42 @@ def generate(out_dir=DATA_DIR):
                                    for name, a, b in zip(ARM_JOINTS, *file_limits(body),
                                                          strict=True)},
               "primitives": {}}
-    made = {}
+    texts, made = {}, {}
     for primitive in PRIMITIVES:
         demos = made[primitive] = [demonstrate(primitive, r, body)
                                    for r in range(1, N_REPETITIONS + 1)]
         for demo in demos:
             for cutoff, angles in record(demo, body).items():
                 name = file_name(primitive, demo.repetition, cutoff)
-                (out_dir / name).write_text(_csv_text(demo.times, angles))
+                texts[name] = recording_text(demo.times, angles, ARM_JOINTS, DECIMALS)
                 manifest.append((name, primitive, str(demo.repetition),
                                  "" if cutoff is None else f"{cutoff:g}",
                                  "0" if cutoff is None else "1", str(demo.seed),
                                  GENERATOR_VERSION))
         scenes["primitives"][primitive] = _scene_entry(primitive, demos)
-    with open(out_dir / MANIFEST, "w", newline="") as f:
-        csv.writer(f, lineterminator="\n").writerows(manifest)
-    (out_dir / SCENES_FILE).write_text(json.dumps(scenes, indent=1) + "\n")
+    texts[SCENES_FILE] = json.dumps(scenes, indent=1) + "\n"
+    texts[MANIFEST] = csv_text(manifest)
+    write_files(out_dir, texts)
     return made
 
 
 def generator_main(doc, generate, default_out, argv=None):
     """The command line of a dataset generator (``--out DIR``): ``generate(DIR)``, then say so.
 
-    ``doc`` is the generator module's docstring (its first line describes the command).
+    ``doc`` is the generator module's docstring (its first line describes the
+    command). A folder that cannot be written (a file, an uncreatable path) is
+    a usage error (exit 2) before anything is computed.
     """
     import argparse
 
+    def out_dir(value):
+        try:
+            return check_out_dir(value)
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+
     parser = argparse.ArgumentParser(description=doc.splitlines()[0])
-    parser.add_argument("--out", default=str(default_out), help="output directory")
+    parser.add_argument("--out", type=out_dir, default=str(default_out), help="output directory")
     args = parser.parse_args(argv)
     generate(args.out)
     print(f"wrote {args.out}")

@@ -22,6 +22,7 @@ threshold makes the rule independent of the motion's speed.
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,8 +89,27 @@ def check_times(times, n_frames):
     return times
 
 
+#: The range of each tuning parameter: (test, what it must be).
+_RANGES = {
+    "stop_fraction": (lambda v: 0 <= v < 1, "a fraction in [0, 1)"),
+    "smoothing": (lambda v: 0 < v < np.inf, "a positive finite number of seconds"),
+    "min_pause": (lambda v: 0 <= v < np.inf, "a finite number of seconds >= 0"),
+    "min_closing": (lambda v: 0 <= v < np.inf, "a finite number of metres >= 0"),
+}
+
+
+def check_parameter(name, value):
+    """Raise ``ValueError`` naming ``name`` and ``value`` unless the tuning parameter is
+    a real number in its range: ``stop_fraction`` in [0, 1), ``smoothing`` > 0 s,
+    ``min_pause`` >= 0 s, ``min_closing`` >= 0 m, all finite."""
+    ok, expected = _RANGES[name]
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not ok(value):
+        raise ValueError(f"{name} must be {expected}; got {value!r}")
+
+
 def closing_speed(separation, times, smoothing=SMOOTHING):
     """Closing speed -ds/dt (m/s) of a ``(T,)`` separation, smoothed over ``smoothing`` s."""
+    check_parameter("smoothing", smoothing)
     n = len(separation)
     step = float(np.median(np.diff(times)))
     window = min(max(5, int(round(smoothing / step)) | 1), n if n % 2 else n - 1)
@@ -101,12 +121,24 @@ def grasp_instant(separation, times, stop_fraction=STOP_FRACTION, smoothing=SMOO
                   min_pause=MIN_PAUSE, min_closing=MIN_CLOSING):
     """Index of the frame where the hands stop closing (see the module docstring).
 
-    Raises ``ValueError`` when the palms never close, or close by less than
-    ``min_closing`` metres in their main closing movement.
+    ``separation`` (T,) metres at ``times`` (T,) seconds. Raises ``ValueError``
+    naming a separation that is not a finite ``(T,)`` array of 3 or more
+    frames, bad times (:func:`check_times`), a tuning parameter out of its
+    range (:func:`check_parameter`), palms that never close, or close by less
+    than ``min_closing`` metres in their main closing movement.
     """
     separation = np.asarray(separation, dtype=float)
+    if separation.ndim != 1:
+        raise ValueError(f"separation must be a (T,) array; got shape {separation.shape}")
     if len(separation) < 3:
         raise ValueError(f"need at least 3 frames to find the grasp instant; got {len(separation)}")
+    if not np.isfinite(separation).all():
+        k = int(np.flatnonzero(~np.isfinite(separation))[0])
+        raise ValueError(f"separation has {separation[k]} at frame {k}")
+    times = check_times(times, len(separation))
+    for name, value in (("stop_fraction", stop_fraction), ("min_pause", min_pause),
+                        ("min_closing", min_closing)):
+        check_parameter(name, value)
     closing = closing_speed(separation, times, smoothing)
     if closing.max() <= 0:
         raise ValueError("the palms never close in this trajectory")
@@ -135,8 +167,9 @@ def estimate_grasp(body: Body, trajectory, times, stop_fraction=STOP_FRACTION,
     """The FK estimate of the box a ``(T, 8)`` trajectory (radians) grasps.
 
     ``times`` (T,) in seconds. Raises ``ValueError`` naming a bad trajectory,
-    times, or a motion whose palms never close or close by less than
-    ``min_closing`` metres (a motionless trajectory).
+    times, a tuning parameter out of its range (:func:`check_parameter`), or a
+    motion whose palms never close or close by less than ``min_closing`` metres
+    (a motionless trajectory).
     """
     trajectory = body.check_trajectory(trajectory)
     times = check_times(times, len(trajectory))

@@ -31,6 +31,7 @@ How the lengths are mapped onto the tree (our choices, not Winter's):
 
 from __future__ import annotations
 
+import numbers
 from functools import cache
 
 import numpy as np
@@ -41,6 +42,8 @@ from robot.kinematics import PALM_FRAMES, Body
 
 #: Body height of the demonstrator, metres.
 BODY_HEIGHT = 1.75
+#: The body heights a human model may have, metres.
+HEIGHT_RANGE = (1.0, 2.2)
 
 #: Segment lengths as fractions of body height (Winter 2009, Fig. 4.1, after
 #: Drillis & Contini 1966).
@@ -137,7 +140,16 @@ def _human_model(height: float) -> tuple[pin.Model, float]:
 
 
 def human_model(height: float = BODY_HEIGHT) -> tuple[pin.Model, float]:
-    """A fresh copy of the human's Pinocchio model and its root height above the soles (m)."""
+    """A fresh copy of the human's Pinocchio model and its root height above the soles (m).
+
+    ``height`` is the body height, a number of metres in :data:`HEIGHT_RANGE`;
+    anything else is a ``ValueError`` naming it.
+    """
+    lowest, highest = HEIGHT_RANGE
+    if (isinstance(height, bool) or not isinstance(height, numbers.Real)
+            or not lowest <= height <= highest):
+        raise ValueError(f"body height must be a number of metres between {lowest} and "
+                         f"{highest}; got {height!r}")
     model, base_height = _human_model(float(height))
     return pin.Model(model), base_height
 
@@ -145,11 +157,10 @@ def human_model(height: float = BODY_HEIGHT) -> tuple[pin.Model, float]:
 def load_human(height: float = BODY_HEIGHT, posture=None) -> Body:
     """The human demonstrator of body height ``height`` (metres) as a :class:`Body`.
 
+    ``height`` must lie in :data:`HEIGHT_RANGE` (:func:`human_model`).
     ``posture`` sets joints outside the 8 arm joints (radians), e.g. a forward
-    lean ``{"torso_pitch": 0.3}`` (positive leans forward).
+    lean ``{"torso_pitch": 0.3}`` (positive leans forward); see :class:`Body`.
     """
-    if not np.isfinite(height) or not 1.0 <= height <= 2.2:
-        raise ValueError(f"body height must be between 1.0 and 2.2 m; got {height!r}")
     model, base_height = human_model(height)
     return Body(model, base_height, posture)
 

@@ -11,6 +11,7 @@ y to the robot's right (the left hand has negative y), z up, metres.
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,8 +66,10 @@ class Body:
     base_height : float
         Height of the model's root above the floor, metres.
     posture : dict, optional
-        Angles (radians) of joints other than the arm joints; unnamed joints
-        stay at 0.
+        Angles (radians, finite) of joints other than the ``joint_names``;
+        unnamed joints stay at 0. An unknown joint is a ``KeyError``, a
+        trajectory joint or an angle that is not a finite number a
+        ``ValueError``.
     joint_names : tuple of str
         The trajectory's columns, in order.
     """
@@ -81,7 +84,15 @@ class Body:
         self.upper = model.upperPositionLimit[self._q_index].copy()
         self.neutral = pin.neutral(model)
         for name, angle in (posture or {}).items():
-            self.neutral[self._joint_q_index(name)] = angle
+            index = self._joint_q_index(name)
+            if name in self.joint_names:
+                raise ValueError(f"posture sets {name!r}, a joint of the trajectory "
+                                 f"{self.joint_names}")
+            if (isinstance(angle, bool) or not isinstance(angle, numbers.Real)
+                    or not np.isfinite(angle)):
+                raise ValueError(f"posture angle of {name!r} must be a finite number of "
+                                 f"radians; got {angle!r}")
+            self.neutral[index] = angle
         self._palm_ids = [model.getFrameId(f) for f in PALM_FRAMES]
         missing = [f for f, i in zip(PALM_FRAMES, self._palm_ids, strict=True)
                    if i >= model.nframes]
@@ -94,7 +105,17 @@ class Body:
         return self.model.joints[self.model.getJointId(name)].idx_q
 
     def configuration(self, angles):
-        """The full configuration ``(nq,)`` for 8 arm angles (radians)."""
+        """The full configuration ``(nq,)`` for one posture, ``(8,)`` arm angles (radians).
+
+        Raises ``ValueError`` naming another shape or a value that is not finite.
+        """
+        angles = np.asarray(angles, dtype=float)
+        if angles.shape != (len(self.joint_names),):
+            raise ValueError(f"a posture must be ({len(self.joint_names)},) for joints "
+                             f"{self.joint_names}; got shape {angles.shape}")
+        return self._configuration(self.check_trajectory(angles)[0])
+
+    def _configuration(self, angles):
         q = self.neutral.copy()
         q[self._q_index] = angles
         return q
@@ -123,14 +144,17 @@ class Body:
         trajectory = self.check_trajectory(trajectory)
         out = np.empty((len(trajectory), 2, 3))
         for t, angles in enumerate(trajectory):
-            pin.forwardKinematics(self.model, self.data, self.configuration(angles))
+            pin.forwardKinematics(self.model, self.data, self._configuration(angles))
             for k, fid in enumerate(self._palm_ids):
                 out[t, k] = pin.updateFramePlacement(self.model, self.data, fid).translation
         out[..., 2] += self.base_height
         return out
 
     def palm_frames(self, angles):
-        """World placements (``pin.SE3``) of the two palm frames for one posture."""
+        """World placements (``pin.SE3``) of the two palm frames for one ``(8,)`` posture.
+
+        Raises ``ValueError`` as :meth:`configuration` does.
+        """
         pin.forwardKinematics(self.model, self.data, self.configuration(angles))
         frames = [pin.updateFramePlacement(self.model, self.data, f).copy() for f in self._palm_ids]
         for f in frames:

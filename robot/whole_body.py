@@ -46,7 +46,8 @@ from pathlib import Path
 
 import numpy as np
 
-from robot.demonstrator import generator_main, via_path
+from robot.demonstrator import check_repetition, generator_main, via_path
+from robot.files import check_angles, check_out_dir, csv_text, recording_text, write_files
 
 GENERATOR_VERSION = "1.0.0"
 #: Repetition r (1-based) of behaviour b (index in :data:`ALL_BEHAVIOURS`)
@@ -270,9 +271,7 @@ def repetition_seed(behaviour, repetition):
 
 def perform(behaviour, repetition, limits=None):
     """The noise-free repetition ``repetition`` (1-based) of ``behaviour``, seeded."""
-    if not (isinstance(repetition, int | np.integer) and 1 <= repetition <= N_REPETITIONS):
-        raise ValueError(f"repetition must be an integer in 1..{N_REPETITIONS}; got "
-                         f"{repetition!r}")
+    check_repetition(repetition, N_REPETITIONS)
     lower, upper = joint_limits() if limits is None else limits
     keys, durations = key_poses(behaviour)
     seed = repetition_seed(behaviour, repetition)
@@ -330,53 +329,31 @@ def file_name(behaviour, repetition):
     return f"{behaviour}_rep{repetition:02d}.csv"
 
 
-def _csv_text(times, angles):
-    lines = [",".join(("time",) + WHOLE_BODY_JOINTS)]
-    lines += [f"{t:.{DECIMALS}f}," + ",".join(f"{a:.{DECIMALS}f}" for a in row)
-              for t, row in zip(times, angles, strict=True)]
-    return "\n".join(lines) + "\n"
-
-
 def generate(out_dir=DATA_DIR):
-    """Write every recording and ``manifest.csv`` to ``out_dir``; return the performances."""
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    """Write every recording and ``manifest.csv`` to ``out_dir``; return the performances.
+
+    The folder is checked first, and the files are written whole or not at all
+    (:mod:`robot.files`).
+    """
+    out_dir = check_out_dir(out_dir)
     limits = joint_limits()
     manifest = [MANIFEST_COLUMNS]
-    made = {}
+    texts, made = {}, {}
     for behaviour in ALL_BEHAVIOURS:
         made[behaviour] = []
         for r in range(1, N_REPETITIONS + 1):
             performance = perform(behaviour, r, limits)
             angles = record(performance, limits)
-            check_angles(angles, limits, f"{behaviour} repetition {r}")
+            check_angles(angles, *limits, WHOLE_BODY_JOINTS, f"{behaviour} repetition {r}",
+                         RecordingError)
             name = file_name(behaviour, r)
-            (out_dir / name).write_text(_csv_text(performance.times, angles))
+            texts[name] = recording_text(performance.times, angles, WHOLE_BODY_JOINTS, DECIMALS)
             manifest.append((name, behaviour, role(behaviour), str(r), str(len(angles)),
                              str(performance.seed), GENERATOR_VERSION))
             made[behaviour].append(performance)
-    with open(out_dir / MANIFEST, "w", newline="") as f:
-        csv.writer(f, lineterminator="\n").writerows(manifest)
+    texts[MANIFEST] = csv_text(manifest)
+    write_files(out_dir, texts)
     return made
-
-
-def check_angles(angles, limits, where):
-    """Raise :class:`RecordingError` if ``angles`` (T, 20) leave the joint limits.
-
-    A value beyond the limits by more than a full turn's worth of radians
-    (|value| > 2 pi) is reported as probably in degrees.
-    """
-    lower, upper = limits
-    excess = np.maximum(angles - upper, lower - angles)
-    bad = np.argwhere(excess > 1e-9)
-    if bad.size:
-        t, j = bad[np.argmax(excess[tuple(bad.T)])]
-        value = angles[t, j]
-        hint = ("; the file looks like degrees, it must hold radians"
-                if abs(value) > 2 * np.pi else "")
-        raise RecordingError(
-            f"{where}: {WHOLE_BODY_JOINTS[j]} = {value!r} rad at frame {t} is beyond the "
-            f"joint's limits [{lower[j]:.4f}, {upper[j]:.4f}] rad{hint}")
 
 
 def read_recording(path, frames=None, limits=None):
@@ -385,8 +362,9 @@ def read_recording(path, frames=None, limits=None):
     Raises :class:`RecordingError` naming the file and the value for a wrong
     header (another joint count or order), a short line, a value that is not a
     finite number, a time column off the 50 Hz grid, fewer or more frames than
-    ``frames`` (the manifest's count: a truncated recording), or an angle beyond
-    the iCub's joint limits (a file in degrees).
+    ``frames`` (the manifest's count: a truncated recording), fewer than 2
+    frames, or an angle beyond the iCub's joint limits (a file in degrees:
+    :func:`robot.files.check_angles`).
     """
     path = Path(path)
     if not path.is_file():
@@ -417,8 +395,6 @@ def read_recording(path, frames=None, limits=None):
     if frames is not None and len(values) != frames:
         raise RecordingError(f"{path}: {len(values)} frames, the manifest lists {frames} "
                              "(a truncated recording)")
-    if len(values) < 2:
-        raise RecordingError(f"{path}: {len(values)} frames; a recording needs at least 2")
     times = values[:, 0]
     grid = np.arange(len(times)) / SAMPLE_RATE_HZ
     off = np.flatnonzero(np.abs(times - grid) > TIME_TOLERANCE)
@@ -426,7 +402,8 @@ def read_recording(path, frames=None, limits=None):
         i = off[0]
         raise RecordingError(f"{path}: time {times[i]!r} at line {i + 2} is off the "
                              f"{SAMPLE_RATE_HZ:g} Hz grid (expected {grid[i]:.6f} s)")
-    check_angles(values[:, 1:], joint_limits() if limits is None else limits, str(path))
+    check_angles(values[:, 1:], *(joint_limits() if limits is None else limits),
+                 WHOLE_BODY_JOINTS, str(path), RecordingError)
     return times, values[:, 1:]
 
 

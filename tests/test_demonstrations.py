@@ -399,3 +399,18 @@ def test_a_malformed_manifest_row_names_the_file(data_copy):
     with pytest.raises(DemonstrationError,
                        match=r"line 4 \(file 'small_box_rep1_lp05hz.csv'\): column 'seed' has ''"):
         load_manifest(data_copy)
+
+
+def test_a_recording_in_degrees_is_named_with_file_joint_and_value(tmp_path):
+    from robot.human import PSI_POSE
+
+    rows = [f"{k / 30:.6f}," + ",".join(f"{a:.6f}" for a in np.rad2deg(PSI_POSE)) for k in range(3)]
+    with pytest.raises(DemonstrationError, match=r"rec\.csv: l_shoulder_pitch = -95\.0 rad at "
+                                                 r"frame 0 .*looks like degrees"):
+        read_recording(_write(tmp_path, [HEADER] + rows))
+
+
+def test_a_recording_of_one_frame_is_named(tmp_path):
+    with pytest.raises(DemonstrationError,
+                       match=r"rec\.csv: 1 frame\(s\); a recording needs at least 2"):
+        read_recording(_write(tmp_path, [HEADER, ROW]))

@@ -1,11 +1,13 @@
 """The synthetic demonstrations: reproducible, physically where they claim to be."""
 
 import json
+import re
 
 import numpy as np
 import pytest
 
 from robot import demonstrator as dem
+from robot import whole_body as wb
 from robot.demonstrations import DATA_DIR, load_manifest, load_scenes, read_recording
 from robot.human import CHEST_FRONT, PSI_POSE, load_human, shoulder_points
 from robot.kinematics import ARM_JOINTS, Body
@@ -213,3 +215,71 @@ def test_peak_angles_are_the_clean_motions_maxima(regenerated, human):
     expected = [d.angles[:, [3, 7]].max() for d in made["high_box"]]
     np.testing.assert_array_equal(peaks, expected)
     assert (peaks < human.upper[3]).all()
+
+
+@pytest.mark.parametrize("primitive", ["medium_box", None, 1])
+def test_an_unknown_primitive_is_named_with_the_known_ones(primitive):
+    with pytest.raises(ValueError, match=rf"unknown primitive {primitive!r}; expected one of "
+                                         r"\('small_box', 'big_box', 'low_box', 'high_box'\)"):
+        dem.demonstrate(primitive, 1)
+
+
+@pytest.mark.parametrize("repetition", [0, 6, -1, 2.5, "2", True, np.nan, None])
+def test_a_repetition_that_is_not_1_to_5_is_named(repetition):
+    with pytest.raises(ValueError, match=rf"repetition must be an integer in 1\.\.5; got "
+                                         rf"{re.escape(repr(repetition))}$"):
+        dem.demonstrate("small_box", repetition)
+    with pytest.raises(ValueError, match="repetition must be an integer"):
+        dem.repetition_seed("small_box", repetition)
+
+
+@pytest.mark.parametrize("module", [dem, wb], ids=["demonstrator", "whole_body"])
+@pytest.mark.parametrize("under", ["", "new"], ids=["a file", "under a file"])
+def test_an_out_folder_that_cannot_be_written_is_a_usage_error(tmp_path, capsys, module, under):
+    taken = tmp_path / "taken"
+    taken.write_text("x")
+    out = taken / under if under else taken
+    with pytest.raises(SystemExit) as exit:
+        module.main(["--out", str(out)])
+    assert exit.value.code == 2
+    err = capsys.readouterr().err.splitlines()[-1]
+    assert err.endswith(f"output folder {out} " + (
+        f"cannot be created: {taken} is not a folder" if under else "exists and is not a folder"))
+    with pytest.raises(ValueError, match=f"output folder {re.escape(str(out))}"):
+        module.generate(out)
+
+
+@pytest.mark.parametrize("failure", ["interrupt", "write"])
+@pytest.mark.parametrize("module", [dem, wb], ids=["demonstrator", "whole_body"])
+def test_a_failed_generation_leaves_the_previous_files_byte_for_byte(tmp_path, monkeypatch,
+                                                                     module, failure):
+    if module is dem:  # a small set: two repetitions of one primitive
+        monkeypatch.setattr(dem, "PRIMITIVES", dem.PRIMITIVES[:1])
+        monkeypatch.setattr(dem, "N_REPETITIONS", 2)
+    out = tmp_path / "data"
+    out.mkdir()
+    previous = {"manifest.csv": b"file\nold.csv\n", "old.csv": b"time\n0\n", "scenes.json": b"{}"}
+    for name, data in previous.items():
+        (out / name).write_bytes(data)
+    calls = []
+    if failure == "interrupt":  # Ctrl-C while the second repetition is recorded
+        record = module.record
+
+        def interrupted(*args):
+            calls.append(1)
+            if len(calls) == 2:
+                raise KeyboardInterrupt
+            return record(*args)
+
+        monkeypatch.setattr(module, "record", interrupted)
+    else:  # the third file's write fails, after two have been written
+        text = module.recording_text
+
+        def unwritable(*args):
+            calls.append(1)
+            return text(*args) + ("\udc80" if len(calls) == 3 else "")
+
+        monkeypatch.setattr(module, "recording_text", unwritable)
+    with pytest.raises(KeyboardInterrupt if failure == "interrupt" else UnicodeEncodeError):
+        module.generate(out)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == previous

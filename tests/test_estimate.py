@@ -1,5 +1,7 @@
 """FK estimates of the grasped box (robot.estimate)."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -111,3 +113,44 @@ def test_a_closing_below_min_closing_is_an_error_above_it_an_estimate():
 def test_bad_input_is_named(body, motion, change, message):
     with pytest.raises(ValueError, match=message):
         estimate_grasp(body, *change(*motion))
+
+
+@pytest.mark.parametrize(
+    "parameter, value, expected",
+    [
+        ("stop_fraction", np.nan, r"a fraction in \[0, 1\)"),
+        ("stop_fraction", 2, r"a fraction in \[0, 1\)"),
+        ("stop_fraction", 1.0, r"a fraction in \[0, 1\)"),
+        ("stop_fraction", -1, r"a fraction in \[0, 1\)"),
+        ("smoothing", np.nan, "a positive finite number of seconds"),
+        ("smoothing", 0, "a positive finite number of seconds"),
+        ("smoothing", -1, "a positive finite number of seconds"),
+        ("smoothing", "0.3", "a positive finite number of seconds"),
+        ("min_pause", np.nan, "a finite number of seconds >= 0"),
+        ("min_pause", -0.1, "a finite number of seconds >= 0"),
+        ("min_closing", np.nan, "a finite number of metres >= 0"),
+        ("min_closing", np.inf, "a finite number of metres >= 0"),
+        ("min_closing", True, "a finite number of metres >= 0"),
+    ],
+)
+def test_a_tuning_parameter_out_of_range_is_named(body, motion, parameter, value, expected):
+    message = rf"{parameter} must be {expected}; got {re.escape(repr(value))}$"
+    with pytest.raises(ValueError, match=message):
+        estimate_grasp(body, *motion, **{parameter: value})
+    with pytest.raises(ValueError, match=message):
+        grasp_instant(np.linspace(0.5, 0.1, 30), np.arange(30) / 30, **{parameter: value})
+
+
+@pytest.mark.parametrize(
+    "separation, times, message",
+    [
+        (np.r_[np.linspace(0.5, 0.1, 20), np.nan], np.arange(21) / 30,
+         "separation has nan at frame 20"),
+        (np.ones((20, 2)), np.arange(20) / 30, r"separation must be a \(T,\) array; got shape"),
+        (np.linspace(0.5, 0.1, 20), np.arange(5) / 30,
+         r"times must have shape \(20,\); got \(5,\)"),
+    ],
+)
+def test_grasp_instant_names_a_bad_separation_or_times(separation, times, message):
+    with pytest.raises(ValueError, match=message):
+        grasp_instant(separation, times)

@@ -1,5 +1,7 @@
 """The human demonstrator: Winter's anthropometry on the iCub's kinematic tree."""
 
+import re
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -74,10 +76,26 @@ def test_human_model_is_a_fresh_copy():
     assert isinstance(b, pin.Model)
 
 
-@pytest.mark.parametrize("height", [0.5, 3.0, np.nan])
-def test_rejects_implausible_heights(height):
-    with pytest.raises(ValueError, match="body height"):
-        load_human(height)
+@pytest.mark.parametrize("height", [0.5, 3.0, np.nan, -1.0, 0, "1.7", None, True,
+                                    np.array([1.7, 1.8])])
+@pytest.mark.parametrize("make", [load_human, human_model])
+def test_rejects_implausible_heights(make, height):
+    with pytest.raises(ValueError, match=r"body height must be a number of metres between 1\.0 "
+                                         rf"and 2\.2; got {re.escape(repr(height))}$"):
+        make(height)
+
+
+@pytest.mark.parametrize("posture, message", [
+    ({"torso_pitch": np.nan}, "posture angle of 'torso_pitch' must be a finite number of "
+                              "radians; got nan"),
+    ({"torso_pitch": "0.3"}, "posture angle of 'torso_pitch' must be a finite number"),
+    ({"l_elbow": 0.3}, "posture sets 'l_elbow', a joint of the trajectory"),
+])
+def test_a_bad_posture_is_named(posture, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        load_human(posture=posture)
+    with pytest.raises(KeyError, match="unknown joint name 'torso_tilt'"):
+        load_human(posture={"torso_tilt": 0.1})
 
 
 def test_draw_body_puts_the_palms_where_fk_does(human):

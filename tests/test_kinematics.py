@@ -45,6 +45,19 @@ def test_bad_trajectories_are_named(icub):
         icub.palm_positions(bad)
 
 
+@pytest.mark.parametrize("method", ["configuration", "palm_frames"])
+@pytest.mark.parametrize("angles, message", [
+    (np.r_[np.zeros(3), np.nan, np.zeros(4)], "trajectory has nan in column 'l_elbow' at frame 0"),
+    (np.r_[np.zeros(7), np.inf], "trajectory has inf in column 'r_elbow'"),
+    (np.zeros(7), r"a posture must be \(8,\) for joints \('l_shoulder_pitch'.*got shape \(7,\)"),
+    (np.zeros((2, 8)), r"a posture must be \(8,\).*got shape \(2, 8\)"),
+    (0.0, r"a posture must be \(8,\).*got shape \(\)"),
+])
+def test_a_bad_posture_is_named(icub, method, angles, message):
+    with pytest.raises(ValueError, match=message):
+        getattr(icub, method)(angles)
+
+
 def test_unknown_joint_is_named(icub):
     with pytest.raises(KeyError, match="l_wrist_bend"):
         Body(icub.model, ROOT_HEIGHT, posture={"l_wrist_bend": 0.1})

@@ -113,3 +113,17 @@ def test_skeleton_stands_on_the_floor_and_key_frames_figure():
     fig = wb.key_frames_figure(("swing", "crawl"), n_keys=3, body=body)
     assert len(fig.axes) == 6
     assert fig.axes[0].get_title().startswith("swing, t = ")
+
+
+def test_a_recording_of_one_frame_is_named(tmp_path):
+    times, angles = wb.read_recording(wb.DATA_DIR / "swing_rep01.csv")
+    bad = tmp_path / "bad.csv"
+    _write(bad, ("time",) + wb.WHOLE_BODY_JOINTS, np.column_stack([times, angles])[:1])
+    with pytest.raises(wb.RecordingError, match=r"bad\.csv: 1 frame\(s\); a recording needs"):
+        wb.read_recording(bad)
+
+
+@pytest.mark.parametrize("repetition", [True, 2.5, "1", 0])
+def test_a_repetition_that_is_not_1_to_10_is_named(repetition):
+    with pytest.raises(ValueError, match=rf"in 1\.\.10; got {repetition!r}$"):
+        wb.perform("walk", repetition)
