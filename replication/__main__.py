@@ -3,6 +3,7 @@
 """
 
 import argparse
+import math
 import sys
 
 from replication.compute import connect, use_scheduler
@@ -83,6 +84,8 @@ def instruct_command(args):
         return 0
     if not args.text:
         raise SystemExit("give an instruction in quotes, or --write")
+    if args.start is not None and not all(map(math.isfinite, args.start)):
+        raise SystemExit(f"error: --from needs two finite coefficients; got {args.start}")
     try:
         print(instruct_once(args.text, args.scenario, args.start, args.regressor,
                             args.effect_model))

@@ -241,6 +241,9 @@ def sensitivity(trajectory, times, width, centre, masses, frictions, *, stand=No
 
     The box is ``width`` metres wide at ``centre`` (3,) metres on ``stand``.
     """
+    for name, values in (("masses", masses), ("frictions", frictions)):
+        if np.ndim(values) != 1 or not len(values):
+            raise ValueError(f"{name} must be a non-empty 1-D sequence; got {values!r}")
     centre = np.asarray(centre, dtype=float)
     jobs = [(trajectory, times, Box.of_width(width, mass=m, friction=f), centre, stand, settings)
             for m in masses for f in frictions]

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import savgol_filter
 
-from robot.kinematics import Body
+from robot.kinematics import Body, check_times
 
 #: Fraction of the peak closing speed below which the hands have stopped closing.
 STOP_FRACTION = 0.1
@@ -72,21 +72,6 @@ class GraspEstimate:
     box_size: float
     box_centre: np.ndarray
     box_height: float
-
-
-def check_times(times, n_frames):
-    """Return ``times`` as a strictly increasing finite ``(T,)`` array, or raise naming it."""
-    times = np.asarray(times, dtype=float)
-    if times.shape != (n_frames,):
-        raise ValueError(f"times must have shape ({n_frames},); got {times.shape}")
-    if not np.isfinite(times).all():
-        k = int(np.flatnonzero(~np.isfinite(times))[0])
-        raise ValueError(f"times has {times[k]} at frame {k}")
-    steps = np.diff(times)
-    if (steps <= 0).any():
-        k = int(np.flatnonzero(steps <= 0)[0])
-        raise ValueError(f"times must increase; times[{k + 1}] = {times[k + 1]} <= {times[k]}")
-    return times
 
 
 #: The range of each tuning parameter: (test, what it must be).

@@ -47,9 +47,8 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from robot.estimate import check_times
 from robot.icub import MODEL_NAME, load_icub
-from robot.kinematics import LimitViolation
+from robot.kinematics import LimitViolation, check_times
 from robot.scene import BOX_DEPTH, BOX_HEIGHT, GraspScene, Physics, check_physics, check_type
 
 #: Every outcome of a trial with its definition, in the order :func:`judge` tests
@@ -236,6 +235,10 @@ class TrialSettings:
         for name in ("hold_time", "min_lift", "max_slip", "max_tilt", "min_hold",
                      "knock_distance", "max_box_speed"):
             _finite(f"TrialSettings.{name}", getattr(self, name))
+        if self.max_tilt >= np.pi / 2:
+            raise ValueError(f"TrialSettings.max_tilt is radians from the vertical, below pi/2 "
+                             f"(a box on its side is not upright); got {self.max_tilt!r}: "
+                             "degrees?")
         if self.min_hold > self.hold_time:
             raise ValueError(f"TrialSettings.min_hold ({self.min_hold} s) cannot exceed the "
                              f"simulated hold_time ({self.hold_time} s)")
@@ -431,6 +434,8 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     """
     settings = _settings(settings)
     check_type("box", box, Box)
+    if observer is not None and not callable(observer):
+        raise TypeError(f"observer must be callable(time, scene) or None; got {observer!r}")
     body = _body()
     trajectory = body.check_trajectory(trajectory)
     if len(trajectory) < 2:
@@ -530,6 +535,7 @@ def final_hold(record: TrialRecord, min_hold: float) -> np.ndarray:
     t = record.times
     if not len(t) or record.stopped:
         return np.zeros(len(t), dtype=bool)
+    _finite("min_hold", min_hold)
     return t >= t[-1] - min_hold + 1e-9
 
 

@@ -39,6 +39,21 @@ class JointLimitError(ValueError):
         )
 
 
+def check_times(times, n_frames):
+    """Return ``times`` as a strictly increasing finite ``(T,)`` array, or raise naming it."""
+    times = np.asarray(times, dtype=float)
+    if times.shape != (n_frames,):
+        raise ValueError(f"times must have shape ({n_frames},); got {times.shape}")
+    if not np.isfinite(times).all():
+        k = int(np.flatnonzero(~np.isfinite(times))[0])
+        raise ValueError(f"times has {times[k]} at frame {k}")
+    steps = np.diff(times)
+    if (steps <= 0).any():
+        k = int(np.flatnonzero(steps <= 0)[0])
+        raise ValueError(f"times must increase; times[{k + 1}] = {times[k + 1]} <= {times[k]}")
+    return times
+
+
 @dataclass(frozen=True)
 class LimitViolation:
     """The worst excursion of one joint beyond its range in a trajectory."""
@@ -164,7 +179,7 @@ class Body:
     def limit_violations(self, trajectory, times):
         """The joints a ``(T, 8)`` trajectory drives beyond their limits, worst frame each."""
         trajectory = self.check_trajectory(trajectory)
-        times = np.asarray(times, dtype=float)
+        times = check_times(times, len(trajectory))
         excess = np.maximum(trajectory - self.upper, self.lower - trajectory)
         found = []
         for j, name in enumerate(self.joint_names):
@@ -177,6 +192,8 @@ class Body:
 
     def enforce_limits(self, trajectory, times, clip=False):
         """Raise :class:`JointLimitError` on any excursion, or clip it when ``clip=True``."""
+        if not isinstance(clip, bool):
+            raise TypeError(f"clip must be True or False; got {clip!r}")
         trajectory = self.check_trajectory(trajectory)
         violations = self.limit_violations(trajectory, times)
         if violations and not clip:

@@ -9,6 +9,8 @@ holds.
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 from scipy.optimize import least_squares
 
@@ -77,7 +79,12 @@ def scripted_grasp(
     trajectory : ndarray (T, 8), radians, ``ARM_JOINTS`` order
     times : ndarray (T,), seconds at ``rate`` Hz
     """
+    for name, value in (("width", width), ("rate", rate)):
+        if not (isinstance(value, numbers.Real) and np.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a positive finite number; got {value!r}")
     centre = np.asarray(centre, dtype=float)
+    if centre.shape != (3,) or not np.isfinite(centre).all():
+        raise ValueError(f"centre must be 3 finite metres; got {centre!r}")
     normals = palm_normals(body)
     half = width / 2
 

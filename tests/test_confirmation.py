@@ -223,3 +223,25 @@ def test_a_run_many_that_loses_results_is_named():
         blind_scan(value, (0.05, 0.065), run_many=lambda jobs: [])
     with pytest.raises(ValueError, match="run_many returned 0 results for 2 jobs"):
         success_set(value, (0.05, 0.065), 0.05, run_many=lambda jobs: [])
+
+
+@pytest.mark.parametrize("masses, frictions, name", [(0.15, [1.0], "masses"),
+                                                     ([0.15], [], "frictions")])
+def test_sensitivity_names_a_grid_that_is_not_a_list(masses, frictions, name):
+    from robot.confirmation import sensitivity
+    trajectory, times = np.zeros((2, 8)), np.array([0.0, 1.0])
+    with pytest.raises(ValueError, match=f"{name} must be a non-empty 1-D sequence"):
+        sensitivity(trajectory, times, 0.16, CENTRE, masses, frictions)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"width": -0.1}, "width must be a positive finite number; got -0.1"),
+    ({"width": float("nan")}, "width must be a positive finite number; got nan"),
+    ({"rate": 0}, "rate must be a positive finite number; got 0"),
+    ({"centre": [0.0, 0.0]}, "centre must be 3 finite metres"),
+])
+def test_scripted_grasp_names_bad_input(kwargs, message):
+    args = {"width": WIDTH, "centre": CENTRE} | kwargs
+    rate = {"rate": args.pop("rate")} if "rate" in args else {}
+    with pytest.raises(ValueError, match=message):
+        scripted_grasp(load_icub(), args["width"], args["centre"], **rate)

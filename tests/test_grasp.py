@@ -17,10 +17,12 @@ from robot.grasp import (
     Box,
     Stand,
     TrialSettings,
+    final_hold,
     grip_index,
     judge,
     run_trial,
     scene_for,
+    simulate,
     trial,
 )
 from robot.icub import load_icub
@@ -422,3 +424,20 @@ def test_trial_raises_for_a_malformed_centre(motion, centre, message):
 def test_trial_raises_for_a_box_that_is_not_a_box(motion):
     with pytest.raises(TypeError, match=r"box must be a robot.grasp.Box; got tuple \(0.12"):
         trial(*motion, (0.12, 0.16, 0.1), CENTRE)
+
+
+def test_a_tilt_limit_in_degrees_is_refused():
+    with pytest.raises(ValueError, match=r"max_tilt is radians .* got 15.0: degrees\?"):
+        TrialSettings(max_tilt=15.0)
+
+
+@pytest.mark.parametrize("bad", [float("nan"), -1.0, "1"])
+def test_final_hold_names_a_bad_min_hold(motion, bad):
+    record = simulate(*motion, Box.of_width(0.16), CENTRE, stand=STAND)
+    with pytest.raises(ValueError, match=rf"min_hold .*got {re.escape(repr(bad))}"):
+        final_hold(record, bad)
+
+
+def test_an_observer_that_cannot_be_called_is_named(motion):
+    with pytest.raises(TypeError, match="observer must be callable.*got 1"):
+        run_trial(*motion, Box.of_width(0.16), CENTRE, stand=STAND, observer=1)

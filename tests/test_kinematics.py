@@ -84,3 +84,11 @@ def test_joint_order_is_the_papers_8_dof():
     assert len(ARM_JOINTS) == 8
     assert [j.split("_", 1)[1] for j in ARM_JOINTS[:4]] == [
         "shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow"]
+
+
+def test_limit_checks_name_bad_times_and_clip(icub):
+    trajectory = np.zeros((6, 8))
+    with pytest.raises(ValueError, match=r"times must have shape \(6,\); got \(5,\)"):
+        icub.limit_violations(trajectory, np.arange(5.0))
+    with pytest.raises(TypeError, match="clip must be True or False; got 'yes'"):
+        icub.enforce_limits(trajectory, np.arange(6.0), clip="yes")

@@ -162,3 +162,10 @@ def test_an_interrupted_run_leaves_the_previous_set(previous, how):
                 path.unlink()
             staging.rmdir()
     assert_unchanged(out, files)
+
+
+def test_instruct_refuses_a_start_that_is_not_finite_before_computing(monkeypatch):
+    import replication.instructions as instructions
+    monkeypatch.setattr(instructions, "instruct_once", lambda *a: pytest.fail("computed"))
+    with pytest.raises(SystemExit, match=r"--from needs two finite coefficients; got \[nan, 0.5\]"):
+        main(["instruct", "go higher", "--from", "nan", "0.5"])
