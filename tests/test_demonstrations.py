@@ -3,6 +3,7 @@
 import json
 import re
 import shutil
+from functools import partial
 
 import numpy as np
 import pytest
@@ -308,14 +309,21 @@ def test_a_symlink_out_of_the_data_folder_is_rejected(data_copy, tmp_path):
         load_primitive("small_box", data_copy)
 
 
-@pytest.mark.parametrize("value", ["nan", "-5", "0", "inf", "five"])
-def test_a_cutoff_must_be_a_positive_number_or_empty(data_copy, value):
+@pytest.mark.parametrize("column, row, value, load", [
+    *(("cutoff_hz", ",{},1,2014,", v, load_manifest)
+      for v in ["nan", "-5", "0", "inf", "five"]),
+    *(("training", ",5,{},2014,", v, partial(load_primitive, "small_box"))
+      for v in ["yes", "2", "", "true"]),
+])
+def test_a_bad_manifest_value_is_named_with_its_line_and_column(data_copy, column, row, value,
+                                                                load):
+    """A cut-off must be a positive number or empty; training must be 0 or 1."""
     _manifest_row(data_copy, "small_box_rep1_lp05hz.csv",
-                  lambda line: line.replace(",5,1,2014,", f",{value},1,2014,"))
+                  lambda line: line.replace(",5,1,2014,", row.format(value)))
     with pytest.raises(DemonstrationError,
-                       match=rf"line 4 \(file 'small_box_rep1_lp05hz\.csv'\): column 'cutoff_hz' "
+                       match=rf"line 4 \(file 'small_box_rep1_lp05hz\.csv'\): column '{column}' "
                              rf"has '{value}'"):
-        load_manifest(data_copy)
+        load(data_copy)
 
 
 @pytest.mark.parametrize("names", [None, "a", 5])
@@ -328,14 +336,6 @@ def test_joint_names_that_are_not_a_sequence_of_names_are_named(tmp_path, names)
         loader.load_primitive("small_box", DATA_DIR, names)
 
 
-@pytest.mark.parametrize("value", ["yes", "2", "", "true"])
-def test_training_must_be_0_or_1(data_copy, value):
-    _manifest_row(data_copy, "small_box_rep1_lp05hz.csv",
-                  lambda line: line.replace(",5,1,2014,", f",5,{value},2014,"))
-    with pytest.raises(DemonstrationError,
-                       match=rf"line 4 \(file 'small_box_rep1_lp05hz\.csv'\): column 'training' "
-                             rf"has '{value}'"):
-        load_primitive("small_box", data_copy)
 
 
 def test_missing_joint_limits_are_named(data_copy):
