@@ -37,7 +37,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robot.grasp import Box, TrialSettings, _count, _number, trial
+from robot.checks import check_number, is_number
+from robot.grasp import Box, TrialSettings, trial
 
 #: Box widths searched, metres: from 5 cm, wider than the default stand's top
 #: (:class:`robot.grasp.Stand`, 4 cm) so the palms cannot land on it, to a box
@@ -98,10 +99,10 @@ def grid(value_range, resolution=RESOLUTION) -> np.ndarray:
     Raises ``ValueError`` unless the range is a whole number (at least 1, the grid at
     most :data:`MAX_GRID` values) of steps of ``resolution``.
     """
-    if not (_number(resolution) and np.isfinite(resolution) and resolution > 0):
-        raise ValueError(f"resolution must be positive metres; got {resolution!r}")
+    check_number("resolution", resolution, above=0, scalar_arrays=True,
+                 expected="positive metres")
     ends = tuple(value_range) if isinstance(value_range, (tuple, list, np.ndarray)) else ()
-    if not (len(ends) == 2 and all(_number(v) and np.isfinite(v) for v in ends)
+    if not (len(ends) == 2 and all(is_number(v, scalar_arrays=True) for v in ends)
             and ends[0] < ends[1]):
         raise ValueError(f"value_range must be finite (lo, hi) with lo < hi; got {value_range!r}")
     lo, hi = (float(v) for v in ends)
@@ -138,14 +139,13 @@ def success_sets(searches, *, resolution=RESOLUTION, coarse=COARSE,
     instead of a few per call. Each search tries exactly the values it would
     alone.
     """
-    if not _count(coarse):
-        raise ValueError(f"coarse must be an integer >= 1 grid steps; got {coarse!r}")
+    check_number("coarse", coarse, at_least=1, integer=True, scalar_arrays=True,
+                 expected="an integer >= 1 grid steps")
     coarse = int(coarse)
     prepared = []
     for job_at, value_range, estimate in searches:
         values = grid(value_range, resolution)
-        if not (_number(estimate) and np.isfinite(estimate)):
-            raise ValueError(f"estimate must be finite metres; got {estimate!r}")
+        check_number("estimate", estimate, scalar_arrays=True, expected="finite metres")
         seed = int(np.clip(np.rint((estimate - values[0]) / resolution), 0, len(values) - 1))
         prepared.append((job_at, values, float(estimate), seed))
     searching = {k: _search(len(values), seed, coarse)

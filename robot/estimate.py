@@ -22,12 +22,12 @@ threshold makes the rule independent of the motion's speed.
 
 from __future__ import annotations
 
-import numbers
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.signal import savgol_filter
 
+from robot.checks import check_number
 from robot.kinematics import Body, check_times
 
 #: Fraction of the peak closing speed below which the hands have stopped closing.
@@ -74,12 +74,12 @@ class GraspEstimate:
     box_height: float
 
 
-#: The range of each tuning parameter: (test, what it must be).
+#: The range of each tuning parameter: (bounds of :func:`check_number`, what it must be).
 _RANGES = {
-    "stop_fraction": (lambda v: 0 <= v < 1, "a fraction in [0, 1)"),
-    "smoothing": (lambda v: 0 < v < np.inf, "a positive finite number of seconds"),
-    "min_pause": (lambda v: 0 <= v < np.inf, "a finite number of seconds >= 0"),
-    "min_closing": (lambda v: 0 <= v < np.inf, "a finite number of metres >= 0"),
+    "stop_fraction": ({"at_least": 0, "below": 1}, "a fraction in [0, 1)"),
+    "smoothing": ({"above": 0}, "a positive finite number of seconds"),
+    "min_pause": ({"at_least": 0}, "a finite number of seconds >= 0"),
+    "min_closing": ({"at_least": 0}, "a finite number of metres >= 0"),
 }
 
 
@@ -87,9 +87,8 @@ def check_parameter(name, value):
     """Raise ``ValueError`` naming ``name`` and ``value`` unless the tuning parameter is
     a real number in its range: ``stop_fraction`` in [0, 1), ``smoothing`` > 0 s,
     ``min_pause`` >= 0 s, ``min_closing`` >= 0 m, all finite."""
-    ok, expected = _RANGES[name]
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not ok(value):
-        raise ValueError(f"{name} must be {expected}; got {value!r}")
+    bounds, expected = _RANGES[name]
+    check_number(name, value, **bounds, expected=expected)
 
 
 def closing_speed(separation, times, smoothing=SMOOTHING):

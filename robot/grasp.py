@@ -47,6 +47,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
+from robot.checks import check_number
 from robot.icub import MODEL_NAME, load_icub
 from robot.kinematics import LimitViolation, check_times
 from robot.scene import BOX_DEPTH, BOX_HEIGHT, GraspScene, Physics, check_physics, check_type
@@ -92,24 +93,6 @@ _ROBOT = ("left hand", "right hand", "left arm", "right arm", "body")
 MAX_STEPS = 100_000
 
 
-def _number(value):
-    """A real number (a 0-d numeric array too), not a bool or a string."""
-    if isinstance(value, np.ndarray):
-        return value.ndim == 0 and value.dtype.kind in "iuf"
-    return not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating))
-
-
-def _finite(name, value, *, positive=True):
-    if not _number(value) or not np.isfinite(value) or (value <= 0 if positive else value < 0):
-        kind = "positive" if positive else "non-negative"
-        raise ValueError(f"{name} must be a {kind} finite number; got {value!r}")
-
-
-def _count(value):
-    """Whether ``value`` is a whole number >= 1 (an integer-valued float too)."""
-    return _number(value) and np.isfinite(value) and value >= 1 and int(value) == value
-
-
 def _floats(value):
     """``value`` flattened to a tuple of floats; () if it is not numbers."""
     try:
@@ -134,12 +117,10 @@ class Box:
         if len(size) != 3:
             raise ValueError(f"Box.size must be (depth, width, height); got {self.size!r}")
         for axis, s in zip(("depth", "width", "height"), size, strict=True):
-            if not (np.isfinite(s) and s > 0):
-                raise ValueError(f"Box {axis} must be positive metres; got {s!r}")
-        if not (_number(self.mass) and np.isfinite(self.mass) and self.mass > 0):
-            raise ValueError(f"Box.mass must be positive kg; got {self.mass!r}")
-        if not (_number(self.friction) and np.isfinite(self.friction) and self.friction >= 0):
-            raise ValueError(f"Box.friction must be non-negative; got {self.friction!r}")
+            check_number(f"Box {axis}", s, above=0, expected="positive metres")
+        check_number("Box.mass", self.mass, above=0, scalar_arrays=True, expected="positive kg")
+        check_number("Box.friction", self.friction, at_least=0, scalar_arrays=True,
+                     expected="non-negative")
         object.__setattr__(self, "size", size)
         object.__setattr__(self, "mass", float(self.mass))
         object.__setattr__(self, "friction", float(self.friction))
@@ -234,7 +215,8 @@ class TrialSettings:
     def __post_init__(self):
         for name in ("hold_time", "min_lift", "max_slip", "max_tilt", "min_hold",
                      "knock_distance", "max_box_speed"):
-            _finite(f"TrialSettings.{name}", getattr(self, name))
+            check_number(f"TrialSettings.{name}", getattr(self, name), above=0,
+                         scalar_arrays=True)
         if self.max_tilt >= np.pi / 2:
             raise ValueError(f"TrialSettings.max_tilt is radians from the vertical, below pi/2 "
                              f"(a box on its side is not upright); got {self.max_tilt!r}: "
@@ -243,9 +225,8 @@ class TrialSettings:
             raise ValueError(f"TrialSettings.min_hold ({self.min_hold} s) cannot exceed the "
                              f"simulated hold_time ({self.hold_time} s)")
         check_type("TrialSettings.physics", self.physics, Physics)
-        if not _count(self.record_every):
-            raise ValueError(f"TrialSettings.record_every must be an integer >= 1; "
-                             f"got {self.record_every!r}")
+        check_number("TrialSettings.record_every", self.record_every, at_least=1, integer=True,
+                     scalar_arrays=True, expected="an integer >= 1")
         if not isinstance(self.clip, bool):
             raise ValueError(f"TrialSettings.clip must be True or False; got {self.clip!r}")
 
@@ -535,7 +516,7 @@ def final_hold(record: TrialRecord, min_hold: float) -> np.ndarray:
     t = record.times
     if not len(t) or record.stopped:
         return np.zeros(len(t), dtype=bool)
-    _finite("min_hold", min_hold)
+    check_number("min_hold", min_hold, above=0, scalar_arrays=True)
     return t >= t[-1] - min_hold + 1e-9
 
 

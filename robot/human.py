@@ -31,12 +31,12 @@ How the lengths are mapped onto the tree (our choices, not Winter's):
 
 from __future__ import annotations
 
-import numbers
 from functools import cache
 
 import numpy as np
 import pinocchio as pin
 
+from robot.checks import check_number
 from robot.icub import ROOT_HEIGHT, load_icub
 from robot.kinematics import PALM_FRAMES, Body
 
@@ -146,10 +146,8 @@ def human_model(height: float = BODY_HEIGHT) -> tuple[pin.Model, float]:
     anything else is a ``ValueError`` naming it.
     """
     lowest, highest = HEIGHT_RANGE
-    if (isinstance(height, bool) or not isinstance(height, numbers.Real)
-            or not lowest <= height <= highest):
-        raise ValueError(f"body height must be a number of metres between {lowest} and "
-                         f"{highest}; got {height!r}")
+    check_number("body height", height, at_least=lowest, at_most=highest,
+                 expected=f"a number of metres between {lowest} and {highest}")
     model, base_height = _human_model(float(height))
     return pin.Model(model), base_height
 

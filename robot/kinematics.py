@@ -11,11 +11,12 @@ y to the robot's right (the left hand has negative y), z up, metres.
 
 from __future__ import annotations
 
-import numbers
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+
+from robot.checks import check_number
 
 #: The paper's 8 DOF (Huang 2013 Sec. III): both shoulders (3 each) and elbows,
 #: under the iCub's joint names. Wrists are omitted as in the paper.
@@ -103,11 +104,8 @@ class Body:
             if name in self.joint_names:
                 raise ValueError(f"posture sets {name!r}, a joint of the trajectory "
                                  f"{self.joint_names}")
-            if (isinstance(angle, bool) or not isinstance(angle, numbers.Real)
-                    or not np.isfinite(angle)):
-                raise ValueError(f"posture angle of {name!r} must be a finite number of "
-                                 f"radians; got {angle!r}")
-            self.neutral[index] = angle
+            self.neutral[index] = check_number(f"posture angle of {name!r}", angle,
+                                               expected="a finite number of radians")
         self._palm_ids = [model.getFrameId(f) for f in PALM_FRAMES]
         missing = [f for f, i in zip(PALM_FRAMES, self._palm_ids, strict=True)
                    if i >= model.nframes]

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robot.checks import check_number
 from robot.grasp import TrialRecord
 
 
@@ -47,9 +48,8 @@ def _first(times, touching) -> float:
 
 def palm_arrival(record: TrialRecord, knock_distance: float) -> PalmArrival:
     """The :class:`PalmArrival` of ``record``; ``knock_distance`` metres decides ``pushed``."""
-    if not (np.isfinite(knock_distance) and knock_distance > 0):
-        raise ValueError(f"knock_distance must be a positive number of metres; "
-                         f"got {knock_distance!r}")
+    check_number("knock_distance", knock_distance, above=0, scalar_arrays=True,
+                 expected="a positive number of metres")
     times = record.times
     left = _first(times, record.pair("box", "left hand") > 0)
     right = _first(times, record.pair("box", "right hand") > 0)

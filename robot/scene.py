@@ -31,6 +31,7 @@ from dataclasses import dataclass, fields, replace
 import mujoco
 import numpy as np
 
+from robot.checks import check_number
 from robot.icub import MODEL_NAME, POSTURE, ROOT_HEIGHT, _model, package_dir, urdf_path
 from robot.kinematics import ARM_JOINTS, PALM_FRAMES
 
@@ -61,18 +62,6 @@ CATEGORIES = ("left hand", "right hand", "left arm", "right arm", "body", "box",
 
 #: The largest value of MuJoCo's int fields (``mjOption.noslip_iterations``).
 MAX_INT = int(np.iinfo(np.int32).max)
-
-
-def _number(name, value, *, positive=False, integer=False, at_most=np.inf):
-    bad = isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating))
-    if not bad:
-        bad = not np.isfinite(value) or (integer and int(value) != value) or (
-            value <= 0 if positive else value < 0) or value > at_most
-    if bad:
-        kind = "a positive" if positive else "a non-negative"
-        kind += " integer" if integer else " finite number"
-        kind += f" at most {at_most}" if at_most < np.inf else ""
-        raise ValueError(f"Physics.{name} must be {kind}; got {value!r}")
 
 
 def check_type(name, value, cls):
@@ -117,12 +106,13 @@ class Physics:
 
     def __post_init__(self):
         for name in ("timestep", "kp", "servo_kp"):
-            _number(name, getattr(self, name), positive=True)
+            check_number(f"Physics.{name}", getattr(self, name), above=0)
         for name in ("torsional_friction", "rolling_friction", "kv", "arm_damping",
                      "servo_damping", "stand_friction", "floor_friction"):
             if name != "arm_damping" or self.arm_damping is not None:
-                _number(name, getattr(self, name))
-        _number("noslip_iterations", self.noslip_iterations, integer=True, at_most=MAX_INT)
+                check_number(f"Physics.{name}", getattr(self, name), at_least=0)
+        check_number("Physics.noslip_iterations", self.noslip_iterations, at_least=0,
+                     integer=True, at_most=MAX_INT)
         for name, allowed in (("integrator", INTEGRATORS), ("cone", CONES),
                               ("held_joints", HELD_JOINTS)):
             if getattr(self, name) not in allowed:

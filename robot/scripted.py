@@ -9,11 +9,10 @@ holds.
 
 from __future__ import annotations
 
-import numbers
-
 import numpy as np
 from scipy.optimize import least_squares
 
+from robot.checks import check_number
 from robot.demonstrator import minimum_jerk
 from robot.human import PSI_POSE
 from robot.kinematics import Body
@@ -80,8 +79,7 @@ def scripted_grasp(
     times : ndarray (T,), seconds at ``rate`` Hz
     """
     for name, value in (("width", width), ("rate", rate)):
-        if not (isinstance(value, numbers.Real) and np.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be a positive finite number; got {value!r}")
+        check_number(name, value, above=0)
     centre = np.asarray(centre, dtype=float)
     if centre.shape != (3,) or not np.isfinite(centre).all():
         raise ValueError(f"centre must be 3 finite metres; got {centre!r}")

@@ -19,7 +19,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from robot.grasp import TrialRecord, _finite, final_hold
+from robot.checks import check_number
+from robot.grasp import TrialRecord, final_hold
 
 #: m / s^2: MuJoCo's default gravity, which :mod:`robot.scene` keeps.
 GRAVITY = 9.81
@@ -48,7 +49,7 @@ def support(record: TrialRecord, min_hold: float) -> Support:
     The hold is :func:`robot.grasp.final_hold`, the samples the success test judges the
     lift on; none if the trial stopped early. ``min_hold`` seconds must be positive.
     """
-    _finite("min_hold", min_hold)
+    check_number("min_hold", min_hold, above=0, scalar_arrays=True)
     final = final_hold(record, min_hold)
     if not final.any():
         nan = float("nan")
