@@ -23,8 +23,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .checks import check_positive_integer, check_real, check_seed, real_array
 from .discrete import generation_error
-from .hmm import check_positive_integer, check_real, check_sequences
+from .hmm import check_sequences
 from .recognition import recognize
 
 #: Joint-limit values beyond this (radians) are taken for degrees: no joint turns 2 pi.
@@ -40,7 +41,7 @@ class JointLimit:
     """
 
     def __init__(self, lower, upper):
-        lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        lower, upper = real_array(lower, "lower"), real_array(upper, "upper")
         if lower.ndim != 1 or lower.shape != upper.shape:
             raise ValueError(f"lower and upper must be (D,) arrays of one shape, got "
                              f"{lower.shape} and {upper.shape}")
@@ -65,7 +66,7 @@ class JointLimit:
         return cls(np.full(n_joints, -np.inf), np.full(n_joints, np.inf))
 
     def _check(self, motion):
-        motion = np.asarray(motion, dtype=float)
+        motion = real_array(motion, "the motion")
         if motion.ndim != 2 or motion.shape[1] != len(self.lower):
             raise ValueError(f"the motion must be (T, {len(self.lower)}), got {motion.shape}")
         return check_sequences([motion])[0]
@@ -250,8 +251,9 @@ def develop(database, target, *, learn, generate, limit, judge, reference, n_loo
     n_loops, n_candidates : int
         Loops, and motions generated and judged in each (the accepted one with
         the lowest V is added; the paper generates one).
-    random_state : int
-        Seed; each candidate has its own stream.
+    random_state : int or None
+        Seed (a non-negative int; None for fresh entropy); each candidate has its own
+        stream.
     models : optional
         What ``learn(database)`` returns for D^0, when the caller has it already
         (it calibrated the judge on them, say): the first loop starts from these
@@ -265,6 +267,7 @@ def develop(database, target, *, learn, generate, limit, judge, reference, n_loo
     """
     check_positive_integer("n_loops", n_loops)
     check_positive_integer("n_candidates", n_candidates)
+    check_seed(random_state)
     if not isinstance(database, Mapping):
         raise TypeError(f"database must be a dict behaviour -> motions, got "
                         f"{type(database).__name__}")

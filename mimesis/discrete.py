@@ -20,15 +20,10 @@ import numpy as np
 from sklearn.base import BaseEstimator
 from sklearn.exceptions import NotFittedError
 
+from .checks import check_positive_integer, check_random_state, check_real, real_array
 from .elements import _check_params, baum_welch, check_labels
 from .generation import time_normalise
-from .hmm import (
-    check_positive_integer,
-    check_random_state,
-    check_real,
-    check_sampled_frames,
-    check_sequences,
-)
+from .hmm import check_sampled_frames, check_sequences
 from .left_to_right import even_segments, initial_self_transition, log_likelihood, viterbi
 
 
@@ -38,8 +33,8 @@ def check_proto_symbol(self_transition, emission):
     ``self_transition`` is ``(N,)`` a_ii in [0, 1); ``emission`` ``(N, M)``, rows
     non-negative and summing to 1. Raises ``ValueError`` naming the bad value.
     """
-    a = np.asarray(self_transition, dtype=float)
-    b = np.asarray(emission, dtype=float)
+    a = real_array(self_transition, "self_transition")
+    b = real_array(emission, "emission")
     if a.ndim != 1 or b.ndim != 2 or b.shape[0] != a.shape[0]:
         raise ValueError(f"self_transition must be (N,) and emission (N, M); got shapes "
                          f"{a.shape} and {b.shape}")

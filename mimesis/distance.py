@@ -2,11 +2,12 @@
 
 import numpy as np
 
+from .checks import real_array
 from .hmm import check_fitted
 
 
 def _as_covariance(cov, dim, name):
-    cov = np.asarray(cov, dtype=float)
+    cov = real_array(cov, name)
     if not np.isfinite(cov).all():
         raise ValueError(f"{name} must be finite, got {cov}")
     if cov.shape == (dim,):
@@ -31,8 +32,8 @@ def bhattacharyya(mean_p, cov_p, mean_q, cov_q):
     or covariances that are not finite, or covariances of the wrong shape or not
     positive definite raise ``ValueError`` naming them.
     """
-    mean_p = np.atleast_1d(np.asarray(mean_p, dtype=float))
-    mean_q = np.atleast_1d(np.asarray(mean_q, dtype=float))
+    mean_p = np.atleast_1d(real_array(mean_p, "mean_p"))
+    mean_q = np.atleast_1d(real_array(mean_q, "mean_q"))
     if mean_p.ndim != 1 or mean_q.shape != mean_p.shape or not mean_p.size:
         raise ValueError(f"means must be two (D,) vectors of one length D >= 1, got shapes "
                          f"{mean_p.shape} and {mean_q.shape}")

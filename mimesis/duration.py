@@ -11,8 +11,9 @@ from collections.abc import Iterable
 
 import numpy as np
 
+from .checks import check_positive_integer
 from .generation import generate
-from .hmm import check_fitted, check_positive_integer
+from .hmm import check_fitted
 
 
 def expected_length(model):

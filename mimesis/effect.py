@@ -26,6 +26,7 @@ from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import PolynomialFeatures
 from sklearn.utils.validation import check_is_fitted
 
+from .checks import real_array
 from .family import Segment
 
 #: The regressors :class:`EffectModel` knows, by name.
@@ -114,7 +115,7 @@ class EffectModel(RegressorMixin, BaseEstimator):
     # -- input checks --------------------------------------------------------------------
 
     def _to_parameters(self, coefficients, family):
-        c = np.asarray(coefficients, dtype=float)
+        c = real_array(coefficients, "coefficients")
         if c.ndim != 2:
             hint = (" or (n, 1) values of c_2" if isinstance(family, Segment) else "")
             raise ValueError(f"coefficients must be 2-D: (n, {family.n_models}) rows{hint}; got "
@@ -126,7 +127,7 @@ class EffectModel(RegressorMixin, BaseEstimator):
         return family.parameters(c)
 
     def _check_effects(self, effects, n):
-        effects = np.asarray(effects, dtype=float)
+        effects = real_array(effects, "effects")
         if effects.ndim not in (1, 2) or effects.shape[0] != n:
             raise ValueError(f"need one effect per coefficient row ({n}), got shape "
                              f"{effects.shape}")
@@ -231,7 +232,7 @@ class EffectModel(RegressorMixin, BaseEstimator):
         return self.regression_.predict(t, return_std=True)
 
     def _targets(self, effect):
-        effect = np.asarray(effect, dtype=float)
+        effect = real_array(effect, "effect")
         k = self.n_outputs_
         if k == 1:
             effect = np.atleast_1d(effect)

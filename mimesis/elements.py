@@ -24,13 +24,8 @@ from scipy.cluster.vq import ClusterError, kmeans2
 from sklearn.base import BaseEstimator, clone
 from sklearn.utils.validation import check_is_fitted
 
-from .hmm import (
-    _overflow_error,
-    check_positive_integer,
-    check_random_state,
-    check_real,
-    check_sequences,
-)
+from .checks import check_positive_integer, check_random_state, check_real
+from .hmm import _overflow_error, check_sequences
 from .left_to_right import (
     even_segments,
     forward_backward_many,

@@ -23,12 +23,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from .checks import real_array
 from .interpolation import SUM_TOLERANCE
 
 
 def _rows(coefficients, n_models):
     """``coefficients`` as finite ``(n, n_models)`` rows summing to 1, or raise naming them."""
-    c = np.asarray(coefficients, dtype=float)
+    c = real_array(coefficients, "coefficients")
     if c.ndim != 2 or c.shape[1] != n_models:
         raise ValueError(f"coefficients must be (n, {n_models}) rows, one coefficient per proto "
                          f"symbol; got shape {c.shape}")
@@ -43,7 +44,7 @@ def _rows(coefficients, n_models):
 
 
 def _parameters(t, n_parameters):
-    t = np.asarray(t, dtype=float)
+    t = real_array(t, "parameters")
     if t.ndim != 2 or t.shape[1] != n_parameters:
         raise ValueError(f"parameters must be (n, {n_parameters}); got shape {t.shape}")
     if not np.all(np.isfinite(t)):

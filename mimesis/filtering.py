@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
-from .hmm import check_real
+from .checks import check_real, real_array
 
 #: Order of the Butterworth filter (the paper's "second-order").
 ORDER = 2
@@ -37,7 +37,7 @@ def lowpass(x, cutoff_hz, sample_rate_hz):
     Raises ``ValueError`` naming the shape of a signal that is not ``(T, D)`` with
     ``T, D >= 1``, a non-finite sample, or a rate or cut-off that is not a number in range.
     """
-    x = np.asarray(x, dtype=float)
+    x = real_array(x, "x")
     one_d = x.ndim == 1
     if one_d:
         x = x[:, None]

@@ -2,7 +2,8 @@
 
 import numpy as np
 
-from .hmm import check_fitted, check_positive_integer, check_random_state, sample_paths
+from .checks import check_positive_integer, check_random_state
+from .hmm import check_fitted, sample_paths
 
 
 def time_normalise(outputs, lengths, n_frames):

@@ -28,8 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import check_positive_integer, check_random_state, check_real
 from .discrete import check_is_proto_symbol, check_proto_symbol
-from .hmm import check_positive_integer, check_random_state, check_real
 from .left_to_right import _forward, log_likelihood, viterbi
 
 

@@ -6,7 +6,6 @@ next-state transitions (Huang 2013 Sec. II-A) and an exit from the last state
 recursions of :mod:`mimesis.left_to_right`, with hmmlearn's Gaussian log-densities.
 """
 
-import numbers
 from collections.abc import Iterable
 
 import numpy as np
@@ -14,6 +13,7 @@ from hmmlearn.stats import log_multivariate_normal_density
 from sklearn.base import BaseEstimator
 from sklearn.utils.validation import check_is_fitted
 
+from .checks import check_positive_integer, check_random_state, check_real, real_array
 from .left_to_right import (
     even_segments,
     forward_backward_many,
@@ -50,7 +50,7 @@ def check_sequences(sequences, min_length=1, names=None):
     names = [f"sequence {k}" for k in range(len(sequences))] if names is None else names
     for k, seq in enumerate(sequences):
         try:
-            sequences[k] = np.asarray(seq, dtype=float)
+            sequences[k] = real_array(seq, names[k])
         except (TypeError, ValueError) as error:
             raise ValueError(f"{names[k]} is not a numeric (T_k, D) array: {error}") from None
     if not sequences:
@@ -84,40 +84,6 @@ def check_fitted(model):
         raise TypeError(f"expected a LeftToRightHMM, got {type(model).__name__}")
     check_is_fitted(model, "means_", msg="this LeftToRightHMM is not fitted yet: call fit() or "
                                          "build it with LeftToRightHMM.from_parameters()")
-
-
-def check_positive_integer(name, value):
-    """Raise ``ValueError`` naming ``name`` unless ``value`` is an int >= 1 (not a bool)."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
-
-
-def check_real(name, value, positive):
-    """Raise ``ValueError`` naming ``name`` unless ``value`` is a finite real number (not a
-    bool), ``> 0`` if ``positive`` and ``>= 0`` otherwise."""
-    if (isinstance(value, bool) or not isinstance(value, numbers.Real)
-            or not np.isfinite(value) or value < 0 or (positive and value == 0)):
-        kind = "positive" if positive else "non-negative"
-        raise ValueError(f"{name} must be a finite {kind} number, got {value!r}")
-
-
-
-
-def check_random_state(value, name="random_state"):
-    """``numpy.random.default_rng(value)``, after checking that ``value`` is a seed numpy takes.
-
-    ``value`` is None (fresh entropy), a non-negative int (not a bool) or a numpy
-    ``Generator`` (used as is), ``BitGenerator``, ``SeedSequence`` or ``RandomState``;
-    anything else raises ``ValueError`` naming ``name`` and the value.
-    """
-    generators = (np.random.Generator, np.random.BitGenerator, np.random.SeedSequence,
-                  np.random.RandomState)
-    if not (value is None or isinstance(value, generators)
-            or (isinstance(value, numbers.Integral) and not isinstance(value, bool)
-                and value >= 0)):
-        raise ValueError(f"{name} must be None, a non-negative integer or a numpy Generator, "
-                         f"got {value!r}")
-    return np.random.default_rng(value)
 
 
 def check_sampled_frames(n_frames, what, self_transition):
@@ -238,9 +204,9 @@ class LeftToRightHMM(BaseEstimator):
         check_real("variance_floor", self.variance_floor, positive=True)
 
     def _set_parameters(self, means, variances, self_transition):
-        self.means_ = np.asarray(means, dtype=float)
-        self.variances_ = np.asarray(variances, dtype=float)
-        self.self_transition_ = np.asarray(self_transition, dtype=float)
+        self.means_ = real_array(means, "means")
+        self.variances_ = real_array(variances, "variances")
+        self.self_transition_ = real_array(self_transition, "self_transition")
         self.durations_ = 1.0 / (1.0 - self.self_transition_)
 
     def _m_step(self, frames, posteriors):
@@ -288,9 +254,9 @@ class LeftToRightHMM(BaseEstimator):
         The last state's ``1 - a_NN`` is its exit probability; every a_ii must lie
         in [0, 1). ``params`` go to the constructor.
         """
-        means = np.asarray(means, dtype=float)
-        variances = np.asarray(variances, dtype=float)
-        self_transition = np.asarray(self_transition, dtype=float)
+        means = real_array(means, "means")
+        variances = real_array(variances, "variances")
+        self_transition = real_array(self_transition, "self_transition")
         if means.ndim != 2 or means.shape[1] == 0:
             raise ValueError(f"means must be (N, D) with D >= 1, got shape {means.shape}")
         if variances.shape != means.shape:

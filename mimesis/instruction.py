@@ -50,6 +50,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import real_array
+
 #: Effect words: the effect (an output name of the effect model) and the sign of the change.
 EFFECT_WORDS = {
     "higher": ("height", 1), "high": ("height", 1), "up": ("height", 1),
@@ -233,7 +235,7 @@ class LabelledSpace:
                 raise ValueError(f"two proto symbols are labelled {effect_name} {sign:+d}")
             self.targets[effect_name, sign] = name
         self.family = family
-        self.durations = None if durations is None else np.asarray(durations, dtype=float)
+        self.durations = None if durations is None else real_array(durations, "durations")
         if self.durations is not None:
             if self.durations.ndim != 2 or self.durations.shape[0] != len(self.names):
                 raise ValueError(f"durations must be ({len(self.names)}, N): one row per proto "
@@ -246,7 +248,11 @@ class LabelledSpace:
         return sorted(w for w, key in EFFECT_WORDS.items() if key in self.targets)
 
     def _check(self, coefficients):
-        c = np.asarray(coefficients, dtype=float)
+        try:
+            c = real_array(coefficients, "coefficients")
+        except (TypeError, ValueError) as error:
+            raise InstructionError(f"coefficients must be {len(self.names)} numbers, one per "
+                                   f"proto symbol {self.names}: {error}") from None
         if c.shape != (len(self.names),):
             raise InstructionError(f"need {len(self.names)} coefficients, one per proto symbol "
                                    f"{self.names}; got {c.tolist()}")

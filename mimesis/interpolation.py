@@ -9,6 +9,7 @@ import warnings
 
 import numpy as np
 
+from .checks import real_array
 from .distance import _stack
 from .hmm import LeftToRightHMM
 
@@ -22,7 +23,7 @@ def check_coefficients(coefficients, n_models):
     ``UserWarning``: the result may lie outside what was demonstrated.
     """
     try:
-        coefficients = np.asarray(coefficients, dtype=float)
+        coefficients = real_array(coefficients, "coefficients")
     except (TypeError, ValueError):
         raise ValueError(f"need {n_models} mixing coefficients, one number per model, got "
                          f"{coefficients!r}") from None
@@ -77,7 +78,7 @@ def linear_variance_mixture(models, coefficients):
     Not the paper's rule (Eq. 11 mixes them with c_j^2): a control that shows how
     much of a mixture's place in the proto-symbol space its narrower variances decide.
     """
-    coefficients = np.asarray(coefficients, dtype=float)
+    coefficients = real_array(coefficients, "coefficients")
     models = list(models)
     mixed = interpolate(models, coefficients)
     variances = np.tensordot(coefficients, np.stack([m.variances_ for m in models]), axes=1)
@@ -126,7 +127,7 @@ def variance_ratio(models, coefficients):
 
     1 at a vertex; for two models of equal variances 1 - 2 c (1 - c), 0.5 at c = 0.5.
     """
-    coefficients = np.asarray(coefficients, dtype=float)
+    coefficients = real_array(coefficients, "coefficients")
     mixed = interpolate(models, coefficients)
     linear = np.tensordot(coefficients, np.stack([m.variances_ for m in models]), axes=1)
     return float(np.mean(mixed.variances_ / linear))

@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import real_array
+
 
 @dataclass(frozen=True)
 class Posteriors:
@@ -61,7 +63,7 @@ def initial_self_transition(sequences, n_states):
 
 def _log_transitions(self_transition, n_states):
     """log a_ii and log(1 - a_ii) of ``(N,)`` a_ii in [0, 1)."""
-    a = np.asarray(self_transition, dtype=float)
+    a = real_array(self_transition, "self_transition")
     if a.shape != (n_states,):
         raise ValueError(f"self_transition must have shape ({n_states},), got {a.shape}")
     bad = np.flatnonzero(~((a >= 0) & (a < 1)))
@@ -72,7 +74,7 @@ def _log_transitions(self_transition, n_states):
 
 
 def _as_log_b(log_b, name="log_b"):
-    log_b = np.asarray(log_b, dtype=float)
+    log_b = real_array(log_b, name)
     if log_b.ndim != 2 or log_b.shape[1] == 0:
         raise ValueError(f"{name} must be (T, N) with N >= 1 states, got shape {log_b.shape}")
     return log_b

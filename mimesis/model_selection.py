@@ -11,7 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 from sklearn.model_selection import GroupKFold
 
-from .hmm import LeftToRightHMM, check_positive_integer, check_sequences
+from .checks import check_positive_integer, real_array
+from .hmm import LeftToRightHMM, check_sequences
 from .recognition import recognize
 
 
@@ -111,7 +112,7 @@ def one_se_rule(candidates, mean, sem):
     ``candidates``, ``mean`` and ``sem`` are ``(n,)``; ``mean`` and ``sem`` finite.
     """
     candidates = np.asarray(candidates)
-    mean, sem = np.asarray(mean, dtype=float), np.asarray(sem, dtype=float)
+    mean, sem = real_array(mean, "mean"), real_array(sem, "sem")
     if not (candidates.ndim == 1 and candidates.size and mean.shape == sem.shape
             == candidates.shape):
         raise ValueError(f"need one mean and one standard error per candidate; got shapes "

@@ -6,8 +6,8 @@ from sklearn.base import BaseEstimator
 from sklearn.manifold import MDS
 from sklearn.utils.validation import check_is_fitted
 
+from .checks import check_positive_integer
 from .distance import distance_matrix, hmm_distance
-from .hmm import check_positive_integer
 from .interpolation import check_coefficients
 
 

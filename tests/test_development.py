@@ -173,6 +173,10 @@ def test_bad_limit_and_judge_arguments_are_named(call, error, message):
         call()
 
 
+def never(database):
+    raise AssertionError("learn was called")
+
+
 def toy_loop(**changes):
     database = {name: motions[:2] for name, motions in behaviours(n=2).items()}
     arguments = dict(learn=learn, generate=averaged, limit=JointLimit.free(2),
@@ -190,6 +194,11 @@ def toy_loop(**changes):
     ({"learn": lambda database: SimpleNamespace(proto_symbols={"wave": None})}, ValueError,
      r"target 'step' has no proto symbol in the models: their labels are \['wave'\]"),
     ({"n_loops": True}, ValueError, "n_loops must be a positive integer, got True"),
+    # refused before the database is learnt
+    ({"random_state": -1, "learn": never}, ValueError,
+     "random_state must be None or a non-negative integer, got -1"),
+    ({"random_state": 1.5, "learn": never}, ValueError, "random_state .* got 1.5"),
+    ({"random_state": "0", "learn": never}, ValueError, "random_state .* got '0'"),
 ])
 def test_bad_develop_arguments_are_named(changes, error, message):
     with pytest.raises(error, match=message):
