@@ -58,16 +58,18 @@ def test_file_columns_are_the_arm_joints():
     assert angles.shape == (len(times), 8)
 
 
-def test_palms_sit_on_the_box_faces_at_the_grasp(scenes, human):
-    # Independent of the generator: FK of the recorded clean angles with the
-    # stated lean, against the box stated in scenes.json.
+def test_palms_sit_on_the_box_faces_at_the_grasp(regenerated, scenes, human):
+    # Independent of the generator's scene entries: FK of the clean angles with the
+    # lean stated in the committed scenes.json, against the box stated there.
+    _, made = regenerated
     for primitive, scene in scenes["primitives"].items():
         size = np.array(scene["box_size_m"])
         # Nominal: shoulders, chest front, 20 cm gap, stand radius, all along -x.
         centre_x = (shoulder_points(human)[0, 0] - CHEST_FRONT - scene["distance_m"]
                     - scene["stand_radius_m"])
         for rep in scene["repetitions"]:
-            demo = dem.demonstrate(primitive, rep["repetition"], human)
+            demo = made[primitive][rep["repetition"] - 1]
+            assert demo.repetition == rep["repetition"]
             leaning = Body(human.model, human.base_height,
                            {"torso_pitch": rep["torso_pitch_rad"]})
             centre = np.array(rep["box_centre_m"])
