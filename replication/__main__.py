@@ -23,10 +23,10 @@ def main(argv=None):
     run.add_argument("--scheduler", metavar="URL",
                      help="run the sweeps on the Dask scheduler at URL (e.g. tcp://host:8786; "
                           "default: env MIMESIS_SCHEDULER, else both local cores)")
-    add_instruct(commands)
+    instruct = add_instruct(commands)
     args = parser.parse_args(argv)
     if args.command == "instruct":
-        return instruct_command(args)
+        return instruct_command(args, instruct)
     if args.seeds < 1:
         parser.error(f"--seeds must be at least 1; got {args.seeds}")
     try:  # both checked before any computing
@@ -45,7 +45,8 @@ def main(argv=None):
 
 
 def add_instruct(commands):
-    """The ``instruct`` subcommand: one instruction applied to a mixture, or ``--write``."""
+    """Add the ``instruct`` subcommand (one instruction applied to a mixture, or ``--write``)
+    to ``commands``; return its parser."""
     from mimesis.effect import REGRESSORS
     from replication.instructions import EFFECT_MODELS
 
@@ -69,23 +70,26 @@ def add_instruct(commands):
                           help="run both sessions and the four-way grids in MuJoCo and write "
                                "instructions.csv and four_way.csv")
     instruct.add_argument("--out", default=RESULTS_DIR, help="output directory for --write")
+    return instruct
 
 
-def instruct_command(args):
+def instruct_command(args, parser):
+    """Run ``instruct``: a bad argument is a usage error of ``parser`` (exit 2) before any
+    computing; an instruction refused or without an effect model exits 1, saying why."""
     from replication.instructions import NoEffectModelError, instruct_once, write_results
 
     if args.write:
         try:  # checked before any computing
             out = check_out_dir(args.out)
         except ValueError as error:
-            raise SystemExit(f"error: --out: {error}") from None
+            parser.error(f"--out: {error}")
         for path in write_results(out):
             print(path)
         return 0
     if not args.text:
-        raise SystemExit("give an instruction in quotes, or --write")
+        parser.error("give an instruction in quotes, or --write")
     if args.start is not None and not all(map(math.isfinite, args.start)):
-        raise SystemExit(f"error: --from needs two finite coefficients; got {args.start}")
+        parser.error(f"--from needs two finite coefficients; got {args.start}")
     try:
         print(instruct_once(args.text, args.scenario, args.start, args.regressor,
                             args.effect_model))

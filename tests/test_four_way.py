@@ -1,3 +1,4 @@
+import re
 from types import SimpleNamespace
 
 import numpy as np
@@ -107,12 +108,14 @@ def test_every_phrase_of_the_person_parses_to_its_direction():
             assert parsed.moves == {effect: sign} and parsed.step == STEPS[degree]
 
 
-def test_the_instruct_command_refuses_a_bad_instruction_before_computing():
+def test_the_instruct_command_refuses_a_bad_instruction_before_computing(capsys):
     from replication.__main__ import main
     with pytest.raises(SystemExit, match=r"error: 'jump higher': unknown word 'jump'"):
         main(["instruct", "jump higher"])
-    with pytest.raises(SystemExit, match="give an instruction in quotes, or --write"):
+    with pytest.raises(SystemExit) as stop:  # a usage error
         main(["instruct"])
+    assert stop.value.code == 2
+    assert "instruct: error: give an instruction in quotes, or --write" in capsys.readouterr().err
 
 
 def test_the_instruct_command_suggests_the_fk_model_only_when_the_model_is_missing(monkeypatch):
@@ -263,9 +266,12 @@ def test_the_closed_loop_lifts_a_box_on_a_robot_that_does_what_the_model_predict
     assert attempts[-1].coefficients[0] == pytest.approx(5 / 6)
 
 
-def test_the_instruct_command_checks_its_output_folder_before_computing(tmp_path):
+def test_the_instruct_command_checks_its_output_folder_before_computing(tmp_path, capsys):
     from replication.__main__ import main
     blocker = tmp_path / "a file"
     blocker.write_text("")
-    with pytest.raises(SystemExit, match=r"error: --out: results folder .* is not a folder"):
+    with pytest.raises(SystemExit) as stop:  # a usage error, as reproduce's --out
         main(["instruct", "--write", "--out", str(blocker)])
+    assert stop.value.code == 2
+    assert re.search(r"instruct: error: --out: results folder .* is not a folder",
+                     capsys.readouterr().err)

@@ -164,8 +164,11 @@ def test_an_interrupted_run_leaves_the_previous_set(previous, how):
     assert_unchanged(out, files)
 
 
-def test_instruct_refuses_a_start_that_is_not_finite_before_computing(monkeypatch):
+def test_instruct_refuses_a_start_that_is_not_finite_before_computing(monkeypatch, capsys):
     import replication.instructions as instructions
     monkeypatch.setattr(instructions, "instruct_once", lambda *a: pytest.fail("computed"))
-    with pytest.raises(SystemExit, match=r"--from needs two finite coefficients; got \[nan, 0.5\]"):
+    with pytest.raises(SystemExit) as stop:
         main(["instruct", "go higher", "--from", "nan", "0.5"])
+    assert stop.value.code == 2
+    assert ("error: --from needs two finite coefficients; got [nan, 0.5]"
+            in capsys.readouterr().err)
