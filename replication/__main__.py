@@ -8,7 +8,7 @@ import sys
 
 from replication.compute import connect, use_scheduler
 from replication.experiments import GENERATION_SEEDS
-from replication.output import check_out_dir
+from replication.output import check_out_option
 from replication.reproduce import RESULTS_DIR, reproduce
 
 
@@ -29,10 +29,7 @@ def main(argv=None):
         return instruct_command(args, instruct)
     if args.seeds < 1:
         parser.error(f"--seeds must be at least 1; got {args.seeds}")
-    try:  # both checked before any computing
-        out = check_out_dir(args.out)
-    except ValueError as error:
-        parser.error(f"--out: {error}")
+    out = check_out_option(parser, args.out)  # both checked before any computing
     try:
         if args.scheduler:
             use_scheduler(args.scheduler)
@@ -79,11 +76,7 @@ def instruct_command(args, parser):
     from replication.instructions import NoEffectModelError, instruct_once, write_results
 
     if args.write:
-        try:  # checked before any computing
-            out = check_out_dir(args.out)
-        except ValueError as error:
-            parser.error(f"--out: {error}")
-        for path in write_results(out):
+        for path in write_results(check_out_option(parser, args.out)):  # checked first
             print(path)
         return 0
     if not args.text:

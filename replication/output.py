@@ -45,6 +45,15 @@ def check_out_dir(out_dir) -> Path:
     return out_dir
 
 
+def check_out_option(parser, out_dir) -> Path:
+    """:func:`check_out_dir` of a command line's ``--out``: a folder results cannot be written
+    to is a usage error of the ``argparse`` ``parser`` (exit 2) naming it."""
+    try:
+        return check_out_dir(out_dir)
+    except ValueError as error:
+        parser.error(f"--out: {error}")
+
+
 def write_results(out_dir, writers: dict[str, Writer]) -> list[Path]:
     """Write a set of result files into ``out_dir``, whole or not at all; returns their paths.
 

@@ -19,7 +19,7 @@ from pathlib import Path
 from replication.inamura.nodes import node_errors, swing_elements
 from replication.inamura.paper import paper_table1
 from replication.inamura.recognition import leave_one_out
-from replication.output import check_out_dir, csv_writer, write_results
+from replication.output import check_out_dir, check_out_option, csv_writer, write_results
 from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all
 
 RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results" / "inamura"
@@ -31,15 +31,12 @@ def parse_out(argv, prog, description) -> Path:
     """The checked ``--out DIR`` (default :data:`RESULTS_DIR`) of a command line ``argv``.
 
     ``--help`` prints the usage; a folder results cannot be written to is a usage
-    error (exit 2) naming it, before any computing (:func:`check_out_dir`).
+    error (exit 2) naming it, before any computing (:func:`check_out_option`).
     """
     parser = argparse.ArgumentParser(prog=prog, description=description)
     parser.add_argument("--out", default=RESULTS_DIR, metavar="DIR",
                         help=f"output directory (default {RESULTS_DIR})")
-    try:
-        return check_out_dir(parser.parse_args(argv).out)
-    except ValueError as error:
-        parser.error(f"--out: {error}")
+    return check_out_option(parser, parser.parse_args(argv).out)
 
 
 def fold_rows(fold, paper=None, **extra):
