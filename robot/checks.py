@@ -1,4 +1,4 @@
-"""The check of a number parameter in a range, shared by the robot modules."""
+"""The checks shared by the robot modules: a number in a range, a box centre."""
 
 from __future__ import annotations
 
@@ -47,3 +47,15 @@ def check_number(name, value, *, at_least=-np.inf, above=-np.inf, at_most=np.inf
     if not is_number(value, **bounds, scalar_arrays=scalar_arrays):
         raise ValueError(f"{name} must be {expected or _expected(**bounds)}; got {value!r}")
     return value
+
+
+def check_centre(centre):
+    """Return ``centre`` as a (3,) array, or raise ``ValueError`` naming it unless it is 3
+    finite metres (a box centre)."""
+    try:
+        array = np.asarray(centre, dtype=float)
+    except (TypeError, ValueError):
+        array = None
+    if array is None or array.shape != (3,) or not np.isfinite(array).all():
+        raise ValueError(f"box centre must be 3 finite metres; got {centre!r}")
+    return array

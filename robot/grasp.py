@@ -47,7 +47,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from robot.checks import check_number
+from robot.checks import check_centre, check_number
 from robot.icub import MODEL_NAME, load_icub
 from robot.kinematics import LimitViolation, check_times
 from robot.scene import BOX_DEPTH, BOX_HEIGHT, GraspScene, Physics, check_physics, check_type
@@ -334,21 +334,9 @@ def arm_reach():
     return shoulders, float(reach)
 
 
-def check_centre(centre):
-    """Return ``centre`` as a (3,) array, or raise ``ValueError`` naming it unless it is 3
-    finite metres."""
-    try:
-        array = np.asarray(centre, dtype=float)
-    except (TypeError, ValueError):
-        array = None
-    if array is None or array.shape != (3,) or not np.isfinite(array).all():
-        raise ValueError(f"box centre must be 3 finite metres; got {centre!r}")
-    return array
-
-
 def check_placement(box: Box, centre):
     """Return ``centre`` as a (3,) array, or raise ``ValueError`` naming it unless it is 3
-    finite metres (:func:`check_centre`) where the box can be placed (above the floor,
+    finite metres (:func:`robot.checks.check_centre`) where the box can be placed (above the floor,
     within the arms' reach)."""
     centre = check_centre(centre)
     if centre[2] - box.size[2] / 2 <= 0:
@@ -424,12 +412,12 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     times = check_times(times, len(trajectory))
     end = float(times[-1] - times[0])
     every = int(settings.record_every)
-    timestep = float(settings.physics.timestep)  # what configure sets m.opt.timestep to
-    n_blocks = np.ceil((end + settings.hold_time) / (timestep * every))
+    dt = float(settings.physics.timestep)  # s; configure sets m.opt.timestep to it below
+    n_blocks = np.ceil((end + settings.hold_time) / (dt * every))
     if not n_blocks * every <= MAX_STEPS:
         raise ValueError(
             f"a trial of {end:g} s of trajectory plus hold_time {settings.hold_time:g} s at "
-            f"timestep {timestep:g} s (record_every {every} steps) takes {n_blocks * every:.3g} "
+            f"timestep {dt:g} s (record_every {every} steps) takes {n_blocks * every:.3g} "
             f"steps, more than MAX_STEPS = {MAX_STEPS}: are the times in seconds?")
     violations = tuple(body.limit_violations(trajectory, times))
     trajectory = body.enforce_limits(trajectory, times, clip=settings.clip)
@@ -441,7 +429,6 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
     else:
         check_type("scene", scene, GraspScene).configure(settings.physics)
     m, d = scene.model, scene.data
-    dt = m.opt.timestep
     knots = np.arange(int(n_blocks) + 1) * dt * every
     setpoints = np.column_stack([np.interp(knots, times - times[0], q) for q in trajectory.T])
     velocities = np.diff(setpoints, axis=0) / (dt * every)  # intvelocity servos integrate these

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import least_squares
 
-from robot.checks import check_number
+from robot.checks import check_centre, check_number
 from robot.demonstrator import minimum_jerk
 from robot.human import PSI_POSE
 from robot.kinematics import Body
@@ -80,9 +80,7 @@ def scripted_grasp(
     """
     for name, value in (("width", width), ("rate", rate)):
         check_number(name, value, above=0)
-    centre = np.asarray(centre, dtype=float)
-    if centre.shape != (3,) or not np.isfinite(centre).all():
-        raise ValueError(f"centre must be 3 finite metres; got {centre!r}")
+    centre = check_centre(centre)
     normals = palm_normals(body)
     half = width / 2
 
