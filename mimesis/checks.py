@@ -34,11 +34,11 @@ def check_positive_integer(name, value):
 
 def check_real(name, value, positive):
     """Raise ``ValueError`` naming ``name`` unless ``value`` is a finite real number (not a
-    bool), ``> 0`` if ``positive`` and ``>= 0`` otherwise."""
-    if (isinstance(value, bool) or not isinstance(value, numbers.Real)
-            or not np.isfinite(value) or value < 0 or (positive and value == 0)):
-        kind = "positive" if positive else "non-negative"
-        raise ValueError(f"{name} must be a finite {kind} number, got {value!r}")
+    bool), ``> 0`` if ``positive``, ``>= 0`` if it is False, of either sign if None."""
+    if (isinstance(value, bool) or not isinstance(value, numbers.Real) or not np.isfinite(value)
+            or (positive is not None and (value < 0 or (positive and value == 0)))):
+        kind = {True: " positive", False: " non-negative", None: ""}[positive]
+        raise ValueError(f"{name} must be a finite{kind} number, got {value!r}")
 
 
 def check_seed(value, name="random_state"):

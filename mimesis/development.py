@@ -17,7 +17,6 @@ candidates. :class:`Judge` accepts V <= threshold by default
 (``rule="below"``) and offers the literal reading as ``rule="above"``.
 """
 
-import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -130,9 +129,7 @@ class Judge:
     def __init__(self, alpha, beta, threshold, rule="below"):
         check_real("alpha", alpha, positive=True)
         check_real("beta", beta, positive=True)
-        if (isinstance(threshold, bool) or not isinstance(threshold, numbers.Real)
-                or not np.isfinite(threshold)):
-            raise ValueError(f"threshold must be a finite number, got {threshold!r}")
+        check_real("threshold", threshold, positive=None)
         if rule not in ("below", "above"):
             raise ValueError(f"rule must be 'below' or 'above', got {rule!r}")
         self.alpha, self.beta, self.threshold, self.rule = alpha, beta, threshold, rule
