@@ -308,7 +308,7 @@ def scene_for(physics: Physics | None = None, model_name: str = MODEL_NAME) -> G
     return scene
 
 
-@lru_cache(maxsize=4)  # the default structure and the robustness study's servo-held joints
+@lru_cache(maxsize=4)  # the default structure, servo-held joints and compliant wrists
 def _scene(structure, model_name):
     return GraspScene(model_name, structure)
 

@@ -36,6 +36,14 @@ ROOT_HEIGHT = 0.6194
 #: upright, wrists neutral, head forward).
 POSTURE: dict[str, float] = {}
 
+#: The iCub's wrist joints (pronation-supination, pitch, yaw; left then right): held at
+#: :data:`POSTURE` like the other joints outside the 8, or compliant
+#: (``robot.scene.Physics(held_joints="compliant wrists")``).
+WRIST_JOINTS = (
+    "l_wrist_prosup", "l_wrist_pitch", "l_wrist_yaw",
+    "r_wrist_prosup", "r_wrist_pitch", "r_wrist_yaw",
+)
+
 
 def urdf_path(model_name: str = MODEL_NAME) -> Path:
     """The installed URDF of an iCub model."""

@@ -8,7 +8,9 @@ default removed and its link welded at :data:`robot.icub.POSTURE`, so the
 robot has exactly the 8 DOF of the paper; the wrists are therefore rigid,
 unlike the paper's compliant Webots wrists (Sec. III). ``Physics(held_joints=
 "servo")`` keeps those joints instead, each held at its posture by a stiff
-position servo.
+position servo; ``Physics(held_joints="compliant wrists")`` keeps only the six
+wrist joints, as passive spring-dampers about their posture angles (the
+stiffness rule is in :class:`Physics`), and welds the rest.
 
 The arm actuators are position servos whose set-point is integrated from the
 commanded joint velocity (MuJoCo's ``intvelocity``): a trial commands one
@@ -32,7 +34,15 @@ import mujoco
 import numpy as np
 
 from robot.checks import check_number
-from robot.icub import MODEL_NAME, POSTURE, ROOT_HEIGHT, _model, package_dir, urdf_path
+from robot.icub import (
+    MODEL_NAME,
+    POSTURE,
+    ROOT_HEIGHT,
+    WRIST_JOINTS,
+    _model,
+    package_dir,
+    urdf_path,
+)
 from robot.kinematics import ARM_JOINTS, PALM_FRAMES
 
 #: Box dimensions other than the squeezed width, metres: depth along x and
@@ -48,7 +58,21 @@ ROBOT_CONTYPE, ENVIRONMENT_CONTYPE = 2, 1
 INTEGRATORS = tuple(n[len("mjINT_"):].lower() for n in mujoco.mjtIntegrator.__members__)
 CONES = tuple(n[len("mjCONE_"):].lower() for n in mujoco.mjtCone.__members__)
 #: What happens to the joints outside the 8 arm joints.
-HELD_JOINTS = ("weld", "servo")
+HELD_JOINTS = ("weld", "servo", "compliant wrists")
+
+#: The compliant wrists' stiffness rule (:class:`Physics`): a reference squeeze, N (the
+#: nominal scripted grasp's mean squeeze in its hold, 7.8 N under rigid wrists when this
+#: was written, rounded), acting at the palm point, whose distance from the wrist pitch
+#: axis is WRIST_LEVER metres (the largest of the three wrist axes; ``tests/test_scene.py``
+#: measures it on the model), turns the wrist by WRIST_DEFLECTION radians.
+WRIST_SQUEEZE = 8.0
+WRIST_LEVER = 0.0866
+WRIST_DEFLECTION = float(np.deg2rad(5.0))
+#: Stiffness of each compliant wrist joint, N m / rad (7.94): the rule above.
+WRIST_STIFFNESS = WRIST_SQUEEZE * WRIST_LEVER / WRIST_DEFLECTION
+#: Damping of each compliant wrist joint, N m s / rad: the iCub URDF's own
+#: ``<dynamics damping="1.0">`` of the wrist joints.
+WRIST_DAMPING = 1.0
 
 #: Fields of :class:`Physics` that :meth:`GraspScene.configure` sets on a compiled model:
 #: physics that differ only in these share one compiled scene (``tests/test_scene.py``
@@ -83,6 +107,25 @@ class Physics:
     ``noslip_iterations`` (0, 10, 50), ``cone``, ``timestep`` (2 ms, 1 ms),
     ``arm_damping`` and ``held_joints``; the box's mass and friction are
     :class:`robot.grasp.Box` fields.
+
+    ``held_joints="compliant wrists"`` makes each of the six wrist joints a passive
+    spring (``wrist_stiffness``, to its posture angle) and damper (``wrist_damping``),
+    as the paper's robot's wrists gave under the squeeze (Huang 2013 Sec. III: "the
+    wrist joints will change due to the force applied by the arm ... a certain amount
+    of compliance"). No authoritative value exists to copy: the real iCub's wrists are
+    position-controlled, their impedance ``stiffness`` and ``damping`` are 0 (unused)
+    in robotology/robots-configuration (``iCubGenova04/hardware/motorControl/
+    left_arm-eb24-j4_7-mc.xml``), the icub-models URDF gives the wrists a damping of
+    1.0 N m s / rad and no stiffness, and the paper does not give its Webots model's
+    wrist settings. The stiffness is therefore chosen by a stated rule, not measured:
+    the reference squeeze :data:`WRIST_SQUEEZE` (8 N, the nominal scripted grasp's)
+    at the palm point (:data:`WRIST_LEVER`, 8.66 cm from the wrist pitch axis) turns
+    a wrist by :data:`WRIST_DEFLECTION` (5 deg, a ninth of the smallest wrist range,
+    yaw's 45 deg): 7.94 N m / rad. The damping is the URDF's 1.0, which with the
+    inertia about the wrist axes (0.011-0.021 kg m^2 in this model, mostly the hand's
+    placeholder 0.01) is 1.2-1.7 times critical: the wrists settle without ringing,
+    in about damping / stiffness = 0.13 s. The wrist fields act only with that ``held_joints``;
+    other values of them with another are refused.
     """
 
     timestep: float = 0.002  #: seconds
@@ -98,17 +141,22 @@ class Physics:
     #: iCub URDF's ``<dynamics damping="1.0">``), which damps the position servos
     arm_damping: float | None = None
     gravity_compensation: bool = True  #: on every robot body
-    held_joints: str = "weld"  #: "weld": removed and welded; "servo": stiff position servos
+    #: "weld": removed and welded; "servo": stiff position servos; "compliant wrists":
+    #: the six wrist joints as spring-dampers, the rest welded
+    held_joints: str = "weld"
     servo_kp: float = 600.0  #: gain of the held-joint servos (ten times ``kp``), N m / rad
     servo_damping: float = 5.0  #: passive damping of the servo-held joints, N m s / rad
+    #: of each wrist joint with held_joints="compliant wrists", N m / rad, to its posture
+    wrist_stiffness: float = WRIST_STIFFNESS
+    wrist_damping: float = WRIST_DAMPING  #: of each compliant wrist joint, N m s / rad
     stand_friction: float = 1.0  #: of robot-stand contacts (the box's own friction governs its)
     floor_friction: float = 1.0
 
     def __post_init__(self):
-        for name in ("timestep", "kp", "servo_kp"):
+        for name in ("timestep", "kp", "servo_kp", "wrist_stiffness"):
             check_number(f"Physics.{name}", getattr(self, name), above=0)
         for name in ("torsional_friction", "rolling_friction", "kv", "arm_damping",
-                     "servo_damping", "stand_friction", "floor_friction"):
+                     "servo_damping", "wrist_damping", "stand_friction", "floor_friction"):
             if name != "arm_damping" or self.arm_damping is not None:
                 check_number(f"Physics.{name}", getattr(self, name), at_least=0)
         check_number("Physics.noslip_iterations", self.noslip_iterations, at_least=0,
@@ -124,6 +172,14 @@ class Physics:
         if not isinstance(self.gravity_compensation, bool):
             raise ValueError("Physics.gravity_compensation must be True or False; "
                              f"got {self.gravity_compensation!r}")
+        if self.held_joints != "compliant wrists":
+            for name, default in (("wrist_stiffness", WRIST_STIFFNESS),
+                                  ("wrist_damping", WRIST_DAMPING)):
+                if getattr(self, name) != default:
+                    raise ValueError(
+                        f"Physics.{name} acts only with held_joints='compliant wrists'; "
+                        f"got {name}={getattr(self, name)!r} with held_joints="
+                        f"{self.held_joints!r}")
 
     def structural(self) -> Physics:
         """This physics with every field of :data:`RUNTIME_FIELDS` at its default: what
@@ -154,8 +210,10 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None,
     Joints outside the 8 are held at ``posture`` (radians by joint name,
     default :data:`~robot.icub.POSTURE`; unnamed joints at 0): welded there, or
     with ``physics.held_joints == "servo"`` kept and driven there by position
-    servos (actuators after the 8 arm actuators). The hand links' geoms are
-    named ``l_hand`` and ``r_hand``.
+    servos (actuators after the 8 arm actuators), or with ``"compliant wrists"``
+    the six :data:`~robot.icub.WRIST_JOINTS` kept as passive springs to there
+    (and dampers) and the rest welded. The hand links' geoms are named
+    ``l_hand`` and ``r_hand``.
     """
     physics = check_physics(physics)
     posture = POSTURE if posture is None else posture
@@ -186,6 +244,11 @@ def robot_spec(model_name: str = MODEL_NAME, physics: Physics | None = None,
         if physics.held_joints == "servo":
             joint.damping = [physics.servo_damping, 0, 0]
             servos.append(joint.name)
+            continue
+        if physics.held_joints == "compliant wrists" and joint.name in WRIST_JOINTS:
+            joint.stiffness = [physics.wrist_stiffness, 0, 0]
+            joint.springref = posture.get(joint.name, 0.0)
+            joint.damping = [physics.wrist_damping, 0, 0]
             continue
         body = joint.parent
         angle = posture.get(joint.name, 0.0)
@@ -269,6 +332,10 @@ class GraspScene:
         (:meth:`configure`) with the rest.
     arm_qpos : ndarray (8,)
         ``qpos`` addresses of :data:`~robot.kinematics.ARM_JOINTS`.
+    held_joints : tuple of str
+        The joints outside the 8 arm joints that the model keeps (none when they
+        are welded), in model order; ``held_qpos`` their ``qpos`` addresses and
+        ``held_angles`` their posture angles, radians.
     category : ndarray (ngeom,)
         Index into :data:`CATEGORIES` of every geom: the hand links, the rest
         of each arm (upper arm and forearm), the rest of the robot, box, stand, floor.
@@ -290,10 +357,14 @@ class GraspScene:
         self.arm_qpos = m.jnt_qposadr[arm]
         self._arm_dofs = m.jnt_dofadr[arm]
         self._model_damping = m.dof_damping[self._arm_dofs].copy()  # the URDF's own
-        held = [m.actuator(i).name for i in range(len(ARM_JOINTS), m.nu)]
-        self.held_qpos = np.array(
-            [m.jnt_qposadr[name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in held], dtype=int)
-        self.held_angles = np.array([self.posture.get(j, 0.0) for j in held])
+        kept = [j for j in range(m.njnt) if m.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE
+                and m.joint(j).name not in ARM_JOINTS]
+        self.held_joints = tuple(m.joint(j).name for j in kept)
+        self.held_qpos = m.jnt_qposadr[kept].astype(int)
+        self.held_angles = np.array([self.posture.get(j, 0.0) for j in self.held_joints])
+        # The servos' set-points: the posture of each servo's joint (actuators after the 8).
+        self._servo_angles = np.array([self.posture.get(m.joint(int(j)).name, 0.0)
+                                       for j in m.actuator_trnid[len(ARM_JOINTS):, 0]])
         self.palm_sites = np.array([name2id(m, mujoco.mjtObj.mjOBJ_SITE, p) for p in PALM_FRAMES])
         self.box_body = name2id(m, mujoco.mjtObj.mjOBJ_BODY, "box")
         self.box_geom = name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "box")
@@ -388,7 +459,7 @@ class GraspScene:
         self.data.qpos[self.arm_qpos] = angles
         self.data.act[:n] = angles
         self.data.qpos[self.held_qpos] = self.held_angles
-        self.data.ctrl[n:] = self.held_angles
+        self.data.ctrl[n:] = self._servo_angles
         mujoco.mj_forward(self.model, self.data)
 
     def palm_positions(self, angles):

@@ -27,7 +27,7 @@ from robot.grasp import (
 )
 from robot.icub import load_icub
 from robot.kinematics import JointLimitError
-from robot.scene import Physics
+from robot.scene import WRIST_DEFLECTION, WRIST_SQUEEZE, Physics
 from robot.scripted import scripted_grasp
 
 CENTRE = np.array([-0.28, 0.0, 0.65])
@@ -159,6 +159,24 @@ def test_box_held_between_the_forearms_is_rejected(body):
     assert rise(result)[-1] > SETTINGS.min_lift  # raised and held: the old test called it lifted
     assert record.pair("box", "left arm")[-1] > 0 and record.pair("box", "right arm")[-1] > 0
     assert record.pair("box", "left hand").max() == 0 == record.pair("box", "right hand").max()
+
+
+def test_compliant_wrists_give_under_the_squeeze_and_still_lift(motion, lifted):
+    """The scripted grasp with the wrists as springs: lifted, the wrists turned by the
+    squeeze (the stiffness rule's reference squeeze, at most, turns one by WRIST_DEFLECTION),
+    the box held more softly than by rigid wrists."""
+    physics = Physics(held_joints="compliant wrists")
+    deflections = []
+    result = run_trial(*motion, Box.of_width(0.16), CENTRE, stand=STAND,
+                       settings=TrialSettings(physics=physics),
+                       observer=lambda t, s: deflections.append(s.data.qpos[s.held_qpos]
+                                                                - s.held_angles))
+    assert result.success and result.reason == "lifted"
+    assert result.mean_force <= WRIST_SQUEEZE
+    turned = np.abs(deflections).max(axis=0)  # rad, per wrist joint
+    assert (turned > np.deg2rad(0.2)).all() and turned.max() < WRIST_DEFLECTION
+    rigid, _ = lifted
+    assert result.mean_force < rigid.mean_force
 
 
 def test_scene_does_not_depend_on_the_motion(lifted, tilted):

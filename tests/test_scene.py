@@ -8,12 +8,14 @@ import pinocchio as pin
 import pytest
 
 from robot.grasp import Box, Stand, TrialSettings, run_trial, scene_for
-from robot.icub import ROOT_HEIGHT, _model, load_icub
+from robot.icub import ROOT_HEIGHT, WRIST_JOINTS, _model, load_icub
 from robot.kinematics import ARM_JOINTS, Body
 from robot.scene import (
     BOX_DEPTH,
     BOX_HEIGHT,
     CATEGORIES,
+    WRIST_DAMPING,
+    WRIST_LEVER,
     GraspScene,
     Physics,
     add_environment,
@@ -124,6 +126,17 @@ def test_place_matches_a_fresh_compile(scene):
                                         "most 2147483647; got 1000000000000"),
         ({"kp": "60"}, "Physics.kp must be a positive finite number; got '60'"),
         ({"gravity_compensation": 1}, "Physics.gravity_compensation must be True or False"),
+        ({"held_joints": "compliant wrists", "wrist_stiffness": 0},
+         "Physics.wrist_stiffness must be a positive finite number; got 0"),
+        ({"held_joints": "compliant wrists", "wrist_stiffness": float("inf")},
+         "Physics.wrist_stiffness must be a positive finite number; got inf"),
+        ({"held_joints": "compliant wrists", "wrist_damping": -1.0},
+         "Physics.wrist_damping must be a non-negative finite number; got -1.0"),
+        ({"wrist_stiffness": 5.0}, "Physics.wrist_stiffness acts only with held_joints="
+                                   "'compliant wrists'; got wrist_stiffness=5.0 with "
+                                   "held_joints='weld'"),
+        ({"held_joints": "servo", "wrist_damping": 2.0},
+         "Physics.wrist_damping acts only with .*held_joints='servo'"),
     ],
 )
 def test_bad_physics_is_named(kwargs, message):
@@ -162,6 +175,7 @@ def compiled_arrays(model):
     Physics(timestep=0.001), Physics(integrator="rk4"), Physics(arm_damping=5.0),
     Physics(arm_damping=0.0), Physics(timestep=0.001, cone="pyramidal", arm_damping=2.0),
     Physics(held_joints="servo", noslip_iterations=0, arm_damping=5.0),
+    Physics(held_joints="compliant wrists", cone="pyramidal", arm_damping=0.0),
 ])
 def test_a_configured_scene_matches_a_fresh_compile(physics):
     """A shared scene configured for ``physics`` (after another physics) is bit for bit the
@@ -290,3 +304,80 @@ def test_a_trial_is_the_same_on_a_fresh_scene_and_after_other_trials(body, scene
         for name in ("times", "box_position", "box_rotation", "palms", "force"):
             np.testing.assert_array_equal(getattr(other.record, name),
                                           getattr(first.record, name), err_msg=name)
+
+
+COMPLIANT = Physics(held_joints="compliant wrists")
+
+
+def test_compliant_wrists_add_the_six_wrist_joints_as_springs():
+    posture = {"l_wrist_pitch": -0.2, "r_wrist_yaw": 0.1, "torso_pitch": 0.1}
+    scene = GraspScene(physics=replace(COMPLIANT, wrist_stiffness=3.0, wrist_damping=0.5),
+                       posture=posture)
+    m = scene.model
+    # 6 DOF more than the nominal 8 arm joints and the box's free joint; no new actuator.
+    assert (m.nq, m.nv, m.nu, m.njnt) == (8 + 7 + 6, 8 + 6 + 6, 8, 8 + 1 + 6)
+    assert sorted(scene.held_joints) == sorted(WRIST_JOINTS)
+    for name in WRIST_JOINTS:
+        joint = m.joint(name)
+        assert joint.stiffness[0] == 3.0 and m.dof_damping[joint.dofadr[0]] == 0.5
+        assert m.qpos_spring[joint.qposadr[0]] == posture.get(name, 0.0)
+    np.testing.assert_array_equal(scene.held_angles,
+                                  [posture.get(j, 0.0) for j in scene.held_joints])
+    # The other held joints are welded at the posture: the palms are Pinocchio's there.
+    body = Body(pin.Model(_model("iCubGazeboV2_5")), ROOT_HEIGHT, posture)
+    postures = np.random.default_rng(6).uniform(body.lower, body.upper, (10, 8))
+    got = np.array([scene.palm_positions(q) for q in postures])
+    np.testing.assert_allclose(got, body.palm_positions(postures), atol=1e-6, rtol=0)
+    defaults = GraspScene(physics=COMPLIANT).model
+    np.testing.assert_array_equal(defaults.dof_damping[defaults.jnt_dofadr[
+        [defaults.joint(j).id for j in WRIST_JOINTS]]], WRIST_DAMPING)  # the URDF's 1.0
+
+
+def test_a_wrist_deflects_by_torque_over_stiffness():
+    """Torques on the hands, no contact, gravity compensated: at rest each wrist spring
+    balances the torque's component along its axis, k (q - q_posture) = tau . axis."""
+    posture, k = {"l_wrist_pitch": -0.2, "r_wrist_yaw": 0.1}, 5.0
+    scene = GraspScene(physics=replace(COMPLIANT, wrist_stiffness=k), posture=posture)
+    m, d = scene.model, scene.data
+    scene.place((BOX_DEPTH, 0.16, BOX_HEIGHT), 0.15, 1.0, np.array([-0.8, 0, 0.65]),
+                (0.06, 0.04), (-0.8, 0.0))  # out of the hands' way
+    scene.reset(np.deg2rad([-40, 30, 10, 60, -40, 30, 10, 60]))
+    torque = {"l": np.array([0.3, -0.2, 0.25]), "r": np.array([-0.2, 0.3, -0.1])}  # N m
+    for side, tau in torque.items():
+        d.xfrc_applied[m.body(f"{side}_hand").id, 3:] = tau
+    mujoco.mj_step(m, d, 1500)  # 3 s, about 24 time constants damping / stiffness
+    mujoco.mj_forward(m, d)
+    robot = scene.category < CATEGORIES.index("box")
+    assert not robot[d.contact.geom[:d.ncon]].any()
+    deflection = np.array([d.qpos[m.joint(j).qposadr[0]] - posture.get(j, 0.0)
+                           for j in WRIST_JOINTS])
+    load = np.array([torque[j[0]] @ d.xaxis[m.joint(j).id] for j in WRIST_JOINTS])
+    assert np.abs(deflection).min() > np.deg2rad(2)  # every wrist joint is loaded
+    np.testing.assert_allclose(k * deflection, load, atol=1e-5, rtol=0)
+
+
+def test_the_wrist_lever_of_the_stiffness_rule_is_the_models():
+    """WRIST_LEVER is the palm point's distance from the wrist pitch axis, the largest of
+    the three wrist axes', at the zero posture."""
+    scene = scene_for(COMPLIANT)
+    m, d = scene.model, scene.data
+    scene.reset(np.zeros(8))
+    for palm, side in zip(scene.palm_sites, "lr", strict=True):
+        levers = {}
+        for joint in ("wrist_prosup", "wrist_pitch", "wrist_yaw"):
+            j = m.joint(f"{side}_{joint}").id
+            r = d.site_xpos[palm] - d.xanchor[j]
+            levers[joint] = np.linalg.norm(r - (r @ d.xaxis[j]) * d.xaxis[j])
+        assert max(levers, key=levers.get) == "wrist_pitch"
+        assert levers["wrist_pitch"] == pytest.approx(WRIST_LEVER, abs=5e-4)
+
+
+def test_compliant_wrists_compile_their_own_scene(scene):
+    compliant = scene_for(COMPLIANT)
+    assert compliant is not scene and compliant is not scene_for(Physics(held_joints="servo"))
+    assert scene_for(replace(COMPLIANT, noslip_iterations=0)) is compliant  # a runtime field
+    assert scene_for(replace(COMPLIANT, wrist_stiffness=3.0)) is not compliant
+    with pytest.raises(ValueError, match=r"compiled with other \['held_joints'\]"):
+        scene.configure(COMPLIANT)
+    with pytest.raises(ValueError, match=r"compiled with other \['wrist_damping'\]"):
+        compliant.configure(replace(COMPLIANT, wrist_damping=2.0))
