@@ -10,9 +10,11 @@ testing row the number of seeds whose motion lifted the target box.
 from __future__ import annotations
 
 from collections import Counter
+from dataclasses import replace
 
 import numpy as np
 
+from replication.controls import CONTROL_COLUMNS, control_rows, controls, gate, gate_rows
 from replication.experiments import (
     GENERATION_SEEDS,
     SCENARIOS,
@@ -30,6 +32,7 @@ from replication.experiments import (
 from replication.notebook import markdown_table
 from replication.paper import paper_effect, paper_table
 from replication.scene_sensitivity import NOT_WIDER, scene_sensitivity
+from robot.grasp import TESTS
 from robot.palm_arrival import palm_arrival
 from robot.support import support
 
@@ -222,7 +225,8 @@ def robustness_rows(robustness) -> list[dict]:
 #: The columns of ``robustness_counts.csv``.
 COUNTS_COLUMNS = ("variant", "table", "lifted", "trials", "failures")
 #: The header of every results file that may have no rows (nothing lifted, nothing re-run).
-CSV_COLUMNS = {"robustness.csv": ROBUSTNESS_COLUMNS, "robustness_counts.csv": COUNTS_COLUMNS}
+CSV_COLUMNS = {"robustness.csv": ROBUSTNESS_COLUMNS, "robustness_counts.csv": COUNTS_COLUMNS,
+               "controls.csv": CONTROL_COLUMNS}
 
 
 def robustness_counts(robustness) -> list[dict]:
@@ -598,7 +602,8 @@ def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
                                      "robustness_counts.csv": [], "thresholds.csv": [],
                                      "claims.csv": [], "scene_sensitivity.csv": [],
                                      "scene_sensitivity_counts.csv": [], "palm_arrival.csv": [],
-                                     "support.csv": []}
+                                     "support.csv": [], "controls.csv": [],
+                                     "controls_gate.csv": []}
     lines = []
     for name, scenario in SCENARIOS.items():
         result = run_scenario(name, seeds)
@@ -610,7 +615,9 @@ def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
         tables["seeds.csv"] += seeds_rows(result)
         tables["robustness.csv"] += robustness_rows(robustness(name, seeds))
         tables["robustness_counts.csv"] += robustness_counts(robustness(name, seeds))
-        tables["claims.csv"] += paper_claims(result, robustness(name, seeds))
+        tables["claims.csv"] += paper_claims(result, robustness(name, seeds), controls(name))
+        tables["controls.csv"] += control_rows(controls(name))
+        tables["controls_gate.csv"] += gate_rows(controls(name))
         tables["thresholds.csv"] += threshold_summary(result)
         cells = scene_sensitivity(name)
         tables["scene_sensitivity.csv"] += sensitivity_rows(cells, name)
@@ -632,14 +639,70 @@ def verdict(k: int, n: int) -> str:
     return f"partly ({k} of {n})" if 2 * k >= n else f"does not hold ({k} of {n})"
 
 
-def paper_claims(result: ScenarioResult, robust) -> list[dict]:
-    """The paper's claims about one scenario, with our counts and :func:`verdict`.
+def fk_trend(result: ScenarioResult) -> dict:
+    """The FK estimate against the coefficient over every training motion (no MuJoCo).
 
-    ``robust`` is :func:`replication.experiments.robustness` of the same scenario.
+    ``medians_cm``: the per-mixture median FK value, in coefficient order; ``monotone``:
+    they change monotonically with c_2; ``slope_cm`` and ``r2``: the least-squares line
+    of FK value (cm) on c_2 over every motion and its R^2.
     """
+    quantity = result.scenario.quantity
+    c2 = np.array([float(r.motion.coefficients[1]) for r in result.training])
+    fk = np.array([fk_value(quantity, r.estimate) * CM for r in result.training])
+    keys = sorted(set(np.round(c2, 6)))
+    medians = [float(np.median(fk[np.round(c2, 6) == k])) for k in keys]
+    steps = np.diff(medians)
+    slope, intercept = np.polyfit(c2, fk, 1)
+    residual = fk - (slope * c2 + intercept)
+    total = float(((fk - fk.mean()) ** 2).sum())
+    return {"medians_cm": medians,
+            "monotone": bool(len(steps) and (np.all(steps >= 0) or np.all(steps <= 0))),
+            "slope_cm": float(slope),
+            "r2": 1.0 - float((residual ** 2).sum()) / total if total > 0 else float("nan")}
+
+
+def paper_claims(result: ScenarioResult, robust, controls=None) -> list[dict]:
+    """The paper's claims about one scenario, under each success test, with our counts.
+
+    ``robust`` is :func:`replication.experiments.robustness` of the same scenario and
+    ``controls`` its :func:`replication.controls.controls` (None: not gated). A claim
+    that needs MuJoCo is "not testable" under a test whose positive controls fail in the
+    tables' scene (:func:`replication.controls.gate`), naming them; otherwise
+    :func:`verdict` decides. The tables' own test judges the trials as run; the other
+    re-judges their records (:func:`~replication.experiments.rejudged`); the
+    robustness re-runs keep no records, so their rows are under the tables' test only.
+    The motion-level claim (the FK estimate follows the coefficient) needs no contact
+    simulation and is not gated.
+    """
+    paper_slope = paper_effect_summary(result.scenario.name)["slope_cm"]
+    trend = fk_trend(result)
+    sign = "+" if paper_slope > 0 else "-"
+    rows = [{"scenario": result.scenario.name, "test": "none (kinematics)",
+             "claim": "the FK estimate moves monotonically with the coefficient, in the "
+                      "paper's direction",
+             "ours": f"medians {trend['medians_cm'][0]:.1f} to {trend['medians_cm'][-1]:.1f} "
+                     f"cm, {'monotone' if trend['monotone'] else 'not monotone'}; line "
+                     f"{trend['slope_cm']:+.1f} cm, R^2 {trend['r2']:.2f} (paper's effect "
+                     f"line {sign})",
+             "verdict": verdict(int(trend["monotone"] and np.sign(trend["slope_cm"])
+                                    == np.sign(paper_slope)), 1)}]
+    for test in TESTS:
+        judged = (result if test == TRIAL_SETTINGS.test else
+                  rejudged(result, replace(TRIAL_SETTINGS, test=test)))
+        failed = [] if controls is None else gate(controls, "tables", test)
+        for claim, k, n, text in _claim_counts(judged, robust if test == TRIAL_SETTINGS.test
+                                               else (), paper_slope):
+            rows.append({"scenario": result.scenario.name, "test": test, "claim": claim,
+                         "ours": text,
+                         "verdict": ("not testable: positive controls failed ("
+                                     + "; ".join(failed) + ")") if failed else verdict(k, n)})
+    return rows
+
+
+def _claim_counts(result: ScenarioResult, robust, paper_slope):
+    """``(claim, k, n, text)`` of each MuJoCo claim of :func:`paper_claims`."""
     facts = scenario_facts(result)
     training, testing = result.scenario.tables
-    paper_slope = paper_effect_summary(result.scenario.name)["slope_cm"]
     variants = [r for r in robust if r.variant != "nominal"]
     names = sorted({r.variant for r in variants})
     rows = [
@@ -663,8 +726,7 @@ def paper_claims(result: ScenarioResult, robust) -> list[dict]:
             rows.append((f"Table {('I', 'II', 'III', 'IV')[table - 1]}'s final rows lift under "
                          "the physics variants", k, len(trials),
                          f"{k} of {len(trials)} (row x seed x {len(names)} variants)"))
-    return [{"scenario": result.scenario.name, "claim": claim, "ours": text,
-             "verdict": verdict(k, n)} for claim, k, n, text in rows]
+    return rows
 
 
 def _span(values, unit="cm"):
@@ -768,13 +830,24 @@ def line_text(result: ScenarioResult) -> str:
 
 
 def claims_text(claims) -> str:
-    """The book's closing sentence: which of the paper's claims hold, computed."""
-    held = [c for c in claims if c["verdict"] == "holds"]
-    others = [c for c in claims if c["verdict"] != "holds"]
-    text = (f"{len(held)} of {len(claims)} claims hold in every case counted"
-            + (": " + "; ".join(f"{c['scenario']}: {c['claim']}" for c in held) if held else "")
-            + ".")
-    if others:
-        text += (" The others: " + "; ".join(f"{c['scenario']}: {c['claim']}, {c['verdict']}"
-                                             for c in others) + ".")
-    return text
+    """The book's closing sentences on the paper's claims, computed: what could be tested
+    first, then what holds."""
+    untestable = [c for c in claims if c["verdict"].startswith("not testable")]
+    tested = [c for c in claims if not c["verdict"].startswith("not testable")]
+    text = ""
+    if untestable:
+        tests = sorted({c["test"] for c in untestable})
+        text += (f"{len(untestable)} of {len(claims)} claim rows are not testable: the positive "
+                 f"controls fail in the tables' scene under the {' and the '.join(tests)} "
+                 "test, so a failure there says nothing about the method. ")
+    if tested:
+        held = [c for c in tested if c["verdict"] == "holds"]
+        text += (f"Of the {len(tested)} testable, {len(held)} hold"
+                 + (": " + "; ".join(f"{c['scenario']}: {c['claim']} ({c['test']})"
+                                     for c in held) if held else "") + ".")
+        others = [c for c in tested if c["verdict"] != "holds"]
+        if others:
+            text += (" Not holding: " + "; ".join(
+                f"{c['scenario']}: {c['claim']} ({c['test']}), {c['verdict']}"
+                for c in others) + ".")
+    return text.strip()

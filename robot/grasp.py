@@ -18,22 +18,37 @@ last posture is held for ``hold_time``. A trial stops early only when the box
 touches the floor (it fell: no threshold can make that a success, and every
 sample until then is kept) or the simulation blows up.
 
-The success test, Huang's sentence made measurable (``judge``):
+The success test, Huang's sentence made measurable (``judge``), restated from
+the paper's words before any table was computed (``TrialSettings.test =
+"restated"``, the default):
 
-- *held in the palms*: both hand links (not the forearms or upper arms) touch
-  the box in every sample from the **grip** to the end. The grip is the start
-  of the final uninterrupted two-palm contact; it must begin while the box
-  still rests on the stand, so the palms took it from the stand;
-- *without any slipping*: from the grip to the end (the squeeze, the lift and
-  the hold), neither palm point moves more than ``max_slip`` over the box (its
-  position in the box's own frame), so a box turning between the palms slips
-  too;
-- *vertically*: from the grip to the end the box's vertical axis stays within
-  ``max_tilt`` of the world vertical;
-- *lift it*: over the final ``min_hold`` seconds the box is at least
-  ``min_lift`` above its start, in both palms and off the stand.
+- *held*: both hand links (not the forearms or upper arms) touch the box in
+  every sample from the **grip** to the end. The grip is the start of the final
+  uninterrupted two-palm contact; the box still rests on the stand in the sample
+  before it at the latest, so the palms took it from the stand (a squeeze that
+  lifts the box in the very sample in which both palms first touch counts);
+- **lift-off** is the first sample from the grip on with no box-stand contact;
+- *without any slipping*, measured from lift-off: neither palm point moves more
+  than ``max_slip`` over the box (its position in the box's own frame), and the
+  box turns at most ``max_turn`` relative to each palm. The box may turn with
+  the hands: the paper's own box "may rotate some angle after lifting"
+  (Sec. III), as the wrists give;
+- *lift it*: the box is raised at least ``min_lift`` above its start, held in
+  both palms and off the stand, and stays so through the final ``min_hold``
+  seconds.
 
-The outcome's reason is the first of :data:`REASONS` that applies.
+The reason of a failure is the first thing that went wrong: a box never raised
+``min_lift`` is "not raised" even if it also slipped; of a raised box, the
+first of slipping and turning in time.
+
+The test the project used before (``test = "absolute tilt"``) is kept for
+comparison: slip measured from the grip (while the box may still sit on the
+stand, so a squeeze settling the box counts as slip), the box's absolute tilt
+from the world vertical limited to ``max_tilt``, and the grip required to start
+while the box rests on the stand. :class:`TrialResult` reports both tests'
+measures whichever decides the verdict.
+
+Every outcome is one of :data:`REASONS`.
 """
 
 from __future__ import annotations
@@ -69,11 +84,19 @@ REASONS = {
                    "knock_distance below its start",
     "not in the palms": "the box is not held by both palms from a grip that took it from "
                         "the stand to the end (e.g. held between the forearms)",
-    "slipped": "held from the grip on, but the palms moved more than max_slip over the box",
-    "tilted": "held without slipping, but the box leaned more than max_tilt from vertical",
-    "not raised": "held, steady and upright, but not at least min_lift above its start, "
-                  "off the stand, for the final min_hold seconds",
+    "not raised": "held, but never raised min_lift above its start in both palms off the "
+                  "stand, or not kept there through the final min_hold seconds",
+    "slipped": "raised and held, but a palm moved more than max_slip over the box (from "
+               "lift-off; from the grip in the absolute-tilt test)",
+    "turned in the palms": "raised and held, but the box turned more than max_turn "
+                           "relative to a palm from lift-off (restated test only)",
+    "tilted": "held without slipping, but the box leaned more than max_tilt from the world "
+              "vertical (absolute-tilt test only)",
 }
+
+#: The success tests :func:`judge` can apply (``TrialSettings.test``): the one restated
+#: from the paper's words (the headline) and the absolute-tilt test used before it.
+TESTS = ("restated", "absolute tilt")
 
 #: Columns of :attr:`TrialRecord.force`: (category, category) pairs of :data:`CATEGORIES`.
 FORCE_PAIRS = (
@@ -184,7 +207,7 @@ class TrialSettings:
       contact model does to a firmly held box (millimetres of creep, and of
       give as the squeeze builds up), a third of ``min_lift``: a box that slid
       further has given a large part of its lift back to the palms.
-    - ``max_tilt`` = 15 deg: "lift it vertically". The 4-DOF arms turn the
+    - ``max_tilt`` = 15 deg (absolute-tilt test only): "lift it vertically". The 4-DOF arms turn the
       hands as they lift, and the paper reports the same ("the box may rotate
       some angle after lifting", Sec. III, Fig. 10); 15 deg tilts the 12 cm
       deep box's ends by +-1.6 cm, so every corner of a box raised ``min_lift``
@@ -193,6 +216,9 @@ class TrialSettings:
       to what the scripted nominal grasp reaches (14.5 deg in the hold,
       ``tests/test_grasp.py``): a limit 4 % lower fails that grasp, so verdicts
       near the limit are fragile and the +-50 % threshold study matters most here.
+    - ``max_turn`` = 15 deg (restated test): the same 15 deg, now of the box relative to
+      the palms from lift-off. A box firmly held turns with the hands (the paper's does,
+      Sec. III); one that turns between the palms pivots on its contacts, which is slip.
     - ``min_hold`` = 1 s: the demonstrations hold the box at least 0.5 s; the
       robot must hold it twice that, long enough for a box that creeps out to
       show it. The simulation runs ``hold_time`` = 1.5 s past the trajectory,
@@ -204,23 +230,28 @@ class TrialSettings:
     physics: Physics = field(default_factory=Physics)
     hold_time: float = 1.5  #: seconds simulated after the trajectory's last frame
     min_lift: float = 0.03  #: metres the box must be above its start during the final hold
-    max_slip: float = 0.01  #: metres the palms may move over the box from the grip on
+    max_slip: float = 0.01  #: metres the palms may move over the box (from lift-off)
+    max_turn: float = float(np.deg2rad(15.0))  #: radians the box may turn relative to a palm
     max_tilt: float = float(np.deg2rad(15.0))  #: radians from the world vertical, from the grip
     min_hold: float = 1.0  #: seconds the box must be held raised at the end
     knock_distance: float = 0.02  #: metres below its start that count as fallen off
     max_box_speed: float = 5.0  #: metres per second; faster means the simulation blew up
     record_every: int = 20  #: steps between recorded samples (40 ms), one control block
     clip: bool = False  #: clip joint angles beyond the limits instead of raising
+    test: str = "restated"  #: the success test :func:`judge` applies, one of :data:`TESTS`
 
     def __post_init__(self):
-        for name in ("hold_time", "min_lift", "max_slip", "max_tilt", "min_hold",
+        for name in ("hold_time", "min_lift", "max_slip", "max_turn", "max_tilt", "min_hold",
                      "knock_distance", "max_box_speed"):
             check_number(f"TrialSettings.{name}", getattr(self, name), above=0,
                          scalar_arrays=True)
-        if self.max_tilt >= np.pi / 2:
-            raise ValueError(f"TrialSettings.max_tilt is radians from the vertical, below pi/2 "
-                             f"(a box on its side is not upright); got {self.max_tilt!r}: "
-                             "degrees?")
+        for name in ("max_turn", "max_tilt"):
+            if getattr(self, name) >= np.pi / 2:
+                raise ValueError(f"TrialSettings.{name} is radians, below pi/2 (a box turned "
+                                 f"on its side is not held upright); got "
+                                 f"{getattr(self, name)!r}: degrees?")
+        if self.test not in TESTS:
+            raise ValueError(f"TrialSettings.test must be one of {TESTS}; got {self.test!r}")
         if self.min_hold > self.hold_time:
             raise ValueError(f"TrialSettings.min_hold ({self.min_hold} s) cannot exceed the "
                              f"simulated hold_time ({self.hold_time} s)")
@@ -251,6 +282,7 @@ class TrialRecord:
     box_position: np.ndarray = field(repr=False)  #: (n, 3) m
     box_rotation: np.ndarray = field(repr=False)  #: (n, 3, 3), box frame in the floor frame
     palms: np.ndarray = field(repr=False)  #: (n, 2, 3) m, left and right palm points
+    palm_rotation: np.ndarray = field(repr=False)  #: (n, 2, 3, 3), palm frames in the floor frame
     force: np.ndarray = field(repr=False)  #: (n, len(FORCE_PAIRS)) N, normal forces
 
     def pair(self, a, b) -> np.ndarray:
@@ -262,15 +294,19 @@ class TrialRecord:
 class TrialResult:
     """The outcome of one trial, as :func:`judge` decided it from ``record``.
 
-    The squeeze force is the mean of the two palms' normal forces on the box.
-    Values that need a grip (``slip``, ``tilt``) are nan without one.
+    Both tests' measures are reported whichever test decided ``success`` and
+    ``reason``. The squeeze force is the mean of the two palms' normal forces on
+    the box. Values that need a grip (``grip_slip``, ``tilt``) are nan without
+    one; those measured from lift-off (``slip``, ``turn``) are nan without a lift-off.
     """
 
     success: bool
     reason: str  #: one of :data:`REASONS`
     lift: float  #: m, the lowest box height above its start over the final min_hold (nan: none)
-    slip: float  #: m, the farthest either palm point moved over the box from the grip on
+    slip: float  #: m, the farthest either palm point moved over the box from lift-off on
+    turn: float  #: rad, the largest turn of the box relative to a palm from lift-off on
     tilt: float  #: rad, the largest angle of the box's axis from the vertical from the grip on
+    grip_slip: float  #: m, the farthest either palm point moved over the box from the grip on
     max_force: float  #: N, squeeze, over the whole trial
     mean_force: float  #: N, squeeze, over the final min_hold
     hand_stand: bool  #: a hand link touched the stand
@@ -289,7 +325,8 @@ def _settings(settings) -> TrialSettings:
 def failure(reason, violations=()) -> TrialResult:
     """A failed result with nothing recorded (e.g. "out of reach")."""
     nan = float("nan")
-    return TrialResult(False, reason, nan, nan, nan, 0.0, 0.0, False, False, tuple(violations))
+    return TrialResult(False, reason, nan, nan, nan, nan, nan, 0.0, 0.0, False, False,
+                       tuple(violations))
 
 
 def scene_for(physics: Physics | None = None, model_name: str = MODEL_NAME) -> GraspScene:
@@ -443,7 +480,8 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
                                   mujoco.mjtWarning.mjWARN_BADQACC)]
     box_speed = d.qvel[scene.box_dof:scene.box_dof + 3]
     limit = settings.max_box_speed ** 2
-    ctrl, xpos, xmat, site_xpos = d.ctrl[:len(trajectory.T)], d.xpos, d.xmat, d.site_xpos
+    ctrl, xpos, xmat = d.ctrl[:len(trajectory.T)], d.xpos, d.xmat
+    site_xpos, site_xmat = d.site_xpos, d.site_xmat
     box_body, palm_sites = scene.box_body, scene.palm_sites
     # Every MuJoCo call of the trial (mj_setConst, mj_forward, mj_step) warns into this
     # list, never into MUJOCO_LOG.TXT in the working directory.
@@ -461,7 +499,7 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
                 break
             force = scene.contact_forces(table, len(FORCE_PAIRS))
             samples.append((d.time - dt, xpos[box_body].copy(), xmat[box_body].copy(),
-                            site_xpos[palm_sites], force))
+                            site_xpos[palm_sites], site_xmat[palm_sites], force))
             if observer is not None:
                 observer(d.time, scene)
             if force[floor] > 0:
@@ -471,7 +509,7 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
         warnings.warn(f"MuJoCo warned during a trial: {sorted(set(messages))}",
                       RuntimeWarning, stacklevel=2)
     n = len(samples)
-    columns = list(zip(*samples, strict=True)) if n else [()] * 5
+    columns = list(zip(*samples, strict=True)) if n else [()] * 6
     return TrialRecord(
         start=centre, box=box, stand=stand, trajectory_end=end,
         planned_end=float(knots[-1]), stopped=stopped, penetrates=penetrates,
@@ -480,7 +518,8 @@ def simulate(trajectory, times, box: Box, centre, *, stand: Stand | None = None,
         box_position=np.array(columns[1], dtype=float).reshape(n, 3),
         box_rotation=np.array(columns[2], dtype=float).reshape(n, 3, 3),
         palms=np.array(columns[3], dtype=float).reshape(n, 2, 3),
-        force=np.array(columns[4], dtype=float).reshape(n, len(FORCE_PAIRS)),
+        palm_rotation=np.array(columns[4], dtype=float).reshape(n, 2, 3, 3),
+        force=np.array(columns[5], dtype=float).reshape(n, len(FORCE_PAIRS)),
     )
 
 
@@ -507,17 +546,42 @@ def final_hold(record: TrialRecord, min_hold: float) -> np.ndarray:
     return t >= t[-1] - min_hold + 1e-9
 
 
-def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialResult:
-    """Decide a recorded trial's outcome with ``settings``' thresholds (module docstring).
+def _palm_travel(record: TrialRecord, start: int) -> np.ndarray:
+    """``(n - start,)`` m: the farther palm's distance over the box from where it was at
+    sample ``start`` (each palm point in the box's own frame)."""
+    offset = record.palms[start:] - record.box_position[start:, None]
+    local = np.einsum("nji,nkj->nki", record.box_rotation[start:], offset)
+    return np.linalg.norm(local - local[0], axis=2).max(axis=1)
 
-    ``min_lift``, ``max_slip``, ``max_tilt``, ``min_hold`` and ``knock_distance``
-    can be re-judged from the same record, for any value, except ``min_hold``
-    beyond the simulated hold (raises: simulate longer). A trial that stopped
-    early fails for every value: a box on the floor cannot be raised above its
-    start, and an unstable one has no physics to judge. ``physics``,
-    ``hold_time``, ``max_box_speed``, ``record_every`` and ``clip`` act in
-    :func:`simulate` and are ignored here. Raises ``TypeError`` unless ``record`` is a
-    :class:`TrialRecord` and ``settings`` a :class:`TrialSettings` or None.
+
+def _turn(record: TrialRecord, start: int) -> np.ndarray:
+    """``(n - start,)`` rad: the larger turn of the box relative to either palm frame since
+    sample ``start`` (the angle of the change of the box's orientation in the palm's frame)."""
+    relative = np.einsum("npji,njk->npik", record.palm_rotation[start:],
+                         record.box_rotation[start:])
+    change = np.einsum("pji,npjk->npik", relative[0], relative)
+    cosine = (np.trace(change, axis1=2, axis2=3) - 1) / 2
+    return np.arccos(np.clip(cosine, -1, 1)).max(axis=1)
+
+
+def _first(exceeds: np.ndarray) -> float:
+    """Index of the first True of ``exceeds``, or inf if none."""
+    hits = np.flatnonzero(exceeds)
+    return float(hits[0]) if len(hits) else np.inf
+
+
+def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialResult:
+    """Decide a recorded trial's outcome with ``settings``' test and thresholds (module
+    docstring).
+
+    ``test``, ``min_lift``, ``max_slip``, ``max_turn``, ``max_tilt``, ``min_hold`` and
+    ``knock_distance`` can be re-judged from the same record, for any value, except
+    ``min_hold`` beyond the simulated hold (raises: simulate longer). A trial that stopped
+    early fails for every value: a box on the floor cannot be raised above its start, and
+    an unstable one has no physics to judge. ``physics``, ``hold_time``,
+    ``max_box_speed``, ``record_every`` and ``clip`` act in :func:`simulate` and are
+    ignored here. Raises ``TypeError`` unless ``record`` is a :class:`TrialRecord` and
+    ``settings`` a :class:`TrialSettings` or None.
     """
     check_type("record", record, TrialRecord)
     s = _settings(settings)
@@ -528,7 +592,7 @@ def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialRe
     nan = float("nan")
     if record.penetrates or record.stopped == "unstable" or not len(record.times):
         reason = "penetrates at start" if record.penetrates else "unstable"
-        return TrialResult(False, reason, nan, nan, nan, 0.0, 0.0, False, False,
+        return TrialResult(False, reason, nan, nan, nan, nan, nan, 0.0, 0.0, False, False,
                            record.violations, record)
     f = record.pair
     rise = record.box_position[:, 2] - record.start[2]
@@ -542,19 +606,33 @@ def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialRe
     last_rest = int(last_rest[-1]) if len(last_rest) else -1
     squeeze = (f("box", "left hand") + f("box", "right hand")) / 2
     final = final_hold(record, s.min_hold)
-
-    grip = grip_index(record)
-    slip = tilt = nan
-    if grip is not None:
-        # Each palm point in the box's frame; the farthest travel from the grip is the slip.
-        offset = record.palms[grip:] - record.box_position[grip:, None]
-        local = np.einsum("nji,nkj->nki", record.box_rotation[grip:], offset)
-        slip = float(np.linalg.norm(local - local[0], axis=2).max())
-        tilt = float(np.arccos(np.clip(record.box_rotation[grip:, 2, 2], -1, 1)).max())
     held_raised = in_palms & ~on_stand & (rise >= s.min_lift)
     lift = float(rise[final].min()) if final.any() else nan
-    success = bool(grip is not None and last_rest >= grip and slip <= s.max_slip
-                   and tilt <= s.max_tilt and final.any() and held_raised[final].all())
+    kept = bool(final.any() and held_raised[final].all())
+
+    grip = grip_index(record)
+    grip_slip = tilt = slip = turn = nan
+    liftoff = None
+    travel = turned = None
+    if grip is not None:
+        grip_slip = float(_palm_travel(record, grip).max())
+        tilt = float(np.arccos(np.clip(record.box_rotation[grip:, 2, 2], -1, 1)).max())
+        off = np.flatnonzero(~on_stand[grip:])
+        if len(off):
+            liftoff = grip + int(off[0])
+            travel, turned = _palm_travel(record, liftoff), _turn(record, liftoff)
+            slip, turn = float(travel.max()), float(turned.max())
+
+    if s.test == "restated":
+        took = grip is not None and bool(on_stand[max(grip - 1, 0):grip + 1].any())
+        raised = liftoff is not None and bool(held_raised[liftoff:].any())
+        success = bool(took and raised and slip <= s.max_slip and turn <= s.max_turn
+                       and kept)
+    else:
+        took = grip is not None and last_rest >= grip
+        raised = True  # not part of this test's order of reasons
+        success = bool(took and grip_slip <= s.max_slip and tilt <= s.max_tilt and kept)
+
     if success:
         reason = "lifted"
     elif robot_stand[:last_rest + 1].any():
@@ -568,17 +646,24 @@ def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialRe
             reason = "knocked off"
         else:
             reason = "not in the palms"
-    elif last_rest < grip:
+    elif not took:
         reason = "not in the palms"
-    elif slip > s.max_slip:
+    elif s.test == "restated":
+        first_slip = _first(travel > s.max_slip) if raised else np.inf
+        first_turn = _first(turned > s.max_turn) if raised else np.inf
+        if first_slip == first_turn == np.inf:
+            reason = "not raised"
+        else:
+            reason = "slipped" if first_slip <= first_turn else "turned in the palms"
+    elif grip_slip > s.max_slip:
         reason = "slipped"
     elif tilt > s.max_tilt:
         reason = "tilted"
     else:
         reason = "not raised"
     return TrialResult(
-        success=success, reason=reason, lift=lift, slip=slip, tilt=tilt,
-        max_force=float(squeeze.max()),
+        success=success, reason=reason, lift=lift, slip=slip, turn=turn, tilt=tilt,
+        grip_slip=grip_slip, max_force=float(squeeze.max()),
         mean_force=float(squeeze[final].mean()) if final.any() else 0.0,
         hand_stand=bool(hand_stand.any()), arm_stand=bool(arm_stand.any()),
         violations=record.violations, record=record,
