@@ -3,7 +3,7 @@
 import numpy as np
 
 from .checks import check_positive_integer, check_random_state
-from .hmm import check_fitted, sample_paths
+from .hmm import check_fitted, sample_outputs, sample_states
 
 
 def time_normalise(outputs, lengths, n_frames):
@@ -34,23 +34,50 @@ def time_normalise(outputs, lengths, n_frames):
     return (1.0 - weight) * outputs[rows, lower] + weight * outputs[rows, upper]
 
 
-def sample_normalised(model, n_samples=30, random_state=None):
+#: State paths the reference C++ code averages into the state sequence of each sampled
+#: motion (``GEN_NUM_Q`` in ``JHMM.h`` of t-inamura/mimesis, used by ``JHMM::AverageQ``).
+REFERENCE_STATE_PATHS = 10
+
+
+def averaged_states(model, n_sequences, state_paths, rng):
+    """State sequences drawn as the reference code's ``JHMM::AverageQ`` draws them.
+
+    Each of the ``n_sequences`` sequences is the mean of ``state_paths`` sampled
+    state paths (:func:`~mimesis.hmm.sample_states`), each path's state indices
+    time-normalised (Eq. 12) to the rounded mean of their lengths, rounded half up
+    to a state. One path (``state_paths = 1``) is its own sequence. Returns
+    ``states`` ``(n_sequences, T_max)``, padded with N after each sequence's end as
+    :func:`~mimesis.hmm.sample_states` pads, and ``lengths`` ``(n_sequences,)``.
+    """
+    check_positive_integer("state_paths", state_paths)
+    paths, path_lengths = sample_states(model, n_sequences * state_paths, rng)
+    lengths = np.rint(path_lengths.reshape(n_sequences, state_paths).mean(axis=1)).astype(int)
+    states = np.full((n_sequences, lengths.max()), len(model.self_transition_))
+    for k, length in enumerate(lengths):
+        group = slice(k * state_paths, (k + 1) * state_paths)
+        index = time_normalise(paths[group, :, None].astype(float), path_lengths[group], length)
+        states[k, :length] = np.floor(index[..., 0].mean(axis=0) + 0.5)
+    return states, lengths
+
+
+def sample_normalised(model, n_samples=30, random_state=None, state_paths=1):
     """The sampled motions behind :func:`generate`, before averaging.
 
     Returns ``(samples, normalised)``: the ``n_samples`` sampled ``(T_k, D)``
     motions and the same time-normalised to ``(n_samples, T_u, D)`` (Eq. 12),
     T_u the rounded mean of the sampled lengths. ``random_state`` defaults to the
-    model's own.
+    model's own; ``state_paths`` as in :func:`generate`.
     """
     check_fitted(model)
     check_positive_integer("n_samples", n_samples)
     rng = check_random_state(model.random_state if random_state is None else random_state)
-    outputs, lengths = sample_paths(model, n_samples, rng)
+    states, lengths = averaged_states(model, n_samples, state_paths, rng)
+    outputs = sample_outputs(model, states, rng)
     normalised = time_normalise(outputs, lengths, int(round(lengths.mean())))
     return [out[:n] for out, n in zip(outputs, lengths, strict=True)], normalised
 
 
-def generate(model, n_samples=30, random_state=None):
+def generate(model, n_samples=30, random_state=None, state_paths=1):
     """Generate one motion as the average of ``n_samples`` sampled ones.
 
     Each sample walks from the first state until it leaves the last one and
@@ -60,7 +87,15 @@ def generate(model, n_samples=30, random_state=None):
     generated motion. Returns a ``(T_u, D)`` array in the units of the training data.
     ``random_state`` defaults to the model's own.
 
-    The reference C++ code draws 30 output sequences over 10 state sequences;
-    here every sample has its own state sequence.
+    ``state_paths`` is the number of sampled state paths behind each sample's state
+    sequence. The default, 1, is the paper's text (Sec. II-D, steps 1-5: each sample
+    follows its own state walk) and this project's headline generation. The
+    reference C++ code (``JHMM::GenerateBehavior``, 30 samples) instead draws each
+    sample along the rounded average of :data:`REFERENCE_STATE_PATHS` time-normalised
+    state walks (:func:`averaged_states`): its samples change state at nearly the
+    same normalised times, so averaging them keeps short phases (a lift after a
+    grasp) that the paper's averaging of independent walks smears over the
+    neighbouring states (chapter 5, "The lift"). That is a stated variant here,
+    not the default.
     """
-    return sample_normalised(model, n_samples, random_state)[1].mean(axis=0)
+    return sample_normalised(model, n_samples, random_state, state_paths)[1].mean(axis=0)

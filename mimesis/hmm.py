@@ -345,15 +345,15 @@ class LeftToRightHMM(BaseEstimator):
         return [out[:length] for out, length in zip(outputs, lengths, strict=True)]
 
 
-def sample_paths(model, n_sequences, rng):
-    """Sample state paths and outputs of a fitted model, vectorised.
+def sample_states(model, n_sequences, rng):
+    """Sample the state paths of a fitted model, vectorised (the first draw of sample_paths).
 
     Every state i is visited once, for a geometric number of frames with success
-    probability 1 - a_ii (at least one frame); each frame's output is drawn from
-    its state's Gaussian. Returns ``outputs`` of shape ``(n_sequences, T_max, D)``
-    (zero after each sequence's end) and ``lengths`` of shape ``(n_sequences,)``.
-    Raises ``ValueError`` naming the longest-lived state when the padded draw,
-    ``n_sequences * T_max`` frames, is more than :data:`MAX_SAMPLED_FRAMES`.
+    probability 1 - a_ii (at least one frame). Returns ``states`` of shape
+    ``(n_sequences, T_max)``, each path's states 0..N-1 padded with N after its end,
+    and ``lengths`` of shape ``(n_sequences,)``. Raises ``ValueError`` naming the
+    longest-lived state when the padded draw, ``n_sequences * T_max`` frames, is more
+    than :data:`MAX_SAMPLED_FRAMES`.
     """
     check_fitted(model)
     check_positive_integer("n_sequences", n_sequences)
@@ -363,13 +363,31 @@ def sample_paths(model, n_sequences, rng):
     t_max = lengths.max()
     check_sampled_frames(n_sequences * t_max, f"{n_sequences} sampled sequences padded to "
                          f"{t_max} frames", model.self_transition_)
-    # each sequence's states, padded with the last state after its end
     pad = np.column_stack([stay, t_max - lengths])
     states = np.repeat(np.tile(np.r_[np.arange(n_states), n_states], n_sequences),
                        pad.ravel()).reshape(n_sequences, t_max)
+    return states, lengths
+
+
+def sample_outputs(model, states, rng):
+    """Outputs ``(n_sequences, T_max, D)`` along ``states`` (as :func:`sample_states` pads
+    them): each frame drawn from its state's Gaussian, zero where a path has ended."""
+    n_states = len(model.self_transition_)
     valid = states < n_states
     states = np.minimum(states, n_states - 1)
-    noise = rng.standard_normal((n_sequences, t_max, model.n_features_))
+    noise = rng.standard_normal((*states.shape, model.n_features_))
     outputs = model.means_[states] + np.sqrt(model.variances_[states]) * noise
     outputs[~valid] = 0.0
-    return outputs, lengths
+    return outputs
+
+
+def sample_paths(model, n_sequences, rng):
+    """Sample state paths and outputs of a fitted model, vectorised.
+
+    The paths of :func:`sample_states` (which raises for a draw of more than
+    :data:`MAX_SAMPLED_FRAMES`), then each frame's output from its state's Gaussian
+    (:func:`sample_outputs`). Returns ``outputs`` of shape ``(n_sequences, T_max, D)``
+    (zero after each sequence's end) and ``lengths`` of shape ``(n_sequences,)``.
+    """
+    states, lengths = sample_states(model, n_sequences, rng)
+    return sample_outputs(model, states, rng), lengths
