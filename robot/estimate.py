@@ -73,6 +73,13 @@ class GraspEstimate:
     box_centre: np.ndarray
     box_height: float
 
+    @property
+    def lift(self) -> float:
+        """How far the palms rise after they stop closing, metres: the highest palm midpoint
+        from the grasp instant on, minus its height at the grasp instant (``box_height``);
+        zero for palms that only sink or stop there."""
+        return float(self.midpoint[self.grasp_index:, 2].max() - self.midpoint[self.grasp_index, 2])
+
 
 #: The range of each tuning parameter: (bounds of :func:`check_number`, what it must be).
 _RANGES = {

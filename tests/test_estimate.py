@@ -5,7 +5,7 @@ import re
 import numpy as np
 import pytest
 
-from robot.estimate import SMOOTHING, estimate_grasp, grasp_instant
+from robot.estimate import SMOOTHING, GraspEstimate, estimate_grasp, grasp_instant
 from robot.human import PSI_POSE
 from robot.icub import load_icub
 from robot.scripted import scripted_grasp
@@ -39,6 +39,28 @@ def test_separation_and_midpoint_are_the_palms(body, motion):
     np.testing.assert_allclose(est.separation, np.linalg.norm(palms[:, 0] - palms[:, 1], axis=1))
     np.testing.assert_allclose(est.midpoint, palms.mean(axis=1))
     assert est.separation.shape == (len(motion[0]),) and est.midpoint.shape == (len(motion[0]), 3)
+
+
+def test_scripted_motion_lifts_its_scripted_height(body, motion):
+    # scripted_grasp lifts the palms 6 cm straight up after the squeeze.
+    est = estimate_grasp(body, *motion)
+    assert est.lift == pytest.approx(0.06, abs=1e-3)
+
+
+def known_estimate(heights, grasp_index):
+    """A GraspEstimate whose palm midpoint rises through ``heights`` (metres)."""
+    midpoint = np.column_stack([np.zeros((len(heights), 2)), heights])
+    return GraspEstimate(separation=np.ones(len(heights)), midpoint=midpoint,
+                         grasp_index=grasp_index, grasp_time=grasp_index / 30.0, box_size=1.0,
+                         box_centre=midpoint[grasp_index], box_height=heights[grasp_index])
+
+
+def test_lift_is_the_highest_midpoint_after_the_grasp_minus_the_grasp_height():
+    heights = [0.50, 0.45, 0.40, 0.42, 0.47, 0.46, 0.30]
+    assert known_estimate(heights, 2).lift == pytest.approx(0.07, abs=1e-12)
+    # a peak before the grasp instant does not count; sinking only is no lift
+    assert known_estimate(heights, 5).lift == 0.0
+    assert known_estimate(heights, 6).lift == 0.0
 
 
 def test_grasp_instant_ignores_an_opening_before_the_closing():
