@@ -228,16 +228,17 @@ def train_models(primitives=PRIMITIVES, n_states=N_STATES, data_dir=None):
     }
 
 
-def generate_motion(models, primitives, coefficients, body: Body, seed: int):
+def generate_motion(models, primitives, coefficients, body: Body, seed: int, state_paths=1):
     """Interpolate ``models[primitives]`` with ``coefficients`` (Eq. 5-11), generate (Sec. II-D).
 
-    ``seed`` seeds the sampling of the generation. The motion is checked against
-    ``body``'s joint limits; excursions are kept in :attr:`Motion.violations`, never
-    clipped here.
+    ``seed`` seeds the sampling of the generation; ``state_paths`` is
+    :func:`mimesis.generate`'s (1, the paper's averaging, in every table). The motion
+    is checked against ``body``'s joint limits; excursions are kept in
+    :attr:`Motion.violations`, never clipped here.
     """
     coefficients = np.round(np.asarray(coefficients, dtype=float), 12)  # 1 - 0.8 is 0.2
     model = interpolate([models[p] for p in primitives], coefficients)
-    trajectory = generate(model, N_SAMPLES, random_state=seed)
+    trajectory = generate(model, N_SAMPLES, random_state=seed, state_paths=state_paths)
     times = np.arange(len(trajectory)) / SAMPLE_RATE_HZ
     violations = tuple(body.limit_violations(trajectory, times))
     return Motion(coefficients, int(seed), trajectory, times, violations)
