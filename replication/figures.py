@@ -253,3 +253,33 @@ def length_spread(coefficients, lengths, expected, sample_rate_hz, name):
     ax.legend(fontsize=8)
     fig.tight_layout()
     return fig
+
+
+def lift_profiles(curves, title):
+    """Palm-midpoint height and palm separation against time, grasp instants marked.
+
+    ``curves`` maps a source to a list of ``(times (T,) s, height (T,) m,
+    separation (T,) m, grasp_index)`` (:func:`replication.lift.profiles`): the
+    ``"recordings"`` in grey, the other sources in colour, one dot where each stops
+    closing. Two axes, in cm.
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.4), sharex=True)
+    colours = iter(("C3", "C0", "C2", "C1"))
+    for source, entries in curves.items():
+        recorded = source == "recordings"
+        colour = "0.65" if recorded else next(colours)
+        for k, (times, height, separation, grasp) in enumerate(entries):
+            label = source if k == 0 else None
+            for ax, values in zip(axes, (height, separation), strict=True):
+                ax.plot(times, 100 * values, color=colour, lw=0.6 if recorded else 1.8,
+                        label=label)
+                ax.plot(times[grasp], 100 * values[grasp], "o", color=colour,
+                        ms=3 if recorded else 6, mec="k" if not recorded else colour, mew=0.6)
+    axes[0].set_ylabel("palm midpoint height (cm)")
+    axes[1].set_ylabel("palm separation (cm)")
+    for ax in axes:
+        ax.set_xlabel("time (s)")
+    axes[0].legend(fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig

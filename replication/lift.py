@@ -183,3 +183,31 @@ def diagnosis(seeds=GENERATION_SEEDS):
                           for source, paths in AVERAGINGS.items()},
         })
     return rows
+
+
+def profiles(name, seed=GENERATION_SEEDS[0]):
+    """The palm curves of one primitive: its recordings and its motions generated with ``seed``.
+
+    Maps ``"recordings"`` and each name of :data:`AVERAGINGS` to a list of
+    ``(times (T,) s, height (T,) m, separation (T,) m, grasp_index)``, the palm
+    midpoint's height and the palm separation of :func:`robot.estimate.estimate_grasp`.
+    """
+    body, models = load_icub(), train_models()
+    pure = {n: (s, c) for n, s, c in pure_primitives()}
+    if name not in pure:
+        raise ValueError(f"unknown primitive {name!r}; expected one of {sorted(pure)}")
+    scenario, coefficients = pure[name]
+    recordings = load_primitive(name)
+    curves = {"recordings": list(zip(recordings.times, recordings.sequences, strict=True))}
+    for source, state_paths in AVERAGINGS.items():
+        motion = generate_motion(models, scenario.primitives, coefficients, body, seed,
+                                 state_paths=state_paths)
+        curves[source] = [(motion.times, motion.trajectory)]
+    out = {}
+    for source, pairs in curves.items():
+        out[source] = []
+        for times, q in pairs:
+            estimate = estimate_grasp(body, q, times)
+            out[source].append((times, estimate.midpoint[:, 2], estimate.separation,
+                                estimate.grasp_index))
+    return out

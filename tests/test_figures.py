@@ -120,3 +120,16 @@ def test_state_durations_draws_a_segment_per_state_and_the_mean_length():
     np.testing.assert_allclose(widths, np.r_[A.durations_, B.durations_])
     means = [line.get_xdata()[0] for line in ax.lines if line.get_linestyle() == "-"]
     assert means == [11.0, 9.0]
+
+
+def test_lift_profiles_draws_height_and_separation_with_grasp_dots():
+    times = np.arange(5) / 30.0
+    curve = (times, np.array([0.6, 0.5, 0.5, 0.55, 0.6]), np.array([0.3, 0.2, 0.1, 0.1, 0.1]), 2)
+    fig = figures.lift_profiles({"recordings": [curve, curve], "paper": [curve]}, "title")
+    height, separation = fig.axes
+    # a curve and a dot per trajectory, in cm; the dot at the grasp instant
+    assert len(height.lines) == 6 and len(separation.lines) == 6
+    np.testing.assert_allclose(height.lines[0].get_ydata(), 100 * curve[1])
+    np.testing.assert_allclose(separation.lines[1].get_ydata(), [10.0])
+    assert [t.get_text() for t in height.get_legend().get_texts()] == ["recordings", "paper"]
+    plt.close(fig)
