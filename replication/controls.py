@@ -6,17 +6,18 @@ Two controls per scenario, fixed before any result of them was seen:
 
 - **scripted**: the scripted squeeze-and-lift (:func:`robot.scripted.scripted_grasp`,
   not a motion of the paper) at :data:`N_SCRIPTED` values evenly spread over the
-  scenario's range, the span of its recordings' values;
+  span of the scenario's recordings' values;
 - **recording**: every smooth (1 Hz) training recording of each primitive,
   replayed on the iCub on the box its own forward kinematics gives (its
   :func:`control_value`), in the scene.
 
 Each control, per primitive, must lift at least :data:`GATE` of its trials
-(:func:`gate`). Each is run in two scenes: the one the tables use
-(:func:`replication.experiments.scenario_scene`) and the scene taken from the
-iCub's own replay of the recordings (:func:`replay_scene`), and judged under
-both success tests of :data:`robot.grasp.TESTS`, re-judged from the same
-records.
+(:func:`gate`). The controls run in every candidate scene of :data:`SCENE_RULES`
+(the tables' scene first, then the scenes taken from the iCub's own replay of
+the recordings, in the order of preference stated here before any control ran),
+under the nominal physics and with compliant wrists (:data:`PHYSICS`), and are
+judged under both success tests of :data:`robot.grasp.TESTS`, re-judged from the
+same records.
 """
 
 from __future__ import annotations
@@ -29,7 +30,6 @@ from replication.compute import cached
 from replication.experiments import (
     CACHE_DATA,
     CACHE_DEPENDS,
-    SCENARIOS,
     STAND_FRACTION,
     TRIAL_SETTINGS,
     WIDTH_RANGE,
@@ -43,6 +43,7 @@ from robot.demonstrations import DATA_DIR, load_scenes, read_recording
 from robot.estimate import estimate_grasp
 from robot.grasp import TESTS, judge
 from robot.icub import load_icub
+from robot.scene import Physics
 from robot.scripted import scripted_grasp
 
 #: Share of a control's trials, per primitive, that must lift (the issue's 90 %).
@@ -52,8 +53,6 @@ N_SCRIPTED = 6
 #: Approach height of the scripted control above the box centre, metres: the scripted
 #: grasp's default 12 cm puts the palms out of the iCub's reach above the high box.
 SCRIPTED_ABOVE = 0.06
-#: The two scenes the controls are run in.
-SCENES = ("tables", "replay")
 #: Cut-off of the smooth recordings replayed, Hz.
 SMOOTH_HZ = 1
 
@@ -85,149 +84,189 @@ def squeeze_allowance(scenario) -> float:
     return 2 * depths.pop()
 
 
-def replay_scene(scenario) -> ScenarioScene:
-    """The scene taken from the iCub's own replay of the recordings, by a rule stated first.
+@dataclass(frozen=True)
+class SceneRule:
+    """A rule for a scenario's scene: the tables' (:func:`~replication.experiments.scenario_scene`)
+    or one taken from the replay (:func:`replay_scene`) with the box's depth and height
+    ``dims`` ("demonstrated": the human boxes' own; "scaled": scaled by body height, as the
+    tables' scene) and the ``squeeze`` allowance on the width or not."""
+
+    name: str
+    replay: bool = True
+    dims: str = "demonstrated"
+    squeeze: bool = False
+
+
+#: The candidate scenes, in the order of preference stated before any control ran: the
+#: tables' scene, then the issue's rule taken literally (the replay's palm separation
+#: and midpoint, the demonstrated boxes' depth and height), then with the squeeze
+#: allowance, then with the tables' scaled depth and height.
+SCENE_RULES = (
+    SceneRule("tables", replay=False),
+    SceneRule("replay"),
+    SceneRule("replay + squeeze", squeeze=True),
+    SceneRule("replay + squeeze, scaled box", dims="scaled", squeeze=True),
+)
+#: The physics the controls run under: the nominal and the compliant wrists of the
+#: paper's robot (:class:`robot.scene.Physics`, ``held_joints="compliant wrists"``).
+PHYSICS = {"nominal": Physics(), "compliant wrists": Physics(held_joints="compliant wrists")}
+
+
+def get_rule(name) -> SceneRule:
+    """The scene rule called ``name``, or a ValueError naming it."""
+    rules = {rule.name: rule for rule in SCENE_RULES}
+    if name not in rules:
+        raise ValueError(f"unknown scene rule {name!r}; choose one of {sorted(rules)}")
+    return rules[name]
+
+
+def replay_scene(scenario, rule: SceneRule) -> ScenarioScene:
+    """The scene taken from the iCub's own replay of the recordings by ``rule``.
 
     - **Box centre**: the mean palm midpoint at the FK grasp instant
       (:func:`robot.estimate.estimate_grasp`) over the smooth recordings of both
       primitives, on the robot's midplane (y = 0).
     - **Box width** (height scenario; the tested value in the size scenario): the mean
-      palm separation there plus :func:`squeeze_allowance`.
-    - **Depth and height**: the demonstrated boxes' own (mean of the two primitives),
-      not scaled by body height: the same objects, grasped where the robot's palms meet.
-      Their depth (15-17.5 cm) covers both primitives' grasp points, which lie up to
-      10 cm apart along x (the demonstrator's trunk lean, ``torso_pitch_rad`` of
-      ``scenes.json``).
+      palm separation there, plus :func:`squeeze_allowance` if ``rule.squeeze``.
+    - **Depth and height**: the demonstrated boxes' own (mean of the two primitives), not
+      scaled by body height, for ``rule.dims == "demonstrated"``: the same objects,
+      grasped where the robot's palms meet. Their depth (15-17.5 cm) covers both
+      primitives' grasp points, up to 10 cm apart along x (the demonstrator's trunk lean,
+      ``torso_pitch_rad`` of ``scenes.json``). ``"scaled"`` keeps the tables' scaled ones.
     - **The stand** as in :func:`~replication.experiments.scenario_scene`.
     """
     body = load_icub()
-    demonstrated = load_scenes()["primitives"]
-    depth, _, height = np.mean([demonstrated[p]["box_size_m"] for p in scenario.primitives],
-                               axis=0)
+    base = scenario_scene(scenario, body)
+    depth, height = base.depth, base.height
+    if rule.dims == "demonstrated":
+        demonstrated = load_scenes()["primitives"]
+        depth, _, height = (float(v) for v in np.mean(
+            [demonstrated[p]["box_size_m"] for p in scenario.primitives], axis=0))
     estimates = [estimate_grasp(body, q, t) for p in scenario.primitives
                  for q, t in smooth_recordings(p)]
     centre = np.mean([e.box_centre for e in estimates], axis=0)
     centre[1] = 0.0
-    base = scenario_scene(scenario, body)
     if scenario.quantity == "size":
-        return replace(base, depth=float(depth), height=float(height), centre=centre,
-                       stand_top=(float(STAND_FRACTION * depth),
-                                  STAND_FRACTION * WIDTH_RANGE[0]))
-    width = float(np.mean([e.box_size for e in estimates]) + squeeze_allowance(scenario))
-    return replace(base, depth=float(depth), height=float(height), width=width, centre=centre,
-                   stand_top=(float(STAND_FRACTION * depth), float(STAND_FRACTION * width)))
+        return replace(base, depth=depth, height=height, centre=centre,
+                       stand_top=(STAND_FRACTION * depth, STAND_FRACTION * WIDTH_RANGE[0]))
+    width = float(np.mean([e.box_size for e in estimates])
+                  + (squeeze_allowance(scenario) if rule.squeeze else 0.0))
+    return replace(base, depth=depth, height=height, width=width, centre=centre,
+                   stand_top=(STAND_FRACTION * depth, STAND_FRACTION * width))
 
 
-def control_value(scenario, scene_name, estimate) -> float:
+def control_value(scenario, rule: SceneRule, estimate) -> float:
     """The value (metres) a motion with this FK ``estimate`` is tried at in a control: its FK
-    value, plus :func:`squeeze_allowance` for a width in the replay scene."""
+    value, plus :func:`squeeze_allowance` for a width under a rule with ``squeeze``."""
     value = fk_value(scenario.quantity, estimate)
-    if scenario.quantity == "size" and scene_name == "replay":
+    if scenario.quantity == "size" and rule.squeeze:
         value += squeeze_allowance(scenario)
     return value
 
 
-def scene_of(scenario, scene_name) -> ScenarioScene:
-    """One of :data:`SCENES` for ``scenario``; a ValueError naming an unknown scene."""
-    if scene_name not in SCENES:
-        raise ValueError(f"unknown control scene {scene_name!r}; choose one of {SCENES}")
-    return scenario_scene(scenario) if scene_name == "tables" else replay_scene(scenario)
+def scene_of(scenario, rule: SceneRule) -> ScenarioScene:
+    """The scene of ``scenario`` by ``rule``."""
+    return replay_scene(scenario, rule) if rule.replay else scenario_scene(scenario)
 
 
 @dataclass(frozen=True)
 class ControlTrial:
-    """One control trial: ``control`` ("scripted" or "recording"), ``primitive`` (the
-    recording's, or "scripted"), its ``value`` (metres) and the result under each test."""
+    """One control trial: ``control`` ("scripted" or "recording") of ``primitive`` (the
+    recording's, or "scripted") at ``value`` metres, in the scene of rule ``scene`` under
+    ``physics``, with its result under each test (records dropped)."""
 
     scenario: str
     scene: str
+    physics: str
     control: str
     primitive: str
     value: float
-    results: dict  #: test name -> TrialResult (without the record)
+    results: dict  #: test name -> TrialResult
 
 
-def control_jobs(scenario, scene: ScenarioScene, scene_name):
-    """``(control, primitive, value, job)`` of every control trial of a scenario in ``scene``.
+def control_jobs(scenario, rule: SceneRule, physics: Physics):
+    """``(control, primitive, value, job)`` of every control trial of a scenario in the
+    scene of ``rule``, under ``physics``.
 
-    Raises ``ValueError`` naming the control whose motion cannot be built (a scripted
-    value out of the arms' reach).
+    Raises ``ValueError`` naming the scenario, scene and value of a scripted control that
+    cannot be built (out of the arms' reach).
     """
     body = load_icub()
-    planned = []
-    for primitive in scenario.primitives:
-        for q, t in smooth_recordings(primitive):
-            value = control_value(scenario, scene_name, estimate_grasp(body, q, t))
-            planned.append(("recording", primitive, value, q, t))
-    values = [v for *_, v, _, _ in planned]
+    scene = scene_of(scenario, rule)
+    settings = replace(TRIAL_SETTINGS, physics=physics)
+    planned = [("recording", primitive,
+                control_value(scenario, rule, estimate_grasp(body, q, t)), q, t)
+               for primitive in scenario.primitives for q, t in smooth_recordings(primitive)]
+    values = [value for _, _, value, _, _ in planned]
     for value in np.linspace(min(values), max(values), N_SCRIPTED):
         box, centre = scene.placement(value)
         try:
             q, t = scripted_grasp(body, box.width, centre, above=SCRIPTED_ABOVE)
         except ValueError as error:
-            raise ValueError(f"{scenario.name} scenario, {scene_name} scene: the scripted "
+            raise ValueError(f"{scenario.name} scenario, scene {rule.name!r}: the scripted "
                              f"control at {value:.3f} m cannot be built: {error}") from error
         planned.append(("scripted", "scripted", float(value), q, t))
     jobs = []
     for control, primitive, value, q, t in planned:
         box, centre = scene.placement(value)
         jobs.append((control, primitive, float(value),
-                     (q, t, box, centre, scene.stand(centre), TRIAL_SETTINGS)))
+                     (q, t, box, centre, scene.stand(centre), settings)))
     return jobs
 
 
 @cached(depends=CACHE_DEPENDS + ("replication.controls",), data=CACHE_DATA)
-def controls(name) -> list[ControlTrial]:
-    """Every control trial of scenario ``name`` in both :data:`SCENES`, judged under both
-    tests (the records re-judged, then dropped)."""
+def controls(name, rules=SCENE_RULES, physics=tuple(PHYSICS)) -> list[ControlTrial]:
+    """Every control trial of scenario ``name`` in the scene of each of ``rules`` under each
+    of ``physics`` (names of :data:`PHYSICS`), judged under every test of
+    :data:`~robot.grasp.TESTS` from the same record."""
     scenario = get_scenario(name)
-    planned = []
-    for scene_name in SCENES:
-        planned += [(scene_name, *job) for job in
-                    control_jobs(scenario, scene_of(scenario, scene_name), scene_name)]
+    planned = [(rule.name, physics_name, *job) for rule in rules for physics_name in physics
+               for job in control_jobs(scenario, rule, PHYSICS[physics_name])]
     results = run_many([job for *_, job in planned], "controls")
     out = []
-    for (scene_name, control, primitive, value, _), result in zip(planned, results,
-                                                                  strict=True):
-        judged = {test: replace(judge(result.record, replace(TRIAL_SETTINGS, test=test))
+    for (rule, physics_name, control, primitive, value, job), result in zip(
+            planned, results, strict=True):
+        judged = {test: replace(judge(result.record, replace(job[5], test=test))
                                 if result.record is not None else result, record=None)
                   for test in TESTS}
-        out.append(ControlTrial(name, scene_name, control, primitive, value, judged))
+        out.append(ControlTrial(name, rule, physics_name, control, primitive, value, judged))
     return out
 
 
-def control_counts(trials, scene_name, test):
-    """``{(control, primitive): (lifted, n)}`` of the trials in ``scene_name`` under ``test``."""
+def control_counts(trials, scene, physics, test) -> dict:
+    """``{(control, primitive): (lifted, n)}`` of the trials in ``scene`` (a rule's name)
+    under ``physics`` and ``test``."""
     counts: dict = {}
     for trial in trials:
-        if trial.scene == scene_name:
+        if trial.scene == scene and trial.physics == physics:
             lifted, n = counts.get((trial.control, trial.primitive), (0, 0))
             counts[trial.control, trial.primitive] = (
                 lifted + trial.results[test].success, n + 1)
     return counts
 
 
-def gate(trials, scene_name, test) -> list[str]:
-    """The controls that fail the gate in ``scene_name`` under ``test``: one sentence each
-    naming the control, its primitive and its count; empty when all pass."""
-    return [f"{control} control of {primitive}: {lifted} of {n} lifted (needs "
-            f"{GATE:.0%})" for (control, primitive), (lifted, n)
-            in control_counts(trials, scene_name, test).items() if lifted < GATE * n]
+def gate(trials, scene="tables", physics="nominal", test=TRIAL_SETTINGS.test) -> list[str]:
+    """The controls that fail the gate (:data:`GATE`): one sentence each naming the control,
+    its primitive and its count; empty when every control passes."""
+    counts = control_counts(trials, scene, physics, test)
+    if not counts:
+        raise ValueError(f"no control trials in scene {scene!r} under physics {physics!r}")
+    return [f"{control} control of {primitive}: {lifted} of {n} lifted (needs {GATE:.0%})"
+            for (control, primitive), (lifted, n) in counts.items() if lifted < GATE * n]
 
 
-CONTROL_COLUMNS = ("scenario", "scene", "test", "control", "primitive", "value_cm", "outcome",
-                   "reason", "lift_cm", "slip_cm", "rotation_deg", "abs_tilt_deg")
+CONTROL_COLUMNS = ("scenario", "scene", "physics", "test", "control", "primitive", "value_cm",
+                   "outcome", "reason", "lift_cm", "slip_cm", "rotation_deg", "abs_tilt_deg")
 
 
 def _round(value, scale, decimals):
-    return None if value is None or not np.isfinite(value) else round(float(value) * scale,
-                                                                      decimals)
+    return None if not np.isfinite(value) else round(float(value) * scale, decimals)
 
 
 def control_rows(trials) -> list[dict]:
     """``controls.csv``: one row per control trial and test (:data:`CONTROL_COLUMNS`)."""
-    return [{"scenario": t.scenario, "scene": t.scene, "test": test, "control": t.control,
-             "primitive": t.primitive, "value_cm": round(t.value * 100, 1),
+    return [{"scenario": t.scenario, "scene": t.scene, "physics": t.physics, "test": test,
+             "control": t.control, "primitive": t.primitive, "value_cm": round(t.value * 100, 1),
              "outcome": "lifted" if r.success else "failed", "reason": r.reason,
              "lift_cm": _round(r.lift, 100, 1), "slip_cm": _round(r.slip, 100, 2),
              "rotation_deg": _round(r.turn, 180 / np.pi, 1),
@@ -236,19 +275,26 @@ def control_rows(trials) -> list[dict]:
 
 
 def gate_rows(trials) -> list[dict]:
-    """The gate, per scenario, scene, test, control and primitive: lifted of n and pass."""
+    """``controls_gate.csv``: per scene, physics, test, control and primitive, the trials
+    lifted of those run and whether that passes :data:`GATE`."""
     rows = []
-    for scene_name in SCENES:
-        for test in TESTS:
-            for (control, primitive), (lifted, n) in control_counts(trials, scene_name,
-                                                                    test).items():
-                rows.append({"scenario": trials[0].scenario, "scene": scene_name,
-                             "test": test, "control": control, "primitive": primitive,
-                             "lifted": lifted, "trials": n, "passes": lifted >= GATE * n})
+    for scene in dict.fromkeys(t.scene for t in trials):
+        for physics in dict.fromkeys(t.physics for t in trials):
+            for test in TESTS:
+                for (control, primitive), (lifted, n) in control_counts(
+                        trials, scene, physics, test).items():
+                    rows.append({"scenario": trials[0].scenario, "scene": scene,
+                                 "physics": physics, "test": test, "control": control,
+                                 "primitive": primitive, "lifted": lifted, "trials": n,
+                                 "passes": lifted >= GATE * n})
     return rows
 
 
-def all_controls():
-    """:func:`controls` of every scenario, in :data:`~replication.experiments.SCENARIOS`
-    order."""
-    return {name: controls(name) for name in SCENARIOS}
+def first_passing(trials, test="restated", physics="nominal") -> str | None:
+    """The first scene rule of :data:`SCENE_RULES`, in their stated order, whose controls
+    all pass under ``test`` and ``physics``; None if none does."""
+    for rule in SCENE_RULES:
+        if any(t.scene == rule.name for t in trials) and not gate(trials, rule.name,
+                                                                  physics, test):
+            return rule.name
+    return None

@@ -534,6 +534,10 @@ VARIANTS = (
     Variant("non-arm joints as servos", (("held_joints", "servo"),),
             meaning="torso, legs, head and wrists held by stiff servos instead of welds: a "
                     "failure says the grasp needs a perfectly rigid body"),
+    Variant("compliant wrists", (("held_joints", "compliant wrists"),),
+            meaning="the six wrist joints as passive spring-dampers (7.9 N m/rad, the URDF's "
+                    "1 N m s/rad), giving under the squeeze as the paper's robot's wrists did: "
+                    "a failure says the grasp needs rigid wrists"),
     Variant("box mass x2", mass_factor=2.0,
             meaning="a heavier box: a failure says the squeeze holds the nominal box only"),
     Variant("friction x0.5", friction_factor=0.5,

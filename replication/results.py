@@ -689,7 +689,7 @@ def paper_claims(result: ScenarioResult, robust, controls=None) -> list[dict]:
     for test in TESTS:
         judged = (result if test == TRIAL_SETTINGS.test else
                   rejudged(result, replace(TRIAL_SETTINGS, test=test)))
-        failed = [] if controls is None else gate(controls, "tables", test)
+        failed = [] if controls is None else gate(controls, "tables", "nominal", test)
         for claim, k, n, text in _claim_counts(judged, robust if test == TRIAL_SETTINGS.test
                                                else (), paper_slope):
             rows.append({"scenario": result.scenario.name, "test": test, "claim": claim,

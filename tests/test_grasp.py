@@ -33,6 +33,7 @@ from robot.scripted import scripted_grasp
 CENTRE = np.array([-0.28, 0.0, 0.65])
 STAND = Stand((-0.28, 0.0))
 SETTINGS = TrialSettings()
+OLD = TrialSettings(test="absolute tilt")  # the success test used before the restated one
 
 
 @pytest.fixture(scope="module")
@@ -102,9 +103,16 @@ def test_judge_re_decides_without_simulating(lifted):
     again = judge(result.record, SETTINGS)
     assert (again.reason, again.lift, again.slip, again.tilt) == (
         result.reason, result.lift, result.slip, result.tilt)
-    # The scripted lift tilts the box ~14 deg: half the tilt limit rejects it, the same record.
-    strict = judge(result.record, replace(SETTINGS, max_tilt=SETTINGS.max_tilt / 2))
+    # The scripted lift tilts the box ~14 deg: under the absolute-tilt test half the tilt
+    # limit rejects it, the same record; the restated test ignores the absolute tilt.
+    strict = judge(result.record, replace(OLD, max_tilt=SETTINGS.max_tilt / 2))
     assert strict.reason == "tilted" and strict.tilt == result.tilt
+    assert judge(result.record, replace(SETTINGS, max_tilt=SETTINGS.max_tilt / 2)).success
+    # The box turns about a degree relative to the palms: a tenth of a degree of max_turn
+    # rejects it as turned, nothing else.
+    assert 0 < result.turn < np.deg2rad(3)
+    turned = judge(result.record, replace(SETTINGS, max_turn=result.turn / 2))
+    assert turned.reason == "turned in the palms" and turned.turn == result.turn
     higher = judge(result.record, replace(SETTINGS, min_lift=result.lift + 0.001))
     assert higher.reason == "not raised"
     assert judge(result.record, replace(SETTINGS, min_hold=1.5)).success
@@ -112,10 +120,14 @@ def test_judge_re_decides_without_simulating(lifted):
         judge(result.record, replace(SETTINGS, hold_time=2.0, min_hold=2.0))
 
 
-def test_box_tilted_beyond_the_limit_is_rejected(tilted):
+def test_box_turning_with_the_hands_passes_the_restated_test_only(tilted):
+    # The 10 cm lift turns the hands, and the box with them, beyond 15 deg from vertical:
+    # the paper's own box "may rotate some angle after lifting" (restated test: lifted);
+    # the absolute-tilt test rejects the same record.
     result, _ = tilted
-    assert result.reason == "tilted" and not result.success
-    assert result.tilt > SETTINGS.max_tilt
+    assert result.success and result.tilt > SETTINGS.max_tilt and result.turn < np.deg2rad(3)
+    old = judge(result.record, OLD)
+    assert old.reason == "tilted" and not old.success and old.tilt == result.tilt
     # Otherwise a good grasp: raised and held without slipping.
     assert result.lift >= SETTINGS.min_lift and result.slip <= SETTINGS.max_slip
 
@@ -124,8 +136,11 @@ def test_box_sliding_down_the_palms_is_rejected(body):
     # A light squeeze on a slippery, heavier box: the box rises, but less than the palms.
     result = run_trial(*scripted_grasp(body, 0.16, CENTRE, squeeze=0.004),
                        Box.of_width(0.16, friction=0.4, mass=0.3), CENTRE, stand=STAND)
-    assert result.reason == "slipped" and not result.success
-    assert result.slip > SETTINGS.max_slip
+    # Restated test: never raised min_lift, so "not raised" comes first; the old test
+    # measured the slip from the grip and called it slipped.
+    assert result.reason == "not raised" and not result.success
+    old = judge(result.record, OLD)
+    assert old.reason == "slipped" and old.grip_slip > SETTINGS.max_slip
     record = result.record
     assert (record.pair("box", "left hand")[-1] > 0) and (record.pair("box", "right hand")[-1] > 0)
     assert 0.002 < rise(result)[-1] < palm_rise(result) - SETTINGS.max_slip / 2
@@ -138,7 +153,8 @@ def test_box_turning_between_the_palms_is_slipping(lifted):
     result, _ = lifted
     record = result.record
     grip = grip_index(record)
-    ramp = np.clip((np.arange(len(record.times)) - grip) / 20, 0, 1) * 0.02
+    liftoff = grip + int(np.flatnonzero(record.pair("box", "stand")[grip:] == 0)[0])
+    ramp = np.clip((np.arange(len(record.times)) - liftoff) / 20, 0, 1) * 0.02
     palms = record.palms.copy()
     palms[:, 0, 0] += ramp
     palms[:, 1, 0] -= ramp
@@ -241,7 +257,7 @@ def test_every_reason_is_defined():
     returned = set(re.findall(r'reason = "([^"]+)"', source))
     returned |= set(re.findall(r'reason = "[^"]+" if .* else "([^"]+)"', source))
     returned |= set(re.findall(r'failure\("([^"]+)"\)', source))
-    assert returned == set(REASONS) and len(REASONS) == 12
+    assert returned == set(REASONS) and len(REASONS) == 13
     assert all(isinstance(v, str) and v for v in REASONS.values())
 
 
@@ -444,9 +460,16 @@ def test_trial_raises_for_a_box_that_is_not_a_box(motion):
         trial(*motion, (0.12, 0.16, 0.1), CENTRE)
 
 
-def test_a_tilt_limit_in_degrees_is_refused():
-    with pytest.raises(ValueError, match=r"max_tilt is radians .* got 15.0: degrees\?"):
-        TrialSettings(max_tilt=15.0)
+@pytest.mark.parametrize("name", ["max_tilt", "max_turn"])
+def test_a_tilt_limit_in_degrees_is_refused(name):
+    with pytest.raises(ValueError, match=rf"{name} is radians, .* got 15.0: degrees\?"):
+        TrialSettings(**{name: 15.0})
+
+
+def test_an_unknown_test_is_refused():
+    with pytest.raises(ValueError, match=r"test must be one of \('restated', 'absolute tilt'\); "
+                                         r"got 'paper'"):
+        TrialSettings(test="paper")
 
 
 @pytest.mark.parametrize("bad", [float("nan"), -1.0, "1"])
