@@ -251,8 +251,13 @@ def gate(trials, scene="tables", physics="nominal", test=TRIAL_SETTINGS.test) ->
     counts = control_counts(trials, scene, physics, test)
     if not counts:
         raise ValueError(f"no control trials in scene {scene!r} under physics {physics!r}")
-    return [f"{control} control of {primitive}: {lifted} of {n} lifted (needs {GATE:.0%})"
+    return [f"{control_name(control, primitive)}: {lifted} of {n} lifted (needs {GATE:.0%})"
             for (control, primitive), (lifted, n) in counts.items() if lifted < GATE * n]
+
+
+def control_name(control, primitive) -> str:
+    """How the book names a control: "the scripted grasp" or "the recordings of big_box"."""
+    return "the scripted grasp" if control == "scripted" else f"the recordings of {primitive}"
 
 
 CONTROL_COLUMNS = ("scenario", "scene", "physics", "test", "control", "primitive", "value_cm",
@@ -298,3 +303,54 @@ def first_passing(trials, test="restated", physics="nominal") -> str | None:
                                                                   physics, test):
             return rule.name
     return None
+
+
+def calibration_rows(trials) -> list[dict]:
+    """One row per scene rule, physics and test of a scenario's controls: each control's
+    count ("small_box 3/5") and whether all pass the gate."""
+    rows = []
+    for scene in dict.fromkeys(t.scene for t in trials):
+        for physics in dict.fromkeys(t.physics for t in trials):
+            for test in TESTS:
+                counts = control_counts(trials, scene, physics, test)
+                rows.append({"scenario": trials[0].scenario, "scene": scene,
+                             "physics": physics, "test": test,
+                             **{primitive: f"{lifted}/{n}"
+                                for (_, primitive), (lifted, n) in counts.items()},
+                             "gate": "passes" if all(lifted >= GATE * n for lifted, n
+                                                     in counts.values()) else "fails"})
+    return rows
+
+
+def gate_text(trials, test=TRIAL_SETTINGS.test) -> str:
+    """The sentence a chapter opens its tables with: whether the instrument the tables use
+    (the tables' scene, nominal physics, ``test``) passes its positive controls."""
+    failed = gate(trials, "tables", "nominal", test)
+    name = trials[0].scenario
+    if not failed:
+        return (f"The positive controls of the {name} scenario pass in the tables' scene under "
+                f"the {test} test: the tables below test the method.")
+    return (f"**The instrument is not calibrated.** In the tables' scene, under the {test} "
+            f"test these tables use, the positive controls of the {name} scenario fail: "
+            + "; ".join(failed) + ". The tables below measure the instrument, not the method: "
+            "chapter 8 judges none of the paper's claims from them.")
+
+
+def controls_text(trials_by_scenario) -> str:
+    """The book's paragraph on the controls of every scenario: what passes where, computed."""
+    sentences = []
+    for name, trials in trials_by_scenario.items():
+        passing = [(r["scene"], r["physics"], r["test"]) for r in calibration_rows(trials)
+                   if r["gate"] == "passes"]
+        verdicts = {test: "pass" if not gate(trials, "tables", "nominal", test) else "fail"
+                    for test in TESTS}
+        sentence = f"{name.capitalize()} scenario: in the tables' scene the controls "
+        sentence += (f"{verdicts[TESTS[0]]} under both tests" if len(set(verdicts.values())) == 1
+                     else " and ".join(f"{v} under the {test} test"
+                                       for test, v in verdicts.items()))
+        sentence += (f"; {len(passing)} of {len(calibration_rows(trials))} combinations of "
+                     "scene, physics and test pass every control"
+                     + (": " + ", ".join(f"{s} / {p} / {t}" for s, p, t in passing)
+                        if passing else "") + ".")
+        sentences.append(sentence)
+    return " ".join(sentences)

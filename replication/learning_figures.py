@@ -32,6 +32,7 @@ REASON_COLOURS = {
     "lifted": "C2", "no contact": "0.9", "knocked off": "C3", "slipped": "C1",
     "dropped": "C4", "unstable": "k", "penetrates at start": "C5", "out of reach": "0.6",
     "hit the stand": "C6", "not in the palms": "C9", "tilted": "C8", "not raised": "C0",
+    "turned in the palms": "C7",
 }
 
 

@@ -14,7 +14,16 @@ from dataclasses import replace
 
 import numpy as np
 
-from replication.controls import CONTROL_COLUMNS, control_rows, controls, gate, gate_rows
+from replication.controls import (
+    CONTROL_COLUMNS,
+    calibration_rows,
+    control_counts,
+    control_rows,
+    controls,
+    first_passing,
+    gate,
+    gate_rows,
+)
 from replication.experiments import (
     GENERATION_SEEDS,
     SCENARIOS,
@@ -661,11 +670,12 @@ def fk_trend(result: ScenarioResult) -> dict:
             "r2": 1.0 - float((residual ** 2).sum()) / total if total > 0 else float("nan")}
 
 
-def paper_claims(result: ScenarioResult, robust, controls=None) -> list[dict]:
+def paper_claims(result: ScenarioResult, robust, controls=None, tests=TESTS) -> list[dict]:
     """The paper's claims about one scenario, under each success test, with our counts.
 
     ``robust`` is :func:`replication.experiments.robustness` of the same scenario and
-    ``controls`` its :func:`replication.controls.controls` (None: not gated). A claim
+    ``controls`` its :func:`replication.controls.controls` (None: not gated); ``tests`` the
+    success tests to judge under (default both of :data:`~robot.grasp.TESTS`). A claim
     that needs MuJoCo is "not testable" under a test whose positive controls fail in the
     tables' scene (:func:`replication.controls.gate`), naming them; otherwise
     :func:`verdict` decides. The tables' own test judges the trials as run; the other
@@ -686,7 +696,7 @@ def paper_claims(result: ScenarioResult, robust, controls=None) -> list[dict]:
                      f"line {sign})",
              "verdict": verdict(int(trend["monotone"] and np.sign(trend["slope_cm"])
                                     == np.sign(paper_slope)), 1)}]
-    for test in TESTS:
+    for test in tests:
         judged = (result if test == TRIAL_SETTINGS.test else
                   rejudged(result, replace(TRIAL_SETTINGS, test=test)))
         failed = [] if controls is None else gate(controls, "tables", "nominal", test)
@@ -851,3 +861,50 @@ def claims_text(claims) -> str:
                 f"{c['scenario']}: {c['claim']} ({c['test']}), {c['verdict']}"
                 for c in others) + ".")
     return text.strip()
+
+
+def _counts_text(trials, scene, physics, test) -> str:
+    return ", ".join(f"{primitive} {lifted}/{n}" for (_, primitive), (lifted, n)
+                     in control_counts(trials, scene, physics, test).items())
+
+
+def factors_text(controls_by_scenario, lift_summary_rows) -> str:
+    """Chapter 8's closing paragraph: how much each factor explains, from the positive
+    controls (``{scenario: controls}``) and the generated lift
+    (:func:`replication.lift.lift_summary`), computed."""
+    old, new = TRIAL_SETTINGS.test, "restated"
+    text = ("**The success test.** Restating the test from the paper's words changes the "
+            "controls in the tables' scene from "
+            + "; ".join(f"{name} {_counts_text(t, 'tables', 'nominal', old)}"
+                        for name, t in controls_by_scenario.items())
+            + f" (the {old} test) to "
+            + "; ".join(f"{name} {_counts_text(t, 'tables', 'nominal', new)}"
+                        for name, t in controls_by_scenario.items())
+            + ". ")
+    best = []
+    for name, trials in controls_by_scenario.items():
+        rows = [r for r in calibration_rows(trials)
+                if r["physics"] == "nominal" and r["test"] == new]
+        lifted = {r["scene"]: sum(lifted for (_, _), (lifted, _n) in control_counts(
+            trials, r["scene"], "nominal", new).items()) for r in rows}
+        scene = max(lifted, key=lifted.get)
+        best.append(f"{name}: {scene} ({_counts_text(trials, scene, 'nominal', new)})")
+    passing = {name: first_passing(trials, new) for name, trials in
+               controls_by_scenario.items()}
+    text += ("**The scene.** "
+             + ("No candidate scene passes every control" if not any(passing.values()) else
+                "Every control passes in " + "; ".join(f"{name}: {scene}" for name, scene
+                                                       in passing.items() if scene))
+             + "; the best, counted in lifted control trials, are " + "; ".join(best) + ". ")
+    wrists = []
+    for name, trials in controls_by_scenario.items():
+        wrists.append(f"{name} {_counts_text(trials, 'tables', 'compliant wrists', new)}")
+    text += ("**The physics.** Compliant wrists, as the paper's robot had, give "
+             + "; ".join(wrists) + " in the tables' scene under the restated test. ")
+    paper = [r for r in lift_summary_rows if r["source"] == "paper"]
+    ratios = [r["lift_ratio"] for r in paper]
+    text += (f"**The generated lift.** The paper's averaging lifts the pure primitives "
+             f"{min(ratios):.0%} to {max(ratios):.0%} of their recordings' median "
+             f"(chapter 5): even a calibrated instrument would see the generated motions "
+             f"raise the box less than the demonstrations.")
+    return text

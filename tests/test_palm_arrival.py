@@ -27,7 +27,8 @@ def record(left_from=None, right_from=None, drift=0.0, n=50, dt=0.04):
                        planned_end=2.5, stopped=None, penetrates=False, violations=(),
                        times=times, box_position=position,
                        box_rotation=np.tile(np.eye(3), (n, 1, 1)),
-                       palms=np.zeros((n, 2, 3)), force=force)
+                       palms=np.zeros((n, 2, 3)),
+                       palm_rotation=np.tile(np.eye(3), (n, 2, 1, 1)), force=force)
 
 
 def test_gap_is_the_time_between_the_first_contacts():

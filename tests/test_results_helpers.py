@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from replication import results as rs
-from replication.experiments import SCENARIOS, RobustnessTrial
+from replication.controls import ControlTrial
+from replication.experiments import SCENARIOS, TRIAL_SETTINGS, RobustnessTrial
 from replication.output import write_csv
 from replication.paper import paper_table
 from robot.grasp import failure
@@ -217,10 +218,22 @@ def test_a_scenario_without_a_line_is_reported_not_crashed():
     assert rs.effect_summary(result)["slope_cm"] is None
     assert "no line can be fitted" in rs.training_text(result)
     assert "knocked off 5" in rs.training_text(result)
-    claims = rs.paper_claims(result, [])
-    assert [c["verdict"] for c in claims] == ["does not hold (0 of 5)", "does not hold (0 of 1)",
-                                              "does not hold (0 of 1)"]
-    assert "no line learned" in claims[1]["ours"]
+    claims = rs.paper_claims(result, [], tests=(TRIAL_SETTINGS.test,))
+    assert [c["test"] for c in claims] == ["none (kinematics)"] + [TRIAL_SETTINGS.test] * 3
+    assert [c["verdict"] for c in claims[1:]] == ["does not hold (0 of 5)",
+                                                  "does not hold (0 of 1)",
+                                                  "does not hold (0 of 1)"]
+    assert "no line learned" in claims[2]["ours"]
+    # The same result when its positive controls fail: every MuJoCo claim is not testable,
+    # naming the failed control; the kinematic claim is judged as before.
+    controls = [ControlTrial("size", "tables", "nominal", "recording", "small_box", 0.1,
+                             {TRIAL_SETTINGS.test: outcome("slipped")})] * 5
+    gated = rs.paper_claims(result, [], controls, tests=(TRIAL_SETTINGS.test,))
+    assert gated[0] == claims[0]
+    assert {c["verdict"] for c in gated[1:]} == {
+        "not testable: positive controls failed (the recordings of small_box: 0 of 5 lifted "
+        "(needs 90%))"}
+    assert [c["ours"] for c in gated] == [c["ours"] for c in claims]
     assert rs.robustness_text([]).startswith("No final row")
     assert rs.markdown_rows([], empty="nothing") == "nothing"
 

@@ -25,6 +25,7 @@ def record(left=3.0, right=3.0, arm=0.0, arm_from=0, stopped=None, n=50, dt=0.04
                        planned_end=2.0, stopped=stopped, penetrates=False, violations=(),
                        times=np.arange(n) * dt, box_position=np.tile(start, (n, 1)),
                        box_rotation=np.tile(np.eye(3), (n, 1, 1)), palms=np.zeros((n, 2, 3)),
+                       palm_rotation=np.tile(np.eye(3), (n, 2, 1, 1)),
                        force=force)
 
 

@@ -1,0 +1,90 @@
+"""Positive controls (replication.controls): the gate's rule, and a scene broken on purpose."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import replication.controls as ctl
+from replication.experiments import SCENARIOS, TRIAL_SETTINGS
+from robot.grasp import failure, trial
+
+TEST = TRIAL_SETTINGS.test
+
+
+def trials(lifted, n, control="recording", primitive="small_box", scene="tables"):
+    ok = replace(failure("lifted"), success=True)
+    return [ctl.ControlTrial("size", scene, "nominal", control, primitive, 0.1,
+                             {TEST: ok if k < lifted else failure("slipped")})
+            for k in range(n)]
+
+
+def test_the_gate_needs_ninety_percent_of_each_control():
+    assert ctl.gate(trials(9, 10)) == []
+    assert ctl.gate(trials(8, 10)) == ["the recordings of small_box: 8 of 10 lifted (needs 90%)"]
+    # Each control and primitive on its own: a perfect scripted grasp does not carry them.
+    mixed = trials(10, 10, "scripted", "scripted") + trials(4, 5)
+    assert ctl.gate(mixed) == ["the recordings of small_box: 4 of 5 lifted (needs 90%)"]
+    assert "is not calibrated" in ctl.gate_text(mixed)
+    assert "pass in the tables' scene" in ctl.gate_text(trials(5, 5))
+
+
+def test_a_scene_without_control_trials_is_an_error_not_a_pass():
+    with pytest.raises(ValueError, match="no control trials in scene 'replay'"):
+        ctl.gate(trials(5, 5), "replay")
+
+
+def test_the_first_passing_rule_follows_the_stated_order():
+    both = trials(3, 5) + trials(5, 5, scene="replay + squeeze") + trials(5, 5, scene="replay")
+    assert ctl.first_passing(both, TEST) == "replay"
+    assert ctl.first_passing(trials(3, 5), TEST) is None
+
+
+def test_the_scene_rules_are_stated_in_order_with_the_tables_first():
+    assert [r.name for r in ctl.SCENE_RULES][0] == "tables"
+    assert len({r.name for r in ctl.SCENE_RULES}) == len(ctl.SCENE_RULES)
+    with pytest.raises(ValueError, match="unknown scene rule 'best'"):
+        ctl.get_rule("best")
+
+
+def test_the_replay_scene_follows_its_rule():
+    scenario = SCENARIOS["height"]
+    literal, squeezed = (ctl.replay_scene(scenario, ctl.get_rule(name))
+                         for name in ("replay", "replay + squeeze"))
+    # Demonstrated boxes (15 x 20 x 10 cm for both primitives), not scaled.
+    assert (literal.depth, literal.height) == pytest.approx((0.15, 0.10))
+    assert squeezed.width == pytest.approx(literal.width + ctl.squeeze_allowance(scenario))
+    assert ctl.squeeze_allowance(scenario) == pytest.approx(0.02)
+    assert literal.centre[1] == 0.0 and literal.stand_top[1] < literal.width
+
+
+def test_a_scene_broken_on_purpose_fails_its_controls(monkeypatch):
+    # The box 8 cm above where the replayed palms meet: the recordings close below it and
+    # the gate names them; the scripted grasp, which goes to wherever the box is, lifts.
+    scenario = SCENARIOS["size"]
+    rule = ctl.get_rule("replay + squeeze, scaled box")
+    honest = ctl.scene_of
+
+    def lowered(scenario, rule):
+        scene = honest(scenario, rule)
+        return replace(scene, centre=scene.centre + np.array([0.0, 0.0, 0.08]))
+
+    monkeypatch.setattr(ctl, "scene_of", lowered)
+    monkeypatch.setattr(ctl, "N_SCRIPTED", 2)
+    jobs = [j for j in ctl.control_jobs(scenario, rule, TRIAL_SETTINGS.physics)
+            if j[1] in ("big_box", "scripted")]
+    results = [trial(*job) for *_, job in jobs]
+    trials_ = [ctl.ControlTrial("size", rule.name, "nominal", control, primitive, value,
+                                {TEST: result})
+               for (control, primitive, value, _), result in zip(jobs, results, strict=True)]
+    failed = ctl.gate(trials_, rule.name, "nominal", TEST)
+    assert failed == ["the recordings of big_box: 0 of 5 lifted (needs 90%)"]
+
+
+def test_a_scripted_control_out_of_reach_names_itself(monkeypatch):
+    honest = ctl.scene_of
+    monkeypatch.setattr(ctl, "scene_of", lambda scenario, rule: replace(
+        honest(scenario, rule), centre=honest(scenario, rule).centre + [-0.5, 0.0, 0.0]))
+    with pytest.raises(ValueError, match=r"size scenario, scene 'tables': the scripted control "
+                                         r"at 0\.\d+ m cannot be built: palm targets"):
+        ctl.control_jobs(SCENARIOS["size"], ctl.get_rule("tables"), TRIAL_SETTINGS.physics)
