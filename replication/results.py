@@ -615,6 +615,7 @@ def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
                                      "controls_gate.csv": []}
     lines = []
     for name, scenario in SCENARIOS.items():
+        checked = controls(name)  # first: the gate decides what the claims can say
         result = run_scenario(name, seeds)
         training, testing = scenario.tables
         tables[f"table{training}.csv"] = training_rows(result)
@@ -624,9 +625,9 @@ def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
         tables["seeds.csv"] += seeds_rows(result)
         tables["robustness.csv"] += robustness_rows(robustness(name, seeds))
         tables["robustness_counts.csv"] += robustness_counts(robustness(name, seeds))
-        tables["claims.csv"] += paper_claims(result, robustness(name, seeds), controls(name))
-        tables["controls.csv"] += control_rows(controls(name))
-        tables["controls_gate.csv"] += gate_rows(controls(name))
+        tables["claims.csv"] += paper_claims(result, robustness(name, seeds), checked)
+        tables["controls.csv"] += control_rows(checked)
+        tables["controls_gate.csv"] += gate_rows(checked)
         tables["thresholds.csv"] += threshold_summary(result)
         cells = scene_sensitivity(name)
         tables["scene_sensitivity.csv"] += sensitivity_rows(cells, name)

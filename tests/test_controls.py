@@ -7,7 +7,7 @@ import pytest
 
 import replication.controls as ctl
 from replication.experiments import SCENARIOS, TRIAL_SETTINGS
-from robot.grasp import failure, trial
+from robot.grasp import TESTS, failure, trial
 
 TEST = TRIAL_SETTINGS.test
 
@@ -15,7 +15,7 @@ TEST = TRIAL_SETTINGS.test
 def trials(lifted, n, control="recording", primitive="small_box", scene="tables"):
     ok = replace(failure("lifted"), success=True)
     return [ctl.ControlTrial("size", scene, "nominal", control, primitive, 0.1,
-                             {TEST: ok if k < lifted else failure("slipped")})
+                             dict.fromkeys(TESTS, ok if k < lifted else failure("slipped")))
             for k in range(n)]
 
 
@@ -88,3 +88,29 @@ def test_a_scripted_control_out_of_reach_names_itself(monkeypatch):
     with pytest.raises(ValueError, match=r"size scenario, scene 'tables': the scripted control "
                                          r"at 0\.\d+ m cannot be built: palm targets"):
         ctl.control_jobs(SCENARIOS["size"], ctl.get_rule("tables"), TRIAL_SETTINGS.physics)
+
+
+def test_the_texts_say_what_passes_and_where():
+    size = trials(5, 5) + trials(2, 5, scene="replay")
+    text = ctl.controls_text({"size": size})
+    assert text.startswith("Size scenario: in the tables' scene the controls pass under")
+    assert ("2 of 4 combinations of scene, physics and test pass every control: tables / "
+            "nominal / restated, tables / nominal / absolute tilt") in text
+
+
+def test_the_factors_paragraph_names_the_passing_scene_only_when_one_passes():
+    from replication.results import factors_text
+
+    lift = [{"source": "paper", "lift_ratio": 0.3}, {"source": "paper", "lift_ratio": 0.5},
+            {"source": "recordings"}]
+
+    def both_tests(lifted, n, scene):
+        rows = trials(lifted, n, scene=scene)
+        return rows + [replace(t, physics="compliant wrists") for t in rows]
+
+    failing = both_tests(3, 5, "tables")
+    assert "No candidate scene passes every control" in factors_text({"size": failing}, lift)
+    passing = failing + both_tests(5, 5, "replay")
+    text = factors_text({"size": passing}, lift)
+    assert "Every control passes in size: replay" in text
+    assert "30% to 50% of their recordings' median" in text
