@@ -293,6 +293,31 @@ def _store(function):
     return joblib.Memory(_cache_dir(), verbose=0).cache(entry, ignore=["compute"])
 
 
+#: What :func:`_read` returns for a result that is not (or no longer) stored.
+_MISSING = object()
+
+
+def _read(store, key, args, kwargs):
+    """The stored result of this call of ``store`` (see :func:`_store`), or :data:`_MISSING`.
+
+    An entry that cannot be read back (a truncated or garbled file) is removed, with a
+    ``RuntimeWarning`` naming the function and the entry's folder, and counts as missing:
+    the caller computes it again, whether it is a direct call or a job of a sweep.
+    """
+    if not store.check_call_in_cache(key, args, kwargs, None):
+        return _MISSING
+    call_id = (store.func_id, store._get_args_id(key, args, kwargs, None))
+    try:
+        return store._load_item(call_id)
+    except Exception as error:  # noqa: BLE001 (whatever unpickling a damaged file raises)
+        where = Path(store.store_backend.location, *call_id)
+        warnings.warn(f"results cache: the stored result of {store.func.__module__}."
+                      f"{store.func.__qualname__} in {where} is damaged ({type(error).__name__}: "
+                      f"{error}); it is removed and computed again", RuntimeWarning, stacklevel=3)
+        store.store_backend.clear_item(call_id)
+        return _MISSING
+
+
 @contextlib.contextmanager
 def _quiet():
     """No joblib warnings about its own bookkeeping (the function's own warnings pass)."""
@@ -362,7 +387,11 @@ def cached(*, depends: tuple[str, ...] = (), data=(), data_args: tuple[str, ...]
             extra = [bound[n] for n in data_args if bound.get(n) is not None]
             key = code_key(function, depends, (*data, *extra))
             with _quiet(), _computing(function, key, args, kwargs):
-                return _store(function)(key, args, kwargs, lambda: function(*args, **kwargs))
+                store = _store(function)
+                result = _read(store, key, args, kwargs)
+                if result is _MISSING:
+                    result = store(key, args, kwargs, lambda: function(*args, **kwargs))
+                return result
 
         wrapper.uncached = function
         wrapper.depends = depends
@@ -499,11 +528,11 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
         missing = []
         with _quiet():
             for i, (args, kwargs) in enumerate(calls):
-                if store.check_call_in_cache(key, args, kwargs, None):
-                    results[i] = store(key, args, kwargs, None)
-                    bar.update()
-                else:
+                results[i] = _read(store, key, args, kwargs)
+                if results[i] is _MISSING:
                     missing.append(i)
+                else:
+                    bar.update()
         computed = _run(function, [jobs[i] for i in missing], bar)
         with _quiet():
             for i, result in zip(missing, computed, strict=True):

@@ -124,6 +124,37 @@ def test_parallel_map_caches_each_job_for_direct_calls(cache, capsys):
     assert capsys.readouterr().err == "", "no progress bar when stderr is not a terminal"
 
 
+def _damage(cache, how):
+    """Truncate or garble every stored result under ``cache``; returns how many."""
+    outputs = sorted(cache.rglob("output.pkl"))
+    for path in outputs:
+        data = path.read_bytes()
+        path.write_bytes(data[: len(data) // 2] if how == "truncated" else bytes(
+            b ^ 0x5A for b in data))
+    return len(outputs)
+
+
+@pytest.mark.parametrize("how", ["truncated", "garbled"])
+@pytest.mark.parametrize("read", ["direct", "sweep"])
+def test_a_damaged_entry_is_named_and_computed_again(cache, how, read, monkeypatch):
+    monkeypatch.setattr(compute, "N_JOBS", 1)  # the calls are counted in this process
+    direct = cached()(power)
+    jobs = [(2, 3), (5, 1)]
+    assert [r["value"] for r in parallel_map(direct, jobs, desc="sweep")] == [8, 5]
+    assert _damage(cache, how) == 2
+    CALLS.clear()
+    damaged = r"stored result of .*power in .*power/[0-9a-f]+ is damaged.*computed again"
+    with pytest.warns(RuntimeWarning, match=damaged):
+        if read == "direct":
+            got = [direct(*job)["value"] for job in jobs]
+        else:
+            got = [r["value"] for r in parallel_map(direct, jobs, desc="sweep")]
+    assert got == [8, 5] and CALLS == jobs
+    CALLS.clear()
+    assert [r["value"] for r in parallel_map(direct, jobs, desc="sweep")] == [8, 5]
+    assert direct(2, 3)["value"] == 8 and CALLS == [], "the recomputed entries are stored"
+
+
 def test_bad_scheduler_address_is_a_clear_error(cache, monkeypatch):
     monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
     use_scheduler("tcp://127.0.0.1:9")
