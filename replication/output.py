@@ -11,12 +11,14 @@ leaves the previous set as it was.
 from __future__ import annotations
 
 import csv
+import glob
 import os
 import shutil
-import signal
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
+
+from robot.files import remove_litter, replace_all
 
 #: A results writer: writes one file at the path it is given.
 Writer = Callable[[Path], object]
@@ -25,9 +27,15 @@ Writer = Callable[[Path], object]
 def check_out_dir(out_dir) -> Path:
     """``out_dir`` as an absolute path, if results can be written there; a ``ValueError`` if not.
 
-    The folder must be a folder (or not exist yet, under a folder) whose parent
-    takes a temporary folder (see :func:`write_results`). Nothing is left behind.
+    The folder must be named (an empty name is refused: it would mean the current
+    folder), be a folder (or not exist yet, under a folder) whose parent takes a
+    temporary folder (see :func:`write_results`); ``~`` is expanded. Nothing is left
+    behind; staging folders that interrupted earlier writes left beside it (of processes
+    that are gone) are removed.
     """
+    if not str(out_dir).strip():
+        raise ValueError(f"results folder {str(out_dir)!r} is empty; name a folder "
+                         "(e.g. data/results)")
     out_dir = Path(out_dir).expanduser().absolute()
     if out_dir.exists() and not out_dir.is_dir():
         raise ValueError(f"results folder {out_dir} exists and is not a folder")
@@ -36,6 +44,10 @@ def check_out_dir(out_dir) -> Path:
         existing = existing.parent
     if not existing.is_dir():
         raise ValueError(f"results folder {out_dir} cannot be created: {existing} is not a folder")
+    if out_dir.parent.is_dir():
+        prefix = f".{out_dir.name}.new-"
+        remove_litter(out_dir.parent, f"{glob.escape(prefix)}*", lambda name: _staging_pid(
+            name[len(prefix):]))
     try:
         Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.check-", dir=existing)).rmdir()
         if out_dir.exists():
@@ -43,6 +55,12 @@ def check_out_dir(out_dir) -> Path:
     except OSError as error:
         raise ValueError(f"results folder {out_dir} is not writable: {error}") from None
     return out_dir
+
+
+def _staging_pid(tail: str):
+    """The process id in the tail ``PID-XXXXXXXX`` of a staging folder's name."""
+    pid = tail.split("-", 1)[0]
+    return int(pid) if pid.isdigit() and "-" in tail else None
 
 
 def check_out_option(parser, out_dir) -> Path:
@@ -60,10 +78,12 @@ def write_results(out_dir, writers: dict[str, Writer]) -> list[Path]:
     ``writers`` maps each file name to a function writing that file at the
     path it is given. All are written into a temporary folder next to
     ``out_dir`` (same file system); only when every one has succeeded are
-    they moved into ``out_dir``, with interrupts held off while they move. If
-    any writer fails (disk full, file-size limit, an error, Ctrl-C), the
-    temporary folder is removed and ``out_dir`` keeps its previous files byte
-    for byte. Files of ``out_dir`` not in the set are left as they are.
+    they moved into ``out_dir``, all of them or none
+    (:func:`robot.files.replace_all`, interrupts held off). If any writer fails
+    (disk full, file-size limit, an error, Ctrl-C) or any target cannot be
+    replaced (an immutable file), the temporary folder is removed and ``out_dir``
+    keeps its previous files byte for byte. Files of ``out_dir`` not in the set
+    are left as they are.
     """
     if not writers:
         raise ValueError("no result files to write")
@@ -72,20 +92,16 @@ def write_results(out_dir, writers: dict[str, Writer]) -> list[Path]:
             raise ValueError(f"result file name {name!r} must be a plain file name")
     out_dir = check_out_dir(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.new-", dir=out_dir.parent))
+    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.new-{os.getpid()}-",
+                                    dir=out_dir.parent))
     try:
         for name, write in writers.items():
             write(staging / name)
             if not (staging / name).is_file():
                 raise RuntimeError(f"the writer of {name} wrote no file")
         out_dir.mkdir(exist_ok=True)
-        held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
-        previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
-        try:
-            for name in writers:
-                os.replace(staging / name, out_dir / name)
-        finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        (staging / ".aside").mkdir()
+        replace_all([(staging / name, out_dir / name) for name in writers], staging / ".aside")
     finally:
         shutil.rmtree(staging, ignore_errors=True)
     return [out_dir / name for name in writers]

@@ -13,7 +13,7 @@ import pytest
 from replication import reproduce as rp
 from replication.__main__ import main
 from replication.compute import use_scheduler
-from replication.output import write_results
+from replication.output import check_out_dir, write_results
 from replication.reproduce import RESULTS_DIR, reproduce
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -123,6 +123,8 @@ def reproduce_in_subprocess(out, set_up, writers):
     after the imports."""
     script = "\n".join([
         "import os, resource, signal",
+        # Ctrl-C raises KeyboardInterrupt even when this test run ignores SIGINT (nohup, &)
+        "signal.signal(signal.SIGINT, signal.default_int_handler)",
         "from replication import reproduce",
         f"reproduce.results_set = lambda **_: {writers}",
         "from replication.__main__ import main",
@@ -147,7 +149,7 @@ def test_a_full_disk_leaves_the_previous_set(previous):
     assert_unchanged(out, files)
 
 
-@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL])
+@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL, signal.SIGTERM, signal.SIGHUP])
 def test_an_interrupted_run_leaves_the_previous_set(previous, how):
     out, files = previous
     run = reproduce_in_subprocess(
@@ -156,11 +158,22 @@ def test_an_interrupted_run_leaves_the_previous_set(previous, how):
         f'"fig6.png": lambda p: (p.write_bytes(b"half"), os.kill(os.getpid(), {int(how)}))}}',
     )
     assert run.returncode != 0
-    if how == signal.SIGKILL:  # no clean-up possible: the staging folder stays, hidden
-        for staging in out.parent.glob(".results.new-*"):
-            for path in staging.iterdir():
-                path.unlink()
-            staging.rmdir()
+    if how != signal.SIGINT:  # no clean-up possible: the staging folder stays, hidden, ...
+        assert list(out.parent.glob(".results.new-*"))
+        check_out_dir(out)  # ... until the next run's check of the folder removes it
+    assert_unchanged(out, files)
+
+
+def test_an_interrupted_run_under_an_ignored_sigint_still_leaves_the_previous_set(previous):
+    out, files = previous
+    ignoring = signal.signal(signal.SIGINT, signal.SIG_IGN)  # as under nohup or `make test &`
+    try:
+        run = reproduce_in_subprocess(
+            out, "", '{"table1.csv": lambda p: p.write_bytes(b"new\\n"), '
+                     '"fig6.png": lambda p: os.kill(os.getpid(), signal.SIGINT)}')
+    finally:
+        signal.signal(signal.SIGINT, ignoring)
+    assert run.returncode != 0 and "KeyboardInterrupt" in run.stderr
     assert_unchanged(out, files)
 
 
