@@ -6,7 +6,7 @@ import argparse
 import math
 import sys
 
-from replication.compute import connect, use_scheduler
+from replication.compute import check_scheduler_option
 from replication.experiments import GENERATION_SEEDS
 from replication.output import check_out_option
 from replication.reproduce import RESULTS_DIR, reproduce
@@ -30,12 +30,7 @@ def main(argv=None):
     if args.seeds < 1:
         parser.error(f"--seeds must be at least 1; got {args.seeds}")
     out = check_out_option(parser, args.out)  # both checked before any computing
-    try:
-        if args.scheduler:
-            use_scheduler(args.scheduler)
-        connect()
-    except (ConnectionError, ValueError) as error:
-        parser.error(f"--scheduler: {error}")
+    check_scheduler_option(parser, args.scheduler)
     for path in reproduce(out, renders=not args.no_renders, progress=sys.stderr.isatty(),
                           seeds=tuple(range(args.seeds))):
         print(path)
@@ -76,13 +71,16 @@ def instruct_command(args, parser):
     from replication.instructions import NoEffectModelError, instruct_once, write_results
 
     if args.write:
-        for path in write_results(check_out_option(parser, args.out)):  # checked first
+        out = check_out_option(parser, args.out)  # both checked before any computing
+        check_scheduler_option(parser)
+        for path in write_results(out):
             print(path)
         return 0
     if not args.text:
         parser.error("give an instruction in quotes, or --write")
     if args.start is not None and not all(map(math.isfinite, args.start)):
         parser.error(f"--from needs two finite coefficients; got {args.start}")
+    check_scheduler_option(parser)
     try:
         print(instruct_once(args.text, args.scenario, args.start, args.regressor,
                             args.effect_model))

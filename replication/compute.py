@@ -58,7 +58,7 @@ CACHE_TAG = ("Signature: 8a477f597d28d172789f06886806bc55\n"
 N_JOBS = 2
 #: Files whose content is part of every key: the pinned library versions.
 ENVIRONMENT_FILES = (ROOT / "requirements.txt",)
-#: Seconds to wait for a Dask scheduler before giving up.
+#: Seconds to wait for a Dask scheduler (connection and handshake) before giving up.
 CONNECT_TIMEOUT = 10
 
 #: joblib's bookkeeping messages (a function's cache cleared, slow argument persistence)
@@ -422,8 +422,9 @@ def use_scheduler(address: str | None) -> None:
 def connect():
     """The Dask client of the configured scheduler, connected now; ``None`` if none is set.
 
-    A ``ConnectionError`` naming the address if it cannot be reached, a
-    ``ValueError`` if it is malformed.
+    A ``ConnectionError`` naming the address if it cannot be reached or is not a Dask
+    scheduler (a bounded handshake, :func:`_handshake`), a ``ValueError`` if it is
+    malformed.
     """
     return None if _scheduler is None else _client(_scheduler)
 
@@ -449,11 +450,74 @@ def _check_address(address: str) -> None:
                          "expected e.g. 'tcp://host:8786'") from None
 
 
+def _handshake(address: str, timeout: float) -> None:
+    """A ``ConnectionError`` naming ``address`` unless a Dask scheduler answers there within
+    ``timeout`` seconds, connection and handshake included.
+
+    Asked before a ``Client`` is made: a ``Client`` waits without bound for the
+    handshake of a server that accepts the connection but is not a scheduler (an HTTP
+    server, such as the dashboard's port), and fails deep inside on one that answers
+    garbage ("Unable to allocate 3.07 EiB"), then waits 20 s more when it is deleted.
+    Run on a thread of its own, so that it works also where an event loop is running
+    (a notebook).
+    """
+    import asyncio
+    from concurrent.futures import ThreadPoolExecutor
+
+    from distributed.comm import connect as open_comm
+
+    async def identity():
+        comm = await open_comm(address, timeout=timeout)
+        try:
+            await comm.write({"op": "identity", "reply": True})
+            return await comm.read()
+        finally:
+            comm.abort()
+
+    async def bounded():
+        return await asyncio.wait_for(identity(), timeout)
+
+    with ThreadPoolExecutor(1) as pool:
+        try:
+            reply = pool.submit(asyncio.run, bounded()).result()
+        except TimeoutError:
+            raise ConnectionError(f"cannot reach the Dask scheduler at {address!r} (set by "
+                                  f"--scheduler, MIMESIS_SCHEDULER or use_scheduler): no Dask "
+                                  f"handshake within {timeout} s (is it the dashboard's port? "
+                                  "the scheduler's is 8786 by default)") from None
+        except OSError as error:
+            raise ConnectionError(f"cannot reach the Dask scheduler at {address!r} (set by "
+                                  f"--scheduler, MIMESIS_SCHEDULER or use_scheduler): "
+                                  f"{error}") from None
+        except Exception as error:  # noqa: BLE001 (whatever a server that is not Dask causes)
+            reply = error
+    if not (isinstance(reply, dict) and reply.get("type") == "Scheduler"):
+        detail = (f"{type(reply).__name__}: {reply}" if isinstance(reply, Exception)
+                  else f"it answered {reply!r:.80}")
+        raise ConnectionError(f"the server at {address!r} (set by --scheduler, "
+                              f"MIMESIS_SCHEDULER or use_scheduler) is not a Dask scheduler: "
+                              f"{detail}; expected e.g. 'tcp://host:8786'")
+
+
+def check_scheduler_option(parser, address=None) -> None:
+    """A command line's scheduler, checked before any computing: ``address`` (its
+    ``--scheduler``, if given) is used, then the configured scheduler (or
+    ``MIMESIS_SCHEDULER``) is connected to; one that is malformed, unreachable or not
+    Dask is a usage error of the ``argparse`` ``parser`` (exit 2) naming it."""
+    try:
+        if address:
+            use_scheduler(address)
+        connect()
+    except (ConnectionError, TypeError, ValueError) as error:
+        parser.error(f"--scheduler (or MIMESIS_SCHEDULER): {error}")
+
+
 def _client(address: str):
     if address not in _clients:
         from distributed import Client
 
         _check_address(address)
+        _handshake(address, CONNECT_TIMEOUT)
         try:
             _clients[address] = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
         except (OSError, TimeoutError, ValueError) as error:

@@ -1,5 +1,6 @@
 """The results cache and the sweep runner (replication.compute)."""
 
+import contextlib
 import importlib
 import os
 import re
@@ -162,6 +163,61 @@ def test_bad_scheduler_address_is_a_clear_error(cache, monkeypatch):
         parallel_map(power, [(1, 1), (2, 2)], desc="unreachable")
     with pytest.raises(TypeError, match="8786"):
         use_scheduler(8786)
+
+
+def _loopback_server(answer):
+    """A loopback TCP server answering every connection with ``answer`` (bytes; ``None``:
+    silence), on a daemon thread; returns its ``tcp://`` address."""
+    import socket
+    import threading
+
+    server = socket.create_server(("127.0.0.1", 0))
+    held = []
+
+    def serve():
+        while True:
+            connection, _ = server.accept()
+            held.append(connection)
+            if answer is not None:
+                with contextlib.suppress(OSError):
+                    connection.recv(4096)
+                    connection.sendall(answer)
+
+    threading.Thread(target=serve, daemon=True).start()
+    return f"tcp://127.0.0.1:{server.getsockname()[1]}"
+
+
+@pytest.mark.parametrize("answer, reason", [
+    (None, r"no Dask handshake within 1 s .*dashboard"),  # accepts, then says nothing
+    (b"HTTP/1.0 400 Bad request\r\n\r\n", r"no Dask handshake|is not a Dask scheduler"),
+    (bytes(range(256)) * 8, r"is not a Dask scheduler"),  # garbage ("3.07 EiB")
+])
+def test_a_server_that_is_not_dask_is_named_within_the_timeout(cache, monkeypatch, answer,
+                                                                reason):
+    import threading
+
+    import distributed
+
+    monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
+    monkeypatch.setattr(distributed, "Client", lambda *a, **k: pytest.fail("a Client was made"))
+    address = _loopback_server(answer)
+    use_scheduler(address)
+    raised = []
+    asking = threading.Thread(target=lambda: raised.append(pytest.raises(ConnectionError,
+                                                                         connect)))
+    asking.start()
+    asking.join(60)  # a bound, not a timing: the handshake gives up after CONNECT_TIMEOUT
+    assert not asking.is_alive(), f"connecting to {address} hangs"
+    assert raised and re.search(reason, str(raised[0].value)), raised
+    assert repr(address) in str(raised[0].value)
+
+
+def test_a_real_scheduler_passes_the_handshake(cache):
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster:
+        compute._handshake(cluster.scheduler_address, 5)
 
 
 @pytest.mark.parametrize("address, reason", [

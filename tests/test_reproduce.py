@@ -185,3 +185,33 @@ def test_instruct_refuses_a_start_that_is_not_finite_before_computing(monkeypatc
     assert stop.value.code == 2
     assert ("error: --from needs two finite coefficients; got [nan, 0.5]"
             in capsys.readouterr().err)
+
+
+@pytest.mark.parametrize("command, computing", [
+    ("replication.instruct", "write_results"),
+    ("replication.inamura.__main__", "write"),
+    ("replication.inamura.generation_study", "load_split"),
+    ("replication.inamura.development_study", "run"),
+])
+def test_every_command_checks_the_scheduler_before_computing(command, computing, tmp_path,
+                                                             monkeypatch, capsys):
+    import importlib
+
+    from replication import compute
+
+    module = importlib.import_module("replication.instructions" if command ==
+                                     "replication.instruct" else command)
+    monkeypatch.setattr(module, computing, lambda *a, **k: pytest.fail("computed"))
+    monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
+    use_scheduler("tcp://127.0.0.1:9")  # as MIMESIS_SCHEDULER sets it: nothing listens there
+    try:
+        with pytest.raises(SystemExit) as stop:
+            if command == "replication.instruct":
+                main(["instruct", "--write", "--out", str(tmp_path)])
+            else:
+                module.main(["--out", str(tmp_path)])
+    finally:
+        use_scheduler(None)
+    assert stop.value.code == 2
+    error = capsys.readouterr().err
+    assert "MIMESIS_SCHEDULER" in error and "tcp://127.0.0.1:9" in error, error

@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from replication.compute import check_scheduler_option
 from replication.inamura.nodes import node_errors, swing_elements
 from replication.inamura.paper import paper_table1
 from replication.inamura.recognition import leave_one_out
@@ -30,13 +31,17 @@ VARIANTS = (("discrete", "observed"), ("discrete", "known"), ("continuous", "non
 def parse_out(argv, prog, description) -> Path:
     """The checked ``--out DIR`` (default :data:`RESULTS_DIR`) of a command line ``argv``.
 
-    ``--help`` prints the usage; a folder results cannot be written to is a usage
-    error (exit 2) naming it, before any computing (:func:`check_out_option`).
+    ``--help`` prints the usage; a folder results cannot be written to, or a
+    ``MIMESIS_SCHEDULER`` that is malformed, unreachable or not Dask, is a usage error
+    (exit 2) naming it, before any computing (:func:`check_out_option`,
+    :func:`~replication.compute.check_scheduler_option`).
     """
     parser = argparse.ArgumentParser(prog=prog, description=description)
     parser.add_argument("--out", default=RESULTS_DIR, metavar="DIR",
                         help=f"output directory (default {RESULTS_DIR})")
-    return check_out_option(parser, parser.parse_args(argv).out)
+    out = check_out_option(parser, parser.parse_args(argv).out)
+    check_scheduler_option(parser)
+    return out
 
 
 def fold_rows(fold, paper=None, **extra):
