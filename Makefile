@@ -3,7 +3,7 @@
 #   make test   the whole test suite (ruff, the book, pytest with the browser check, nbval
 #               strict over the stored notebooks); installs Chromium first if it is missing
 # Both read and fill the results cache (.cache/, or $MIMESIS_CACHE if not empty); `make clean`
-# removes it.
+# removes what the cache made in it.
 # SCHEDULER=tcp://host:8786 runs the sweeps on that Dask scheduler instead of the local cores.
 PYTHON ?= python3.11
 VENV   := .venv
@@ -81,18 +81,12 @@ bench: $(READY)
 	$(BIN)/python -m bench
 
 # The built book and the results cache, whose path is read from the environment (never pasted
-# into the command). A folder is removed as the cache only if it is one: tagged by
-# replication.compute (CACHEDIR.TAG), or, a cache from before the tag, joblib's .gitignore and
-# locks/ beside folders only. Anything else is refused, and nothing is removed.
+# into the command). The cache is cleaned by replication.compute (clean-cache): only a folder
+# it tagged (CACHEDIR.TAG with its id), and in it only the files it made, each listed; any
+# other file is kept and named. A folder that is not a tagged cache is refused, and nothing
+# is removed (book/_build neither).
+HERE := $(dir $(abspath $(lastword $(MAKEFILE_LIST))))
 clean:
-	@cache="$${MIMESIS_CACHE:-.cache}"; \
-	if [ ! -e "$$cache" ] || \
-	        grep -qs '^# A results cache of replication.compute' "$$cache/CACHEDIR.TAG"; then :; \
-	elif [ -d "$$cache/locks" ] && grep -qs '^# Created by joblib' "$$cache/.gitignore" && \
-	        [ -z "$$(cd -- "$$cache" && find . -mindepth 1 -maxdepth 1 ! -type d ! -name .gitignore)" ]; \
-	        then :; \
-	else \
-	    echo "make clean: $$cache (MIMESIS_CACHE, or .cache when unset) is not a results" \
-	         "cache: nothing removed" >&2; exit 1; \
-	fi; \
-	echo "rm -rf book/_build $$cache"; rm -rf -- book/_build "$$cache"
+	@python=$(if $(wildcard $(HERE)$(BIN)/python),$(HERE)$(BIN)/python,$(PYTHON)); \
+	PYTHONPATH="$(HERE)" $$python -m replication.compute clean-cache "$${MIMESIS_CACHE:-.cache}" \
+	    && echo "rm -rf book/_build" && rm -rf -- book/_build

@@ -10,9 +10,12 @@ it; the others keep their results. This module's own source is in no key.
 Two processes asking for one result at once compute it once: the call holds a
 lock (a file in ``CACHE_DIR/locks``) while it is looked up and computed.
 ``CACHE_DIR`` is ``.cache/`` in the repository, or the environment variable
-``MIMESIS_CACHE`` if set and not empty (as in the Makefile). It is checked on first
-use (an error naming it if it is not a folder this process can write), and tagged as
-a results cache (``CACHEDIR.TAG``) if it is new: ``make clean`` removes only a cache.
+``MIMESIS_CACHE`` if set and not empty (as in the Makefile; ``~`` expanded). It is
+checked on first use (an error naming it if it is relative, among the repository's
+sources, or not a folder this process can write), and tagged as a results cache
+(``CACHEDIR.TAG`` with an id) if it is new: ``make clean`` (:func:`clean_cache`)
+removes only a tagged cache, and in it only the files the cache made. A stored
+result that cannot be read back is removed and computed again, with a warning.
 
 :func:`parallel_map` runs a list of jobs over both cores (joblib's ``loky``
 processes), or on a Dask cluster when a scheduler address is set
@@ -35,9 +38,11 @@ import importlib.util
 import inspect
 import logging
 import os
+import re
 import shutil
 import sys
 import sysconfig
+import uuid
 import warnings
 from pathlib import Path
 
@@ -46,14 +51,34 @@ from tqdm import tqdm
 
 ROOT = Path(__file__).resolve().parents[1]
 #: Where results are kept; ``make clean`` removes it. Override with ``MIMESIS_CACHE``
-#: (empty counts as unset).
-CACHE_DIR = Path(os.environ.get("MIMESIS_CACHE") or ROOT / ".cache")
-#: Written into a results cache this module creates: the Cache Directory Tagging
-#: Specification's tag (backup tools skip the folder), and ``make clean``'s proof that
-#: the folder holds results only.
-CACHE_TAG = ("Signature: 8a477f597d28d172789f06886806bc55\n"
-             "# A results cache of replication.compute: `make clean` removes this folder.\n"
-             "# For information about cache directory tags, see https://bford.info/cachedir/\n")
+#: (empty counts as unset; a leading ``~`` is expanded). Checked on first use
+#: (:func:`check_cache_location`).
+CACHE_DIR = Path(os.path.expanduser(os.environ.get("MIMESIS_CACHE") or "") or ROOT / ".cache")
+#: The head of the tag written into a results cache this module creates: the Cache
+#: Directory Tagging Specification's signature (backup tools skip the folder), and
+#: ``make clean``'s proof that the folder is a results cache, with the id line
+#: (:func:`cache_tag`) below it.
+CACHE_TAG_HEAD = ("Signature: 8a477f597d28d172789f06886806bc55\n"
+                  "# A results cache of replication.compute: `make clean` removes what it holds.\n"
+                  "# For information about cache directory tags, see https://bford.info/cachedir/\n")
+#: The tag this module wrote before it had an id line: replaced by one with an id.
+_OLD_CACHE_TAG = ("Signature: 8a477f597d28d172789f06886806bc55\n"
+                  "# A results cache of replication.compute: `make clean` removes this folder.\n"
+                  "# For information about cache directory tags, see https://bford.info/cachedir/\n")
+_TAG_ID = re.compile(r"# id: replication\.compute [0-9a-f]{32}\n")
+
+
+def cache_tag() -> str:
+    """A new cache's ``CACHEDIR.TAG``: :data:`CACHE_TAG_HEAD` and a random id line."""
+    return f"{CACHE_TAG_HEAD}# id: replication.compute {uuid.uuid4().hex}\n"
+
+
+def is_cache_tag(text: str) -> bool:
+    """Whether ``text`` is a tag this module wrote (:func:`cache_tag`)."""
+    return (text.startswith(CACHE_TAG_HEAD)
+            and _TAG_ID.fullmatch(text[len(CACHE_TAG_HEAD):]) is not None)
+
+
 #: Processes of the default (loky) backend: the machine has two cores.
 N_JOBS = 2
 #: Files whose content is part of every key: the pinned library versions.
@@ -163,8 +188,9 @@ def _hash_file(path: Path) -> str:
 def _data_files(path) -> list[Path]:
     path = Path(path)
     path = (path if path.is_absolute() else ROOT / path).resolve()
-    if path.is_dir():
-        return sorted(p for p in path.rglob("*") if p.is_file())
+    if path.is_dir():  # hidden files (an interrupted writer's .NAME.PID.tmp) are no data
+        return sorted(p for p in path.rglob("*") if p.is_file()
+                      and not any(n.startswith(".") for n in p.relative_to(path).parts))
     if not path.is_file():
         raise FileNotFoundError(f"cached(data=...): {path} does not exist")
     return [path]
@@ -245,26 +271,112 @@ def guard_notebook_cache(folder, root=ROOT) -> bool:
 # -------------------------------------------------------------------------- cache
 
 
+def check_cache_location(folder) -> Path:
+    """``folder`` as a results cache location; a ``ValueError`` saying why if it is refused.
+
+    Refused: a relative path (the notebooks run in ``notebooks/``, the commands in the
+    repository: one setting would make two caches), and a folder inside the repository
+    other than a hidden one (``.cache``): the entries (``func_code.py`` among them)
+    would land among the sources, where they would change the notebooks' stamp
+    (:func:`sources_stamp`) and be linted as code; also the repository itself or a
+    folder holding it.
+    """
+    folder = Path(folder)
+    where = f"the results cache {folder} (MIMESIS_CACHE, or .cache/ when unset)"
+    if not folder.is_absolute():
+        raise ValueError(f"{where} is a relative path: the notebooks run in notebooks/ and the "
+                         "commands in the repository, so it would be two caches; give an "
+                         f"absolute path (e.g. {ROOT / '.cache'})")
+    resolved, root = folder.resolve(), ROOT.resolve()
+    if root.is_relative_to(resolved):
+        raise ValueError(f"{where} is the repository or holds it: its entries would land "
+                         f"among the sources; use {ROOT / '.cache'} or a folder outside")
+    if resolved.is_relative_to(root) and not resolved.relative_to(root).parts[0].startswith("."):
+        raise ValueError(f"{where} is inside the repository's sources "
+                         f"({resolved.relative_to(root).parts[0]}/): its entries would land "
+                         f"among them; use {ROOT / '.cache'} or a folder outside")
+    return folder
+
+
 def _cache_dir() -> Path:
     """:data:`CACHE_DIR`, checked on its first use: created (and tagged) if missing or empty.
 
-    An ``OSError`` naming it (and ``MIMESIS_CACHE``) if it is not a folder this
-    process can write: a file, a read-only place, a path that cannot be created.
+    A ``ValueError`` if its location is refused (:func:`check_cache_location`); an
+    ``OSError`` naming it (and ``MIMESIS_CACHE``) if it is not a folder this process
+    can write: a file, a read-only place, a path that cannot be created. The tag of
+    an older cache of this module (without an id) is replaced by one with an id.
     """
     folder = Path(CACHE_DIR)
     if folder not in _checked_caches:
+        check_cache_location(folder)
         try:
             new = not folder.exists() or not any(folder.iterdir())
             folder.mkdir(parents=True, exist_ok=True)
             if not os.access(folder, os.W_OK | os.X_OK):
                 raise PermissionError("not writable")
-            if new:
-                (folder / "CACHEDIR.TAG").write_text(CACHE_TAG)
+            tag = folder / "CACHEDIR.TAG"
+            if new or (tag.is_file() and tag.read_text(errors="replace") == _OLD_CACHE_TAG):
+                tag.write_text(cache_tag())
         except OSError as error:
             raise OSError(f"the results cache {folder} (MIMESIS_CACHE, or .cache/ when unset) "
                           f"is not a folder this process can write: {error}") from None
         _checked_caches.add(folder)
     return folder
+
+
+#: What joblib writes for a cached function (``func_code.py``) and for each of its
+#: results (a folder named by a 32-digit hash holding these): what ``make clean`` removes.
+_ENTRY_FILES = ("output.pkl", "metadata.json")
+
+
+def _made_by_cache(relative: Path) -> bool:
+    """Whether the file at ``relative`` (to the cache folder) is one this module or joblib
+    writes there: the tag, joblib's ``.gitignore``, a lock, a function's code, a result."""
+    parts = relative.parts
+    if len(parts) == 1:
+        return parts[0] in ("CACHEDIR.TAG", ".gitignore")
+    if parts[0] == "locks":
+        return len(parts) == 2 and parts[1].endswith(".lock")
+    name = re.sub(r"\.thread-.*", "", parts[-1])  # joblib's file while it is being written
+    if name == "func_code.py":
+        return True
+    return (name in _ENTRY_FILES and len(parts) >= 3
+            and re.fullmatch(r"[0-9a-f]{32}", parts[-2]) is not None)
+
+
+def clean_cache(folder) -> tuple[list[Path], list[Path]]:
+    """Remove the results cache ``folder`` (``make clean``): only what it made, listed.
+
+    ``folder`` must hold a tag this module wrote (:func:`is_cache_tag`: the signature,
+    and an id line); anything else is a ``ValueError`` and nothing is removed. Then
+    every file of the cache (the tag, joblib's files, locks, results) is removed, and
+    the folders that become empty; any other file (a user's, say) is kept with the
+    folders above it. Returns (removed files, kept files). A missing folder: nothing.
+    """
+    folder = Path(folder)
+    if not folder.exists():
+        return [], []
+    tag = folder / "CACHEDIR.TAG"
+    if not (folder.is_dir() and not folder.is_symlink() and tag.is_file()
+            and is_cache_tag(tag.read_text(errors="replace"))):
+        raise ValueError(f"{folder} (MIMESIS_CACHE, or .cache when unset) is not a results "
+                         "cache (no CACHEDIR.TAG with replication.compute's id): nothing removed")
+    removed, kept = [], []
+    for path in sorted(folder.rglob("*")):
+        if path.is_symlink() or not path.is_dir():
+            (removed if not path.is_symlink() and _made_by_cache(path.relative_to(folder))
+             else kept).append(path)
+    for path in removed:
+        if path != tag:
+            path.unlink()
+    tag.unlink()  # last: an interrupted clean leaves a cache it can clean again
+    for path in sorted((p for p in folder.rglob("*") if p.is_dir() and not p.is_symlink()),
+                       key=lambda p: len(p.parts), reverse=True):
+        with contextlib.suppress(OSError):
+            path.rmdir()
+    with contextlib.suppress(OSError):
+        folder.rmdir()
+    return removed, kept
 
 
 def _module_name(function) -> str:
@@ -608,10 +720,26 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
 
 
 def main(argv=None) -> None:
-    """``python -m replication.compute guard-notebook-cache FOLDER`` (``make book``)."""
+    """``python -m replication.compute guard-notebook-cache FOLDER`` (``make book``) or
+    ``python -m replication.compute clean-cache FOLDER`` (``make clean``)."""
     argv = sys.argv[1:] if argv is None else argv
-    if len(argv) != 2 or argv[0] != "guard-notebook-cache":
-        sys.exit("usage: python -m replication.compute guard-notebook-cache FOLDER")
+    usage = ("usage: python -m replication.compute guard-notebook-cache FOLDER\n"
+             "       python -m replication.compute clean-cache FOLDER")
+    if len(argv) != 2 or argv[0] not in ("guard-notebook-cache", "clean-cache"):
+        sys.exit(usage)
+    if argv[0] == "clean-cache":
+        folder = Path(os.path.expanduser(argv[1]))
+        try:
+            removed, kept = clean_cache(folder)
+        except (OSError, ValueError) as error:
+            sys.exit(f"make clean: {error}")
+        tops = sorted({p.relative_to(folder).parts[0] for p in removed})
+        if removed:
+            print(f"make clean: removed {len(removed)} files of the results cache {folder}: "
+                  + ", ".join(tops))
+        for path in kept:
+            print(f"make clean: kept {path}: not made by the results cache")
+        return
     try:
         emptied = guard_notebook_cache(argv[1])
     except (OSError, ValueError) as error:

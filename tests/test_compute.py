@@ -88,6 +88,17 @@ def test_data_file_edit_recomputes(cache, tmp_path):
     assert len(CALLS) == 2
 
 
+def test_a_hidden_temporary_file_beside_the_data_is_no_part_of_the_key(cache, tmp_path):
+    data = tmp_path / "data"
+    data.mkdir()
+    (data / "walk_1.csv").write_text("time\n0\n")
+    key = compute.code_key(power, (), (data,))
+    (data / ".walk_1.csv.12345.tmp").write_text("half a recording")
+    assert compute.code_key(power, (), (data,)) == key
+    (data / "walk_2.csv").write_text("time\n0\n")
+    assert compute.code_key(power, (), (data,)) != key
+
+
 def test_unknown_dependency_is_named(cache):
     with pytest.raises(ValueError, match="h9_no_such_module"):
         cached(depends=("h9_no_such_module",))(power)(2)
@@ -342,8 +353,45 @@ def test_a_cache_that_cannot_be_written_is_named_before_anything_runs(tmp_path, 
 
 def test_a_new_cache_is_tagged_as_one(cache):
     cached()(power)(2)
-    assert (cache / "CACHEDIR.TAG").read_text() == compute.CACHE_TAG
-    assert compute.CACHE_TAG.startswith("Signature: 8a477f597d28d172789f06886806bc55\n")
+    tag = (cache / "CACHEDIR.TAG").read_text()
+    assert tag.startswith("Signature: 8a477f597d28d172789f06886806bc55\n")
+    assert compute.is_cache_tag(tag) and tag != compute.cache_tag(), "an id of its own"
+    assert not compute.is_cache_tag(compute.CACHE_TAG_HEAD), "the head alone is no tag"
+
+
+def test_an_older_cache_s_tag_gets_an_id(cache):
+    cache.mkdir()
+    (cache / "CACHEDIR.TAG").write_text(compute._OLD_CACHE_TAG)
+    (cache / "locks").mkdir()
+    cached()(power)(2)
+    assert compute.is_cache_tag((cache / "CACHEDIR.TAG").read_text())
+
+
+@pytest.mark.parametrize("where, reason", [
+    ("relative/cache", "is a relative path"),
+    ("~root-is-not-expanded-here/x", "is a relative path"),
+    (".", "is the repository or holds it"),
+    ("..", "is the repository or holds it"),
+    ("replication/cache", r"inside the repository's sources \(replication/\)"),
+    ("data", r"inside the repository's sources \(data/\)"),
+])
+def test_a_cache_among_the_sources_or_relative_is_refused(monkeypatch, where, reason):
+    folder = Path(where) if where.startswith(("relative", "~")) else compute.ROOT / where
+    monkeypatch.setattr(compute, "CACHE_DIR", folder)
+    CALLS.clear()
+    with pytest.raises(ValueError, match=rf"results cache .* {reason}"):
+        cached()(power)(2)
+    assert CALLS == [] and not (compute.ROOT / "replication" / "cache").exists()
+    compute.check_cache_location(compute.ROOT / ".cache")  # the default: accepted
+
+
+def test_a_cache_under_home_is_expanded(tmp_path):
+    env = {**os.environ, "MIMESIS_CACHE": "~/x", "HOME": str(tmp_path),
+           "PYTHONPATH": str(compute.ROOT)}
+    run = subprocess.run([sys.executable, "-c", "from replication import compute; "
+                          "print(compute.CACHE_DIR)"], env=env, capture_output=True, text=True,
+                         check=True)
+    assert run.stdout.strip() == str(tmp_path / "x")
 
 
 def _clean(folder, cache=None):
@@ -353,38 +401,49 @@ def _clean(folder, cache=None):
     if cache is not None:
         env["MIMESIS_CACHE"] = str(cache)
     return subprocess.run(["make", "-s", "-C", str(folder), "-f", str(compute.ROOT / "Makefile"),
-                           "clean"], env=env, capture_output=True, text=True)
+                           f"PYTHON={sys.executable}", "clean"], env=env, capture_output=True,
+                          text=True)
 
 
 @pytest.mark.skipif(shutil.which("make") is None, reason="no make")
-def test_make_clean_removes_a_results_cache_and_nothing_else(tmp_path, monkeypatch):
+def test_make_clean_removes_what_the_cache_made_and_nothing_else(tmp_path, monkeypatch):
     assert _clean(tmp_path).returncode == 0, "a fresh clone: nothing to remove"
     (tmp_path / "book" / "_build").mkdir(parents=True)
     home = tmp_path / "home"  # a folder once used as the cache: joblib's files beside others
     (home / "locks").mkdir(parents=True)
     (home / ".gitignore").write_text("# Created by joblib automatically.\n*\n")
     (home / "thesis.tex").write_text("years of it")
+    copied = tmp_path / "copied tag"  # the tag's text without an id of the cache's
+    copied.mkdir()
+    (copied / "CACHEDIR.TAG").write_text(compute._OLD_CACHE_TAG)
+    (copied / "notes.txt").write_text("mine")
     (tmp_path / "my").mkdir()
-    (tmp_path / "my cache").mkdir()
-    (tmp_path / "my cache" / "notes.txt").write_text("mine")
-    for folder in (home, tmp_path / "my cache", home / "thesis.tex"):
+    for folder in (home, copied, home / "thesis.tex"):
         run = _clean(tmp_path, folder)
         assert run.returncode != 0
         assert f"make clean: {folder} (MIMESIS_CACHE" in run.stderr
         assert "nothing removed" in run.stderr
-    assert (home / "thesis.tex").exists() and (tmp_path / "my cache" / "notes.txt").exists()
+    assert (home / "thesis.tex").exists() and (copied / "notes.txt").exists()
+    assert (home / "locks").is_dir() and (copied / "CACHEDIR.TAG").exists()
     assert (tmp_path / "my").exists() and (tmp_path / "book" / "_build").exists()
 
     tagged = tmp_path / "a cache;echo INJECT"
     monkeypatch.setattr(compute, "CACHE_DIR", tagged)
     cached()(power)(2)  # a cache as this module makes it
-    old = tmp_path / "old cache"  # a cache from before the tag
-    shutil.copytree(tagged, old)
-    (old / "CACHEDIR.TAG").unlink()
-    for folder in (old, tagged):
-        run = _clean(tmp_path, folder)
-        assert run.returncode == 0 and "INJECT" not in run.stdout.splitlines(), run.stderr
-        assert not folder.exists()
+    mixed = tmp_path / "mixed"  # a cache with a user's tree in it
+    shutil.copytree(tagged, mixed)
+    (mixed / "src" / "project").mkdir(parents=True)
+    (mixed / "src" / "project" / "main.c").write_text("int main(void) { return 0; }\n")
+    run = _clean(tmp_path, mixed)
+    assert run.returncode == 0, run.stderr
+    assert f"kept {mixed / 'src' / 'project' / 'main.c'}: not made by" in run.stdout
+    assert "CACHEDIR.TAG, locks" in run.stdout, "what it removes is listed"
+    assert sorted(str(p.relative_to(mixed)) for p in mixed.rglob("*")) == [
+        "src", "src/project", "src/project/main.c"]
+    (tmp_path / "book" / "_build").mkdir(parents=True, exist_ok=True)
+    run = _clean(tmp_path, tagged)
+    assert run.returncode == 0 and "INJECT" not in run.stdout.splitlines(), run.stderr
+    assert not tagged.exists()
     assert (tmp_path / "my").exists() and not (tmp_path / "book" / "_build").exists()
 
 
