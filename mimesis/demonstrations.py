@@ -86,15 +86,15 @@ def _data_dir(data_dir, regenerate=None):
     return data_dir
 
 
-def _read_rows(path):
-    """The CSV rows of ``path``; decoding and CSV errors name the file."""
+def read_rows(path, error=DemonstrationError):
+    """The CSV rows of ``path``; decoding and CSV errors raise ``error`` naming the file."""
     try:
         with open(path, newline="", encoding="utf-8") as f:
             return list(csv.reader(f))
     except UnicodeDecodeError as err:
-        raise DemonstrationError(f"{path}: not UTF-8 text ({err})") from None
+        raise error(f"{path}: not UTF-8 text ({err})") from None
     except csv.Error as err:
-        raise DemonstrationError(f"{path}: not a readable CSV file ({err})") from None
+        raise error(f"{path}: not a readable CSV file ({err})") from None
 
 
 def read_recording(path, joint_names, regenerate=None):
@@ -110,7 +110,7 @@ def read_recording(path, joint_names, regenerate=None):
     joint_names = _joint_names(joint_names)
     if not path.is_file():
         raise FileNotFoundError(f"no recording {path}{_hint(regenerate)}")
-    rows = _read_rows(path)
+    rows = read_rows(path)
     if not rows or not rows[0]:
         raise DemonstrationError(f"{path}: empty file, expected a header row")
     header, body = tuple(c.strip() for c in rows[0]), rows[1:]
@@ -208,7 +208,7 @@ def load_manifest(data_dir, regenerate=None):
     path = data_dir / MANIFEST
     if not path.is_file():
         raise FileNotFoundError(f"no manifest {path}{_hint(regenerate)}")
-    rows = _read_rows(path)
+    rows = read_rows(path)
     columns = tuple(rows[0]) if rows else ()
     if columns != MANIFEST_COLUMNS:
         raise DemonstrationError(

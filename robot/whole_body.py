@@ -35,17 +35,21 @@ rotation), negative ``shoulder_pitch`` raises the arm forward.
 
 Every file is checked against the joint limits when written and when read
 (:func:`read_recording`); a value beyond every limit is reported with the hint
-that the file may hold degrees.
+that the file may hold degrees. The recordings are read against the manifest,
+as the arm demonstrations are (:func:`load_manifest`: no row twice, none missing,
+none foreign, every parse error naming the file), and against the side each
+behaviour favours (:func:`check_sides`: left and right columns exchanged under a
+correct header are caught).
 """
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from mimesis.demonstrations import read_rows
 from robot.demonstrator import check_repetition, generator_main, via_path
 from robot.files import check_angles, check_out_dir, csv_text, recording_text, write_files
 
@@ -346,6 +350,7 @@ def generate(out_dir=DATA_DIR):
             angles = record(performance, limits)
             check_angles(angles, *limits, WHOLE_BODY_JOINTS, f"{behaviour} repetition {r}",
                          RecordingError)
+            check_sides(behaviour, angles, f"{behaviour} repetition {r}")
             name = file_name(behaviour, r)
             texts[name] = recording_text(performance.times, angles, WHOLE_BODY_JOINTS, DECIMALS)
             manifest.append((name, behaviour, role(behaviour), str(r), str(len(angles)),
@@ -369,8 +374,7 @@ def read_recording(path, frames=None, limits=None):
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"no recording {path}; regenerate it with `{REGENERATE}`")
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
+    rows = read_rows(path, RecordingError)
     expected = ("time",) + WHOLE_BODY_JOINTS
     if not rows or tuple(c.strip() for c in rows[0]) != expected:
         header = rows[0] if rows else []
@@ -407,24 +411,109 @@ def read_recording(path, frames=None, limits=None):
     return times, values[:, 1:]
 
 
+def _manifest_int(path, line, column, cell, lowest):
+    try:
+        value = int(cell)
+    except ValueError:
+        value = None
+    if value is None or value < lowest:
+        raise RecordingError(f"{path}, line {line}: {column} {cell!r} is not an integer "
+                             f">= {lowest}")
+    return value
+
+
 def load_manifest(data_dir=None):
-    """The manifest's rows as dicts (``repetition`` and ``frames`` as int)."""
+    """The manifest's rows as dicts (``repetition``, ``frames`` and ``seed`` as int), checked.
+
+    Raises :class:`RecordingError` naming the file (and the line) for what does not
+    decode as UTF-8 CSV, other columns, a short or long row, a value that is not
+    an integer (``frames`` at least 2), an unknown behaviour or a wrong role, a
+    ``file`` that is not ``<behaviour>_rep<NN>.csv`` (no path: ``../x`` is refused),
+    a file or a repetition listed twice, a behaviour without its repetitions
+    1..:data:`N_REPETITIONS`, and a recording in the folder that it does not list.
+    """
     data_dir = DATA_DIR if data_dir is None else Path(data_dir)
     path = data_dir / MANIFEST
     if not path.is_file():
         raise FileNotFoundError(f"no manifest {path}; regenerate it with `{REGENERATE}`")
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows or tuple(rows[0]) != MANIFEST_COLUMNS:
-        raise RecordingError(f"{path}: columns {list(rows[0]) if rows else []} do not match "
+    lines = read_rows(path, RecordingError)
+    if not lines or tuple(lines[0]) != MANIFEST_COLUMNS:
+        raise RecordingError(f"{path}: columns {lines[0] if lines else []} do not match "
                              f"{list(MANIFEST_COLUMNS)}")
-    for row in rows:
-        row["repetition"], row["frames"] = int(row["repetition"]), int(row["frames"])
+    rows, seen = [], {}
+    for line, cells in enumerate(lines[1:], start=2):
+        if len(cells) != len(MANIFEST_COLUMNS):
+            raise RecordingError(f"{path}, line {line}: {len(cells)} fields, expected "
+                                 f"{len(MANIFEST_COLUMNS)} ({','.join(MANIFEST_COLUMNS)})")
+        row = dict(zip(MANIFEST_COLUMNS, cells, strict=True))
+        if row["behaviour"] not in ALL_BEHAVIOURS:
+            raise RecordingError(f"{path}, line {line}: unknown behaviour {row['behaviour']!r}; "
+                                 f"expected one of {ALL_BEHAVIOURS}")
+        row["repetition"] = _manifest_int(path, line, "repetition", row["repetition"], 1)
+        row["frames"] = _manifest_int(path, line, "frames", row["frames"], 2)
+        row["seed"] = _manifest_int(path, line, "seed", row["seed"], 0)
+        expected = file_name(row["behaviour"], row["repetition"])
+        if row["file"] != expected or row["role"] != role(row["behaviour"]):
+            raise RecordingError(f"{path}, line {line}: {row['file']!r} ({row['role']}) is "
+                                 f"listed as {row['behaviour']} repetition {row['repetition']}, "
+                                 f"whose file is {expected!r} ({role(row['behaviour'])})")
+        if row["file"] in seen:
+            raise RecordingError(f"{path}, line {line}: {row['file']!r} is listed twice "
+                                 f"(first on line {seen[row['file']]})")
+        seen[row["file"]] = line
+        rows.append(row)
+    for behaviour in {r["behaviour"] for r in rows}:
+        repetitions = sorted(r["repetition"] for r in rows if r["behaviour"] == behaviour)
+        if repetitions != list(range(1, N_REPETITIONS + 1)):
+            missing = sorted(set(range(1, N_REPETITIONS + 1)) - set(repetitions))
+            raise RecordingError(f"{path}: {behaviour!r} has repetitions {repetitions}, expected "
+                                 f"1..{N_REPETITIONS} (missing {missing}); regenerate with "
+                                 f"`{REGENERATE}`")
+    unlisted = sorted(p.name for p in data_dir.glob("*.csv") if p.name not in {*seen, MANIFEST})
+    if unlisted:
+        raise RecordingError(f"{data_dir}: recording(s) without a manifest entry: {unlisted}")
     return rows
 
 
+#: The side each behaviour favours, as its key poses make it (:data:`BEHAVIOURS`), and how
+#: that shows in a recording: ``(name, joint, statistic)`` with ``range`` (the right
+#: ``joint`` moves over a wider range than the left) or ``lead`` (over the first quarter
+#: of the frames the left ``joint`` is lower on average than the right: the left knee
+#: flexes first). A recording whose left and right columns are exchanged under a correct
+#: header reverses the sign (:func:`check_sides`).
+SIDES = {
+    "swing": ("a right forehand", "shoulder_yaw", "range"),
+    "kick": ("a right-leg kick", "knee", "range"),
+    "walk": ("led by the left leg", "knee", "lead"),
+    "back": ("led by the left leg", "knee", "lead"),
+    "step": ("led by the left leg", "knee", "lead"),
+}
+
+
+def check_sides(behaviour, angles, where):
+    """A :class:`RecordingError` naming ``where`` if ``angles`` ``(T, 20)`` of ``behaviour``
+    favour the other side than its key poses do (:data:`SIDES`): left and right exchanged."""
+    if behaviour not in SIDES:
+        return
+    story, joint, statistic = SIDES[behaviour]
+    left, right = (angles[:, WHOLE_BODY_JOINTS.index(f"{s}_{joint}")] for s in "lr")
+    if statistic == "range":
+        margin, text = np.ptp(right) - np.ptp(left), "moves over a wider range than"
+    else:
+        quarter = max(len(angles) // 4, 1)
+        margin, text = np.mean(right[:quarter] - left[:quarter]), "flexes before"
+    if not margin > 0:
+        raise RecordingError(f"{where}: {behaviour} is {story}, but l_{joint} {text} r_{joint} "
+                             f"(by {-margin:.3f} rad): are the left and right columns "
+                             "exchanged?")
+
+
 def load_behaviour(behaviour, data_dir=None):
-    """The recordings of ``behaviour``, ``[(T_k, 20) radians, ...]`` in repetition order."""
+    """The recordings of ``behaviour``, ``[(T_k, 20) radians, ...]`` in repetition order.
+
+    The manifest is checked (:func:`load_manifest`), every recording against its row
+    (:func:`read_recording`) and its sides (:func:`check_sides`).
+    """
     if behaviour not in ALL_BEHAVIOURS:
         raise ValueError(f"unknown behaviour {behaviour!r}; expected one of {ALL_BEHAVIOURS}")
     data_dir = DATA_DIR if data_dir is None else Path(data_dir)
@@ -433,7 +522,12 @@ def load_behaviour(behaviour, data_dir=None):
                   key=lambda r: r["repetition"])
     if not rows:
         raise RecordingError(f"{data_dir / MANIFEST}: no recordings of {behaviour!r}")
-    return [read_recording(data_dir / r["file"], r["frames"], limits)[1] for r in rows]
+    recordings = []
+    for r in rows:
+        angles = read_recording(data_dir / r["file"], r["frames"], limits)[1]
+        check_sides(behaviour, angles, data_dir / r["file"])
+        recordings.append(angles)
+    return recordings
 
 
 def load_all(behaviours=ALL_BEHAVIOURS, data_dir=None):

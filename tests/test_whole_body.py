@@ -1,5 +1,8 @@
 """The synthetic whole-body performer: reproducible, within the iCub's limits, bad files named."""
 
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -127,3 +130,70 @@ def test_a_recording_of_one_frame_is_named(tmp_path):
 def test_a_repetition_that_is_not_1_to_10_is_named(repetition):
     with pytest.raises(ValueError, match=rf"in 1\.\.10; got {repetition!r}$"):
         wb.perform("walk", repetition)
+
+
+@pytest.fixture
+def data_copy(tmp_path):
+    import shutil
+
+    return Path(shutil.copytree(wb.DATA_DIR, tmp_path / "whole_body"))
+
+
+def _edit_manifest(folder, edit):
+    path = folder / wb.MANIFEST
+    lines = path.read_text().splitlines(keepends=True)
+    path.write_text("".join(edit(lines)))
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda lines: lines + [lines[5]], r"line 82: 'swing_rep05\.csv' is listed twice \(first on "
+                                       r"line 6\)"),
+    (lambda lines: lines[:5] + lines[6:],
+     r"'swing' has repetitions \[1, 2, 3, 4, 6, .*missing \[5\]"),
+    (lambda lines: [lines[0], lines[1].replace("swing_rep01", "../whole_body/swing_rep01"),
+                    *lines[2:]], r"line 2: '\.\./whole_body/swing_rep01\.csv' \(known\) is listed"),
+    (lambda lines: [lines[0], lines[1].replace(",106,", ",abc,"), *lines[2:]],
+     r"line 2: frames 'abc' is not an integer >= 2"),
+    (lambda lines: [lines[0], lines[1].rsplit(",", 2)[0] + "\n", *lines[2:]],
+     r"line 2: 5 fields, expected 7"),
+    (lambda lines: [lines[0], lines[1].replace("swing,known", "swim,known"), *lines[2:]],
+     r"line 2: unknown behaviour 'swim'"),
+])
+def test_a_manifest_that_does_not_list_the_recordings_is_named(data_copy, edit, message):
+    _edit_manifest(data_copy, edit)
+    with pytest.raises(wb.RecordingError, match=rf"{re.escape(str(data_copy))}.*{message}"):
+        wb.load_behaviour("swing", data_copy)
+
+
+def test_a_recording_the_manifest_does_not_list_is_named(data_copy):
+    (data_copy / "swing_rep11.csv").write_bytes((data_copy / "swing_rep10.csv").read_bytes())
+    with pytest.raises(wb.RecordingError, match=r"without a manifest entry: \['swing_rep11"):
+        wb.load_behaviour("walk", data_copy)
+
+
+@pytest.mark.parametrize("name", [wb.MANIFEST, "swing_rep03.csv"])
+def test_a_file_that_is_not_utf8_is_named(data_copy, name):
+    path = data_copy / name
+    path.write_bytes(path.read_bytes().replace(b"swing" if name == wb.MANIFEST else b"0.",
+                                               b"sw\xffng", 1))
+    with pytest.raises(wb.RecordingError, match=rf"{re.escape(str(path))}: not UTF-8 text"):
+        wb.load_behaviour("swing", data_copy)
+
+
+@pytest.mark.parametrize("behaviour", sorted(wb.SIDES))
+def test_left_and_right_exchanged_under_a_correct_header_are_named(data_copy, behaviour):
+    path = data_copy / wb.file_name(behaviour, 7)
+    lines = path.read_text().splitlines()
+    header = lines[0].split(",")
+    swap = [0] + [header.index(("r" if n[0] == "l" else "l") + n[1:]) for n in header[1:]]
+    mirrored = [lines[0]] + [",".join(np.array(line.split(","))[swap]) for line in lines[1:]]
+    path.write_text("\n".join(mirrored) + "\n")
+    with pytest.raises(wb.RecordingError, match=rf"{re.escape(str(path))}: {behaviour} is .* "
+                                                r"left and right columns exchanged"):
+        wb.load_behaviour(behaviour, data_copy)
+
+
+def test_the_committed_recordings_pass_the_side_check():
+    for behaviour in wb.SIDES:
+        for r, angles in enumerate(wb.load_behaviour(behaviour), start=1):
+            wb.check_sides(behaviour, angles, f"{behaviour} {r}")  # raises if exchanged
