@@ -8,8 +8,9 @@ import sys
 
 from replication.compute import check_scheduler_option
 from replication.experiments import GENERATION_SEEDS
-from replication.output import check_out_option
+from replication.output import check_data_option, check_out_option
 from replication.reproduce import RESULTS_DIR, reproduce
+from robot.demonstrations import load_manifest
 
 
 def main(argv=None):
@@ -29,8 +30,9 @@ def main(argv=None):
         return instruct_command(args, instruct)
     if args.seeds < 1:
         parser.error(f"--seeds must be at least 1; got {args.seeds}")
-    out = check_out_option(parser, args.out)  # both checked before any computing
+    out = check_out_option(parser, args.out)  # all checked before any computing
     check_scheduler_option(parser, args.scheduler)
+    check_data_option(parser, load_manifest)
     for path in reproduce(out, renders=not args.no_renders, progress=sys.stderr.isatty(),
                           seeds=tuple(range(args.seeds))):
         print(path)
@@ -71,8 +73,9 @@ def instruct_command(args, parser):
     from replication.instructions import NoEffectModelError, instruct_once, write_results
 
     if args.write:
-        out = check_out_option(parser, args.out)  # both checked before any computing
+        out = check_out_option(parser, args.out)  # all checked before any computing
         check_scheduler_option(parser)
+        check_data_option(parser, load_manifest)
         for path in write_results(out):
             print(path)
         return 0

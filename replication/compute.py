@@ -192,7 +192,9 @@ def _data_files(path) -> list[Path]:
         return sorted(p for p in path.rglob("*") if p.is_file()
                       and not any(n.startswith(".") for n in p.relative_to(path).parts))
     if not path.is_file():
-        raise FileNotFoundError(f"cached(data=...): {path} does not exist")
+        raise FileNotFoundError(f"cached(data=...): {path} does not exist (the data a result "
+                                "is computed from; data/README.md names the commands that "
+                                "regenerate them)")
     return [path]
 
 

@@ -72,6 +72,17 @@ def check_out_option(parser, out_dir) -> Path:
         parser.error(f"--out: {error}")
 
 
+def check_data_option(parser, load_manifest) -> None:
+    """The data a command line reads, checked before any computing: ``load_manifest()``
+    (a dataset's manifest reader, e.g. :func:`robot.demonstrations.load_manifest`) must
+    succeed; if the data are missing or malformed, the ``argparse`` ``parser`` exits 1
+    with the reader's message (which names the file and the command regenerating it)."""
+    try:
+        load_manifest()
+    except (OSError, ValueError) as error:
+        parser.exit(1, f"{parser.prog}: error: {error}\n")
+
+
 def write_results(out_dir, writers: dict[str, Writer]) -> list[Path]:
     """Write a set of result files into ``out_dir``, whole or not at all; returns their paths.
 

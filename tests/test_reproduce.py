@@ -215,3 +215,30 @@ def test_every_command_checks_the_scheduler_before_computing(command, computing,
     assert stop.value.code == 2
     error = capsys.readouterr().err
     assert "MIMESIS_SCHEDULER" in error and "tcp://127.0.0.1:9" in error, error
+
+
+@pytest.mark.parametrize("argv, dataset, regenerate", [
+    (["reproduce"], "robot.demonstrations", "python -m robot.demonstrator"),
+    (["instruct", "--write"], "robot.demonstrations", "python -m robot.demonstrator"),
+    ("replication.inamura.__main__", "robot.whole_body", "python -m robot.whole_body"),
+])
+def test_missing_data_are_named_with_their_command_before_computing(argv, dataset, regenerate,
+                                                                    tmp_path, monkeypatch,
+                                                                    capsys):
+    import importlib
+
+    import replication.instructions as instructions
+
+    monkeypatch.setattr(importlib.import_module(dataset), "DATA_DIR", tmp_path / "moved")
+    monkeypatch.setattr(rp, "results_set", lambda **_: pytest.fail("computed"))
+    monkeypatch.setattr(instructions, "write_results", lambda *a: pytest.fail("computed"))
+    with pytest.raises(SystemExit) as stop:
+        if isinstance(argv, list):
+            main([*argv, "--out", str(tmp_path / "out")])
+        else:
+            module = importlib.import_module(argv)
+            monkeypatch.setattr(module, "write", lambda *a: pytest.fail("computed"))
+            module.main(["--out", str(tmp_path / "out")])
+    error = capsys.readouterr().err
+    assert stop.value.code == 1 and str(tmp_path / "moved") in error, error
+    assert f"regenerate it with `{regenerate}`" in error

@@ -20,8 +20,14 @@ from replication.compute import check_scheduler_option
 from replication.inamura.nodes import node_errors, swing_elements
 from replication.inamura.paper import paper_table1
 from replication.inamura.recognition import leave_one_out
-from replication.output import check_out_dir, check_out_option, csv_writer, write_results
-from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all
+from replication.output import (
+    check_data_option,
+    check_out_dir,
+    check_out_option,
+    csv_writer,
+    write_results,
+)
+from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all, load_manifest
 
 RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results" / "inamura"
 #: The variants of Table 1: (model, codebook).
@@ -33,7 +39,8 @@ def parse_out(argv, prog, description) -> Path:
 
     ``--help`` prints the usage; a folder results cannot be written to, or a
     ``MIMESIS_SCHEDULER`` that is malformed, unreachable or not Dask, is a usage error
-    (exit 2) naming it, before any computing (:func:`check_out_option`,
+    (exit 2) naming it, and missing or malformed whole-body data exit 1 naming the file
+    and the command that regenerates them, before any computing (:func:`check_out_option`,
     :func:`~replication.compute.check_scheduler_option`).
     """
     parser = argparse.ArgumentParser(prog=prog, description=description)
@@ -41,6 +48,7 @@ def parse_out(argv, prog, description) -> Path:
                         help=f"output directory (default {RESULTS_DIR})")
     out = check_out_option(parser, parser.parse_args(argv).out)
     check_scheduler_option(parser)
+    check_data_option(parser, load_manifest)
     return out
 
 
