@@ -606,7 +606,9 @@ def _handshake(address: str, timeout: float) -> None:
         except Exception as error:  # noqa: BLE001 (whatever a server that is not Dask causes)
             reply = error
     if not (isinstance(reply, dict) and reply.get("type") == "Scheduler"):
-        detail = (f"{type(reply).__name__}: {reply}" if isinstance(reply, Exception)
+        detail = ("it answered bytes that are not Dask's protocol (read as a message of an "
+                  "impossible size)" if isinstance(reply, MemoryError)
+                  else f"{type(reply).__name__}: {reply}" if isinstance(reply, Exception)
                   else f"it answered {reply!r:.80}")
         raise ConnectionError(f"the server at {address!r} (set by --scheduler, "
                               f"MIMESIS_SCHEDULER or use_scheduler) is not a Dask scheduler: "

@@ -4,8 +4,9 @@ Every results writer of the project (``python -m replication reproduce``, the
 Inamura studies, the instruction sessions) goes through :func:`write_results`:
 the output folder is checked before any computing (:func:`check_out_dir`),
 every file is written into a temporary folder beside it, and the set is moved
-into place only when all of it is written, so a failed or interrupted run
-leaves the previous set as it was.
+into place only when all of it is written, all of it or none (a target that
+cannot be replaced, an immutable file say, puts back what had moved), so a
+failed or interrupted run leaves the previous set as it was.
 """
 
 from __future__ import annotations
