@@ -149,7 +149,8 @@ def test_a_full_disk_leaves_the_previous_set(previous):
     assert_unchanged(out, files)
 
 
-@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL, signal.SIGTERM, signal.SIGHUP])
+@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL, signal.SIGTERM, signal.SIGHUP],
+                         ids=lambda how: how.name)
 def test_an_interrupted_run_leaves_the_previous_set(previous, how):
     out, files = previous
     run = reproduce_in_subprocess(
