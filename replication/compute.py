@@ -615,6 +615,16 @@ def _handshake(address: str, timeout: float) -> None:
                               f"{detail}; expected e.g. 'tcp://host:8786'")
 
 
+def check_scheduler() -> None:
+    """Check the configured scheduler (``MIMESIS_SCHEDULER``, :func:`use_scheduler`), if any,
+    without keeping a client: its address (:func:`_check_address`) and a bounded handshake
+    (:func:`_handshake`). For a process that does not run the sweeps itself (``make book``
+    executes the notebooks in kernels of their own); raises as :func:`connect` does."""
+    if _scheduler is not None and _scheduler not in _clients:
+        _check_address(_scheduler)
+        _handshake(_scheduler, CONNECT_TIMEOUT)
+
+
 def check_scheduler_option(parser, address=None) -> None:
     """A command line's scheduler, checked before any computing: ``address`` (its
     ``--scheduler``, if given) is used, then the configured scheduler (or

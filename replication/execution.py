@@ -35,6 +35,8 @@ from pathlib import Path
 import nbformat
 import yaml
 
+from replication.compute import check_scheduler
+
 #: Notebooks executed at once: the machine has two cores.
 WORKERS = 2
 
@@ -151,6 +153,11 @@ def main(argv=None) -> None:
         return
     if len(argv) != 1:
         sys.exit(usage)
+    try:  # the notebooks' sweeps connect to it: checked before any of them runs
+        check_scheduler()
+    except (ConnectionError, ValueError) as error:
+        print(f"replication.execution: MIMESIS_SCHEDULER: {error}", file=sys.stderr)
+        sys.exit(2)
     try:
         execute_book(argv[0])
     except (RuntimeError, ValueError, OSError) as error:

@@ -102,3 +102,20 @@ def test_the_command_line_names_what_is_wrong(tmp_path, capsys):
         main([str(file)])
     with pytest.raises(SystemExit, match=r"No such file or directory: .*nowhere"):
         main([str(tmp_path / "nowhere")])
+
+
+def test_an_unreachable_scheduler_stops_the_book_before_any_notebook(tmp_path, monkeypatch,
+                                                                     capsys):
+    from replication import compute, execution
+
+    monkeypatch.setattr(execution, "execute_book", lambda *a: pytest.fail("executed"))
+    monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
+    compute.use_scheduler("tcp://127.0.0.1:9")
+    try:
+        with pytest.raises(SystemExit) as stop:
+            main([str(tmp_path)])
+    finally:
+        compute.use_scheduler(None)
+    assert stop.value.code == 2
+    assert "MIMESIS_SCHEDULER: cannot reach the Dask scheduler at 'tcp://127.0.0.1:9'" in (
+        capsys.readouterr().err)
