@@ -205,6 +205,11 @@ def test_a_recording_cut_at_a_line_end_is_rejected(data_copy):
     ("big_box", "big_box_rep2_lp10hz.csv", np.rad2deg, r"\w+"),  # a file in degrees
     ("low_box", "low_box_rep3_lp01hz.csv",  # pitch and roll swapped under a correct header
      lambda a: a[:, [1, 0, 2, 3, 4, 5, 6, 7]], "l_shoulder_(pitch|roll)"),
+    # the arms mirrored (each side's angles as the other's, abduction then a negative roll):
+    # both rolls abduct (>= 0) in every grasp, so the roll's sign catches it. Exchanging the
+    # columns alone leaves a bimanual grasp that is left-right symmetric as it was.
+    ("small_box", "small_box_rep1_lp05hz.csv",
+     lambda a: a[:, [4, 5, 6, 7, 0, 1, 2, 3]] * [1, -1, 1, 1, 1, -1, 1, 1], "[lr]_shoulder_roll"),
 ])
 def test_angles_outside_the_joint_limits_are_rejected(data_copy, primitive, file, edit, column):
     _edit_angles(data_copy / file, edit)
