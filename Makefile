@@ -81,12 +81,12 @@ bench: $(READY)
 	$(BIN)/python -m bench
 
 # The built book and the results cache, whose path is read from the environment (never pasted
-# into the command). The cache is cleaned by replication.compute (clean-cache): only a folder
-# it tagged (CACHEDIR.TAG with its id), and in it only the files it made, each listed; any
-# other file is kept and named. A folder that is not a tagged cache is refused, and nothing
-# is removed (book/_build neither).
+# into the command). The cache is cleaned by replication.cache_files (standard library only,
+# so no environment is needed): only a folder replication.compute tagged (CACHEDIR.TAG with
+# its id), and in it only the files the cache made, listed; any other file is kept and named.
+# A folder that is not a tagged cache is refused, and nothing is removed (book/_build neither).
 HERE := $(dir $(abspath $(lastword $(MAKEFILE_LIST))))
 clean:
 	@python=$(if $(wildcard $(HERE)$(BIN)/python),$(HERE)$(BIN)/python,$(PYTHON)); \
-	PYTHONPATH="$(HERE)" $$python -m replication.compute clean-cache "$${MIMESIS_CACHE:-.cache}" \
+	PYTHONPATH="$(HERE)" $$python -m replication.cache_files "$${MIMESIS_CACHE:-.cache}" \
 	    && echo "rm -rf book/_build" && rm -rf -- book/_build

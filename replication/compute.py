@@ -13,8 +13,9 @@ lock (a file in ``CACHE_DIR/locks``) while it is looked up and computed.
 ``MIMESIS_CACHE`` if set and not empty (as in the Makefile; ``~`` expanded). It is
 checked on first use (an error naming it if it is relative, among the repository's
 sources, or not a folder this process can write), and tagged as a results cache
-(``CACHEDIR.TAG`` with an id) if it is new: ``make clean`` (:func:`clean_cache`)
-removes only a tagged cache, and in it only the files the cache made. A stored
+(``CACHEDIR.TAG`` with an id) if it is new: ``make clean``
+(:func:`replication.cache_files.clean_cache`) removes only a tagged cache, and in it
+only the files the cache made. A stored
 result that cannot be read back is removed and computed again, with a warning.
 
 :func:`parallel_map` runs a list of jobs over both cores (joblib's ``loky``
@@ -38,47 +39,22 @@ import importlib.util
 import inspect
 import logging
 import os
-import re
 import shutil
 import sys
 import sysconfig
-import uuid
 import warnings
 from pathlib import Path
 
 import joblib
 from tqdm import tqdm
 
+from replication.cache_files import OLD_CACHE_TAG, cache_tag
+
 ROOT = Path(__file__).resolve().parents[1]
 #: Where results are kept; ``make clean`` removes it. Override with ``MIMESIS_CACHE``
 #: (empty counts as unset; a leading ``~`` is expanded). Checked on first use
 #: (:func:`check_cache_location`).
 CACHE_DIR = Path(os.path.expanduser(os.environ.get("MIMESIS_CACHE") or "") or ROOT / ".cache")
-#: The head of the tag written into a results cache this module creates: the Cache
-#: Directory Tagging Specification's signature (backup tools skip the folder), and
-#: ``make clean``'s proof that the folder is a results cache, with the id line
-#: (:func:`cache_tag`) below it.
-CACHE_TAG_HEAD = ("Signature: 8a477f597d28d172789f06886806bc55\n"
-                  "# A results cache of replication.compute: `make clean` removes what it holds.\n"
-                  "# For information about cache directory tags, see https://bford.info/cachedir/\n")
-#: The tag this module wrote before it had an id line: replaced by one with an id.
-_OLD_CACHE_TAG = ("Signature: 8a477f597d28d172789f06886806bc55\n"
-                  "# A results cache of replication.compute: `make clean` removes this folder.\n"
-                  "# For information about cache directory tags, see https://bford.info/cachedir/\n")
-_TAG_ID = re.compile(r"# id: replication\.compute [0-9a-f]{32}\n")
-
-
-def cache_tag() -> str:
-    """A new cache's ``CACHEDIR.TAG``: :data:`CACHE_TAG_HEAD` and a random id line."""
-    return f"{CACHE_TAG_HEAD}# id: replication.compute {uuid.uuid4().hex}\n"
-
-
-def is_cache_tag(text: str) -> bool:
-    """Whether ``text`` is a tag this module wrote (:func:`cache_tag`)."""
-    return (text.startswith(CACHE_TAG_HEAD)
-            and _TAG_ID.fullmatch(text[len(CACHE_TAG_HEAD):]) is not None)
-
-
 #: Processes of the default (loky) backend: the machine has two cores.
 N_JOBS = 2
 #: Files whose content is part of every key: the pinned library versions.
@@ -317,68 +293,13 @@ def _cache_dir() -> Path:
             if not os.access(folder, os.W_OK | os.X_OK):
                 raise PermissionError("not writable")
             tag = folder / "CACHEDIR.TAG"
-            if new or (tag.is_file() and tag.read_text(errors="replace") == _OLD_CACHE_TAG):
+            if new or (tag.is_file() and tag.read_text(errors="replace") == OLD_CACHE_TAG):
                 tag.write_text(cache_tag())
         except OSError as error:
             raise OSError(f"the results cache {folder} (MIMESIS_CACHE, or .cache/ when unset) "
                           f"is not a folder this process can write: {error}") from None
         _checked_caches.add(folder)
     return folder
-
-
-#: What joblib writes for a cached function (``func_code.py``) and for each of its
-#: results (a folder named by a 32-digit hash holding these): what ``make clean`` removes.
-_ENTRY_FILES = ("output.pkl", "metadata.json")
-
-
-def _made_by_cache(relative: Path) -> bool:
-    """Whether the file at ``relative`` (to the cache folder) is one this module or joblib
-    writes there: the tag, joblib's ``.gitignore``, a lock, a function's code, a result."""
-    parts = relative.parts
-    if len(parts) == 1:
-        return parts[0] in ("CACHEDIR.TAG", ".gitignore")
-    if parts[0] == "locks":
-        return len(parts) == 2 and parts[1].endswith(".lock")
-    name = re.sub(r"\.thread-.*", "", parts[-1])  # joblib's file while it is being written
-    if name == "func_code.py":
-        return True
-    return (name in _ENTRY_FILES and len(parts) >= 3
-            and re.fullmatch(r"[0-9a-f]{32}", parts[-2]) is not None)
-
-
-def clean_cache(folder) -> tuple[list[Path], list[Path]]:
-    """Remove the results cache ``folder`` (``make clean``): only what it made, listed.
-
-    ``folder`` must hold a tag this module wrote (:func:`is_cache_tag`: the signature,
-    and an id line); anything else is a ``ValueError`` and nothing is removed. Then
-    every file of the cache (the tag, joblib's files, locks, results) is removed, and
-    the folders that become empty; any other file (a user's, say) is kept with the
-    folders above it. Returns (removed files, kept files). A missing folder: nothing.
-    """
-    folder = Path(folder)
-    if not folder.exists():
-        return [], []
-    tag = folder / "CACHEDIR.TAG"
-    if not (folder.is_dir() and not folder.is_symlink() and tag.is_file()
-            and is_cache_tag(tag.read_text(errors="replace"))):
-        raise ValueError(f"{folder} (MIMESIS_CACHE, or .cache when unset) is not a results "
-                         "cache (no CACHEDIR.TAG with replication.compute's id): nothing removed")
-    removed, kept = [], []
-    for path in sorted(folder.rglob("*")):
-        if path.is_symlink() or not path.is_dir():
-            (removed if not path.is_symlink() and _made_by_cache(path.relative_to(folder))
-             else kept).append(path)
-    for path in removed:
-        if path != tag:
-            path.unlink()
-    tag.unlink()  # last: an interrupted clean leaves a cache it can clean again
-    for path in sorted((p for p in folder.rglob("*") if p.is_dir() and not p.is_symlink()),
-                       key=lambda p: len(p.parts), reverse=True):
-        with contextlib.suppress(OSError):
-            path.rmdir()
-    with contextlib.suppress(OSError):
-        folder.rmdir()
-    return removed, kept
 
 
 def _module_name(function) -> str:
@@ -734,26 +655,10 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
 
 
 def main(argv=None) -> None:
-    """``python -m replication.compute guard-notebook-cache FOLDER`` (``make book``) or
-    ``python -m replication.compute clean-cache FOLDER`` (``make clean``)."""
+    """``python -m replication.compute guard-notebook-cache FOLDER`` (``make book``)."""
     argv = sys.argv[1:] if argv is None else argv
-    usage = ("usage: python -m replication.compute guard-notebook-cache FOLDER\n"
-             "       python -m replication.compute clean-cache FOLDER")
-    if len(argv) != 2 or argv[0] not in ("guard-notebook-cache", "clean-cache"):
-        sys.exit(usage)
-    if argv[0] == "clean-cache":
-        folder = Path(os.path.expanduser(argv[1]))
-        try:
-            removed, kept = clean_cache(folder)
-        except (OSError, ValueError) as error:
-            sys.exit(f"make clean: {error}")
-        tops = sorted({p.relative_to(folder).parts[0] for p in removed})
-        if removed:
-            print(f"make clean: removed {len(removed)} files of the results cache {folder}: "
-                  + ", ".join(tops))
-        for path in kept:
-            print(f"make clean: kept {path}: not made by the results cache")
-        return
+    if len(argv) != 2 or argv[0] != "guard-notebook-cache":
+        sys.exit("usage: python -m replication.compute guard-notebook-cache FOLDER")
     try:
         emptied = guard_notebook_cache(argv[1])
     except (OSError, ValueError) as error:

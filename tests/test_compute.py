@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from replication import compute
+from replication import cache_files, compute
 from replication.compute import cached, connect, parallel_map, use_scheduler
 
 CALLS = []
@@ -355,16 +355,16 @@ def test_a_new_cache_is_tagged_as_one(cache):
     cached()(power)(2)
     tag = (cache / "CACHEDIR.TAG").read_text()
     assert tag.startswith("Signature: 8a477f597d28d172789f06886806bc55\n")
-    assert compute.is_cache_tag(tag) and tag != compute.cache_tag(), "an id of its own"
-    assert not compute.is_cache_tag(compute.CACHE_TAG_HEAD), "the head alone is no tag"
+    assert cache_files.is_cache_tag(tag) and tag != cache_files.cache_tag(), "an id of its own"
+    assert not cache_files.is_cache_tag(cache_files.CACHE_TAG_HEAD), "the head alone is no tag"
 
 
 def test_an_older_cache_s_tag_gets_an_id(cache):
     cache.mkdir()
-    (cache / "CACHEDIR.TAG").write_text(compute._OLD_CACHE_TAG)
+    (cache / "CACHEDIR.TAG").write_text(cache_files.OLD_CACHE_TAG)
     (cache / "locks").mkdir()
     cached()(power)(2)
-    assert compute.is_cache_tag((cache / "CACHEDIR.TAG").read_text())
+    assert cache_files.is_cache_tag((cache / "CACHEDIR.TAG").read_text())
 
 
 @pytest.mark.parametrize("where, reason", [
@@ -405,6 +405,15 @@ def _clean(folder, cache=None):
                           text=True)
 
 
+def test_make_clean_needs_nothing_but_the_standard_library():
+    code = ("import sys, replication.cache_files; "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in "
+            "('joblib', 'numpy', 'tqdm', 'distributed')))")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env={**os.environ, "PYTHONPATH": str(compute.ROOT)}, check=True)
+    assert run.stdout.strip() == "[]"
+
+
 @pytest.mark.skipif(shutil.which("make") is None, reason="no make")
 def test_make_clean_removes_what_the_cache_made_and_nothing_else(tmp_path, monkeypatch):
     assert _clean(tmp_path).returncode == 0, "a fresh clone: nothing to remove"
@@ -415,7 +424,7 @@ def test_make_clean_removes_what_the_cache_made_and_nothing_else(tmp_path, monke
     (home / "thesis.tex").write_text("years of it")
     copied = tmp_path / "copied tag"  # the tag's text without an id of the cache's
     copied.mkdir()
-    (copied / "CACHEDIR.TAG").write_text(compute._OLD_CACHE_TAG)
+    (copied / "CACHEDIR.TAG").write_text(cache_files.OLD_CACHE_TAG)
     (copied / "notes.txt").write_text("mine")
     (tmp_path / "my").mkdir()
     for folder in (home, copied, home / "thesis.tex"):
