@@ -10,9 +10,13 @@ it; the others keep their results. This module's own source is in no key.
 Two processes asking for one result at once compute it once: the call holds a
 lock (a file in ``CACHE_DIR/locks``) while it is looked up and computed.
 ``CACHE_DIR`` is ``.cache/`` in the repository, or the environment variable
-``MIMESIS_CACHE`` if set and not empty (as in the Makefile). It is checked on first
-use (an error naming it if it is not a folder this process can write), and tagged as
-a results cache (``CACHEDIR.TAG``) if it is new: ``make clean`` removes only a cache.
+``MIMESIS_CACHE`` if set and not empty (as in the Makefile; ``~`` expanded). It is
+checked on first use (an error naming it if it is relative, among the repository's
+sources, or not a folder this process can write), and tagged as a results cache
+(``CACHEDIR.TAG`` with an id) if it is new: ``make clean``
+(:func:`replication.cache_files.clean_cache`) removes only a tagged cache, and in it
+only the files the cache made. A stored
+result that cannot be read back is removed and computed again, with a warning.
 
 :func:`parallel_map` runs a list of jobs over both cores (joblib's ``loky``
 processes), or on a Dask cluster when a scheduler address is set
@@ -44,21 +48,18 @@ from pathlib import Path
 import joblib
 from tqdm import tqdm
 
+from replication.cache_files import OLD_CACHE_TAG, cache_tag
+
 ROOT = Path(__file__).resolve().parents[1]
 #: Where results are kept; ``make clean`` removes it. Override with ``MIMESIS_CACHE``
-#: (empty counts as unset).
-CACHE_DIR = Path(os.environ.get("MIMESIS_CACHE") or ROOT / ".cache")
-#: Written into a results cache this module creates: the Cache Directory Tagging
-#: Specification's tag (backup tools skip the folder), and ``make clean``'s proof that
-#: the folder holds results only.
-CACHE_TAG = ("Signature: 8a477f597d28d172789f06886806bc55\n"
-             "# A results cache of replication.compute: `make clean` removes this folder.\n"
-             "# For information about cache directory tags, see https://bford.info/cachedir/\n")
+#: (empty counts as unset; a leading ``~`` is expanded). Checked on first use
+#: (:func:`check_cache_location`).
+CACHE_DIR = Path(os.path.expanduser(os.environ.get("MIMESIS_CACHE") or "") or ROOT / ".cache")
 #: Processes of the default (loky) backend: the machine has two cores.
 N_JOBS = 2
 #: Files whose content is part of every key: the pinned library versions.
 ENVIRONMENT_FILES = (ROOT / "requirements.txt",)
-#: Seconds to wait for a Dask scheduler before giving up.
+#: Seconds to wait for a Dask scheduler (connection and handshake) before giving up.
 CONNECT_TIMEOUT = 10
 
 #: joblib's bookkeeping messages (a function's cache cleared, slow argument persistence)
@@ -163,10 +164,13 @@ def _hash_file(path: Path) -> str:
 def _data_files(path) -> list[Path]:
     path = Path(path)
     path = (path if path.is_absolute() else ROOT / path).resolve()
-    if path.is_dir():
-        return sorted(p for p in path.rglob("*") if p.is_file())
+    if path.is_dir():  # hidden files (an interrupted writer's .NAME.PID.tmp) are no data
+        return sorted(p for p in path.rglob("*") if p.is_file()
+                      and not any(n.startswith(".") for n in p.relative_to(path).parts))
     if not path.is_file():
-        raise FileNotFoundError(f"cached(data=...): {path} does not exist")
+        raise FileNotFoundError(f"cached(data=...): {path} does not exist (the data a result "
+                                "is computed from; data/README.md names the commands that "
+                                "regenerate them)")
     return [path]
 
 
@@ -245,21 +249,52 @@ def guard_notebook_cache(folder, root=ROOT) -> bool:
 # -------------------------------------------------------------------------- cache
 
 
+def check_cache_location(folder) -> Path:
+    """``folder`` as a results cache location; a ``ValueError`` saying why if it is refused.
+
+    Refused: a relative path (the notebooks run in ``notebooks/``, the commands in the
+    repository: one setting would make two caches), and a folder inside the repository
+    other than a hidden one (``.cache``): the entries (``func_code.py`` among them)
+    would land among the sources, where they would change the notebooks' stamp
+    (:func:`sources_stamp`) and be linted as code; also the repository itself or a
+    folder holding it.
+    """
+    folder = Path(folder)
+    where = f"the results cache {folder} (MIMESIS_CACHE, or .cache/ when unset)"
+    if not folder.is_absolute():
+        raise ValueError(f"{where} is a relative path: the notebooks run in notebooks/ and the "
+                         "commands in the repository, so it would be two caches; give an "
+                         f"absolute path (e.g. {ROOT / '.cache'})")
+    resolved, root = folder.resolve(), ROOT.resolve()
+    if root.is_relative_to(resolved):
+        raise ValueError(f"{where} is the repository or holds it: its entries would land "
+                         f"among the sources; use {ROOT / '.cache'} or a folder outside")
+    if resolved.is_relative_to(root) and not resolved.relative_to(root).parts[0].startswith("."):
+        raise ValueError(f"{where} is inside the repository's sources "
+                         f"({resolved.relative_to(root).parts[0]}/): its entries would land "
+                         f"among them; use {ROOT / '.cache'} or a folder outside")
+    return folder
+
+
 def _cache_dir() -> Path:
     """:data:`CACHE_DIR`, checked on its first use: created (and tagged) if missing or empty.
 
-    An ``OSError`` naming it (and ``MIMESIS_CACHE``) if it is not a folder this
-    process can write: a file, a read-only place, a path that cannot be created.
+    A ``ValueError`` if its location is refused (:func:`check_cache_location`); an
+    ``OSError`` naming it (and ``MIMESIS_CACHE``) if it is not a folder this process
+    can write: a file, a read-only place, a path that cannot be created. The tag of
+    an older cache of this module (without an id) is replaced by one with an id.
     """
     folder = Path(CACHE_DIR)
     if folder not in _checked_caches:
+        check_cache_location(folder)
         try:
             new = not folder.exists() or not any(folder.iterdir())
             folder.mkdir(parents=True, exist_ok=True)
             if not os.access(folder, os.W_OK | os.X_OK):
                 raise PermissionError("not writable")
-            if new:
-                (folder / "CACHEDIR.TAG").write_text(CACHE_TAG)
+            tag = folder / "CACHEDIR.TAG"
+            if new or (tag.is_file() and tag.read_text(errors="replace") == OLD_CACHE_TAG):
+                tag.write_text(cache_tag())
         except OSError as error:
             raise OSError(f"the results cache {folder} (MIMESIS_CACHE, or .cache/ when unset) "
                           f"is not a folder this process can write: {error}") from None
@@ -291,6 +326,31 @@ def _store(function):
     entry.__name__ = function.__name__
     entry.__qualname__ = function.__qualname__
     return joblib.Memory(_cache_dir(), verbose=0).cache(entry, ignore=["compute"])
+
+
+#: What :func:`_read` returns for a result that is not (or no longer) stored.
+_MISSING = object()
+
+
+def _read(store, key, args, kwargs):
+    """The stored result of this call of ``store`` (see :func:`_store`), or :data:`_MISSING`.
+
+    An entry that cannot be read back (a truncated or garbled file) is removed, with a
+    ``RuntimeWarning`` naming the function and the entry's folder, and counts as missing:
+    the caller computes it again, whether it is a direct call or a job of a sweep.
+    """
+    if not store.check_call_in_cache(key, args, kwargs, None):
+        return _MISSING
+    call_id = (store.func_id, store._get_args_id(key, args, kwargs, None))
+    try:
+        return store._load_item(call_id)
+    except Exception as error:  # noqa: BLE001 (whatever unpickling a damaged file raises)
+        where = Path(store.store_backend.location, *call_id)
+        warnings.warn(f"results cache: the stored result of {store.func.__module__}."
+                      f"{store.func.__qualname__} in {where} is damaged ({type(error).__name__}: "
+                      f"{error}); it is removed and computed again", RuntimeWarning, stacklevel=3)
+        store.store_backend.clear_item(call_id)
+        return _MISSING
 
 
 @contextlib.contextmanager
@@ -362,7 +422,11 @@ def cached(*, depends: tuple[str, ...] = (), data=(), data_args: tuple[str, ...]
             extra = [bound[n] for n in data_args if bound.get(n) is not None]
             key = code_key(function, depends, (*data, *extra))
             with _quiet(), _computing(function, key, args, kwargs):
-                return _store(function)(key, args, kwargs, lambda: function(*args, **kwargs))
+                store = _store(function)
+                result = _read(store, key, args, kwargs)
+                if result is _MISSING:
+                    result = store(key, args, kwargs, lambda: function(*args, **kwargs))
+                return result
 
         wrapper.uncached = function
         wrapper.depends = depends
@@ -393,8 +457,9 @@ def use_scheduler(address: str | None) -> None:
 def connect():
     """The Dask client of the configured scheduler, connected now; ``None`` if none is set.
 
-    A ``ConnectionError`` naming the address if it cannot be reached, a
-    ``ValueError`` if it is malformed.
+    A ``ConnectionError`` naming the address if it cannot be reached or is not a Dask
+    scheduler (a bounded handshake, :func:`_handshake`), a ``ValueError`` if it is
+    malformed.
     """
     return None if _scheduler is None else _client(_scheduler)
 
@@ -420,11 +485,86 @@ def _check_address(address: str) -> None:
                          "expected e.g. 'tcp://host:8786'") from None
 
 
+def _handshake(address: str, timeout: float) -> None:
+    """A ``ConnectionError`` naming ``address`` unless a Dask scheduler answers there within
+    ``timeout`` seconds, connection and handshake included.
+
+    Asked before a ``Client`` is made: a ``Client`` waits without bound for the
+    handshake of a server that accepts the connection but is not a scheduler (an HTTP
+    server, such as the dashboard's port), and fails deep inside on one that answers
+    garbage ("Unable to allocate 3.07 EiB"), then waits 20 s more when it is deleted.
+    Run on a thread of its own, so that it works also where an event loop is running
+    (a notebook).
+    """
+    import asyncio
+    from concurrent.futures import ThreadPoolExecutor
+
+    from distributed.comm import connect as open_comm
+
+    async def identity():
+        comm = await open_comm(address, timeout=timeout)
+        try:
+            await comm.write({"op": "identity", "reply": True})
+            return await comm.read()
+        finally:
+            comm.abort()
+
+    async def bounded():
+        return await asyncio.wait_for(identity(), timeout)
+
+    with ThreadPoolExecutor(1) as pool:
+        try:
+            reply = pool.submit(asyncio.run, bounded()).result()
+        except TimeoutError:
+            raise ConnectionError(f"cannot reach the Dask scheduler at {address!r} (set by "
+                                  f"--scheduler, MIMESIS_SCHEDULER or use_scheduler): no Dask "
+                                  f"handshake within {timeout} s (is it the dashboard's port? "
+                                  "the scheduler's is 8786 by default)") from None
+        except OSError as error:
+            raise ConnectionError(f"cannot reach the Dask scheduler at {address!r} (set by "
+                                  f"--scheduler, MIMESIS_SCHEDULER or use_scheduler): "
+                                  f"{error}") from None
+        except Exception as error:  # noqa: BLE001 (whatever a server that is not Dask causes)
+            reply = error
+    if not (isinstance(reply, dict) and reply.get("type") == "Scheduler"):
+        detail = ("it answered bytes that are not Dask's protocol (read as a message of an "
+                  "impossible size)" if isinstance(reply, MemoryError)
+                  else f"{type(reply).__name__}: {reply}" if isinstance(reply, Exception)
+                  else f"it answered {reply!r:.80}")
+        raise ConnectionError(f"the server at {address!r} (set by --scheduler, "
+                              f"MIMESIS_SCHEDULER or use_scheduler) is not a Dask scheduler: "
+                              f"{detail}; expected e.g. 'tcp://host:8786'")
+
+
+def check_scheduler() -> None:
+    """Check the configured scheduler (``MIMESIS_SCHEDULER``, :func:`use_scheduler`), if any,
+    without keeping a client: its address (:func:`_check_address`) and a bounded handshake
+    (:func:`_handshake`). For a process that does not run the sweeps itself (``make book``
+    executes the notebooks in kernels of their own); raises as :func:`connect` does."""
+    if _scheduler is not None and _scheduler not in _clients:
+        _check_address(_scheduler)
+        _handshake(_scheduler, CONNECT_TIMEOUT)
+
+
+def check_scheduler_option(parser, address=None) -> None:
+    """A command line's scheduler, checked before any computing: ``address`` (its
+    ``--scheduler``, if given) is used, then the configured scheduler (or
+    ``MIMESIS_SCHEDULER``) is connected to; one that is malformed, unreachable or not
+    Dask is a usage error of the ``argparse`` ``parser`` (exit 2) naming it."""
+    try:
+        if address:
+            use_scheduler(address)
+        connect()
+    except (ConnectionError, TypeError, ValueError) as error:
+        parser.error(f"--scheduler (or MIMESIS_SCHEDULER): {error}")
+
+
 def _client(address: str):
     if address not in _clients:
         from distributed import Client
 
         _check_address(address)
+        _handshake(address, CONNECT_TIMEOUT)
         try:
             _clients[address] = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
         except (OSError, TimeoutError, ValueError) as error:
@@ -499,11 +639,11 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
         missing = []
         with _quiet():
             for i, (args, kwargs) in enumerate(calls):
-                if store.check_call_in_cache(key, args, kwargs, None):
-                    results[i] = store(key, args, kwargs, None)
-                    bar.update()
-                else:
+                results[i] = _read(store, key, args, kwargs)
+                if results[i] is _MISSING:
                     missing.append(i)
+                else:
+                    bar.update()
         computed = _run(function, [jobs[i] for i in missing], bar)
         with _quiet():
             for i, result in zip(missing, computed, strict=True):

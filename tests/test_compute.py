@@ -1,5 +1,6 @@
 """The results cache and the sweep runner (replication.compute)."""
 
+import contextlib
 import importlib
 import os
 import re
@@ -11,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from replication import compute
+from replication import cache_files, compute
 from replication.compute import cached, connect, parallel_map, use_scheduler
 
 CALLS = []
@@ -87,6 +88,17 @@ def test_data_file_edit_recomputes(cache, tmp_path):
     assert len(CALLS) == 2
 
 
+def test_a_hidden_temporary_file_beside_the_data_is_no_part_of_the_key(cache, tmp_path):
+    data = tmp_path / "data"
+    data.mkdir()
+    (data / "walk_1.csv").write_text("time\n0\n")
+    key = compute.code_key(power, (), (data,))
+    (data / ".walk_1.csv.12345.tmp").write_text("half a recording")
+    assert compute.code_key(power, (), (data,)) == key
+    (data / "walk_2.csv").write_text("time\n0\n")
+    assert compute.code_key(power, (), (data,)) != key
+
+
 def test_unknown_dependency_is_named(cache):
     with pytest.raises(ValueError, match="h9_no_such_module"):
         cached(depends=("h9_no_such_module",))(power)(2)
@@ -124,6 +136,37 @@ def test_parallel_map_caches_each_job_for_direct_calls(cache, capsys):
     assert capsys.readouterr().err == "", "no progress bar when stderr is not a terminal"
 
 
+def _damage(cache, how):
+    """Truncate or garble every stored result under ``cache``; returns how many."""
+    outputs = sorted(cache.rglob("output.pkl"))
+    for path in outputs:
+        data = path.read_bytes()
+        path.write_bytes(data[: len(data) // 2] if how == "truncated" else bytes(
+            b ^ 0x5A for b in data))
+    return len(outputs)
+
+
+@pytest.mark.parametrize("how", ["truncated", "garbled"])
+@pytest.mark.parametrize("read", ["direct", "sweep"])
+def test_a_damaged_entry_is_named_and_computed_again(cache, how, read, monkeypatch):
+    monkeypatch.setattr(compute, "N_JOBS", 1)  # the calls are counted in this process
+    direct = cached()(power)
+    jobs = [(2, 3), (5, 1)]
+    assert [r["value"] for r in parallel_map(direct, jobs, desc="sweep")] == [8, 5]
+    assert _damage(cache, how) == 2
+    CALLS.clear()
+    damaged = r"stored result of .*power in .*power/[0-9a-f]+ is damaged.*computed again"
+    with pytest.warns(RuntimeWarning, match=damaged):
+        if read == "direct":
+            got = [direct(*job)["value"] for job in jobs]
+        else:
+            got = [r["value"] for r in parallel_map(direct, jobs, desc="sweep")]
+    assert got == [8, 5] and CALLS == jobs
+    CALLS.clear()
+    assert [r["value"] for r in parallel_map(direct, jobs, desc="sweep")] == [8, 5]
+    assert direct(2, 3)["value"] == 8 and CALLS == [], "the recomputed entries are stored"
+
+
 def test_bad_scheduler_address_is_a_clear_error(cache, monkeypatch):
     monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
     use_scheduler("tcp://127.0.0.1:9")
@@ -131,6 +174,61 @@ def test_bad_scheduler_address_is_a_clear_error(cache, monkeypatch):
         parallel_map(power, [(1, 1), (2, 2)], desc="unreachable")
     with pytest.raises(TypeError, match="8786"):
         use_scheduler(8786)
+
+
+def _loopback_server(answer):
+    """A loopback TCP server answering every connection with ``answer`` (bytes; ``None``:
+    silence), on a daemon thread; returns its ``tcp://`` address."""
+    import socket
+    import threading
+
+    server = socket.create_server(("127.0.0.1", 0))
+    held = []
+
+    def serve():
+        while True:
+            connection, _ = server.accept()
+            held.append(connection)
+            if answer is not None:
+                with contextlib.suppress(OSError):
+                    connection.recv(4096)
+                    connection.sendall(answer)
+
+    threading.Thread(target=serve, daemon=True).start()
+    return f"tcp://127.0.0.1:{server.getsockname()[1]}"
+
+
+@pytest.mark.parametrize("answer, reason", [
+    (None, r"no Dask handshake within 1 s .*dashboard"),  # accepts, then says nothing
+    (b"HTTP/1.0 400 Bad request\r\n\r\n", r"no Dask handshake|is not a Dask scheduler"),
+    (bytes(range(256)) * 8, r"is not a Dask scheduler"),  # garbage ("3.07 EiB")
+])
+def test_a_server_that_is_not_dask_is_named_within_the_timeout(cache, monkeypatch, answer,
+                                                                reason):
+    import threading
+
+    import distributed
+
+    monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
+    monkeypatch.setattr(distributed, "Client", lambda *a, **k: pytest.fail("a Client was made"))
+    address = _loopback_server(answer)
+    use_scheduler(address)
+    raised = []
+    asking = threading.Thread(target=lambda: raised.append(pytest.raises(ConnectionError,
+                                                                         connect)))
+    asking.start()
+    asking.join(60)  # a bound, not a timing: the handshake gives up after CONNECT_TIMEOUT
+    assert not asking.is_alive(), f"connecting to {address} hangs"
+    assert raised and re.search(reason, str(raised[0].value)), raised
+    assert repr(address) in str(raised[0].value)
+
+
+def test_a_real_scheduler_passes_the_handshake(cache):
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster:
+        compute._handshake(cluster.scheduler_address, 5)
 
 
 @pytest.mark.parametrize("address, reason", [
@@ -255,8 +353,45 @@ def test_a_cache_that_cannot_be_written_is_named_before_anything_runs(tmp_path, 
 
 def test_a_new_cache_is_tagged_as_one(cache):
     cached()(power)(2)
-    assert (cache / "CACHEDIR.TAG").read_text() == compute.CACHE_TAG
-    assert compute.CACHE_TAG.startswith("Signature: 8a477f597d28d172789f06886806bc55\n")
+    tag = (cache / "CACHEDIR.TAG").read_text()
+    assert tag.startswith("Signature: 8a477f597d28d172789f06886806bc55\n")
+    assert cache_files.is_cache_tag(tag) and tag != cache_files.cache_tag(), "an id of its own"
+    assert not cache_files.is_cache_tag(cache_files.CACHE_TAG_HEAD), "the head alone is no tag"
+
+
+def test_an_older_cache_s_tag_gets_an_id(cache):
+    cache.mkdir()
+    (cache / "CACHEDIR.TAG").write_text(cache_files.OLD_CACHE_TAG)
+    (cache / "locks").mkdir()
+    cached()(power)(2)
+    assert cache_files.is_cache_tag((cache / "CACHEDIR.TAG").read_text())
+
+
+@pytest.mark.parametrize("where, reason", [
+    ("relative/cache", "is a relative path"),
+    ("~root-is-not-expanded-here/x", "is a relative path"),
+    (".", "is the repository or holds it"),
+    ("..", "is the repository or holds it"),
+    ("replication/cache", r"inside the repository's sources \(replication/\)"),
+    ("data", r"inside the repository's sources \(data/\)"),
+])
+def test_a_cache_among_the_sources_or_relative_is_refused(monkeypatch, where, reason):
+    folder = Path(where) if where.startswith(("relative", "~")) else compute.ROOT / where
+    monkeypatch.setattr(compute, "CACHE_DIR", folder)
+    CALLS.clear()
+    with pytest.raises(ValueError, match=rf"results cache .* {reason}"):
+        cached()(power)(2)
+    assert CALLS == [] and not (compute.ROOT / "replication" / "cache").exists()
+    compute.check_cache_location(compute.ROOT / ".cache")  # the default: accepted
+
+
+def test_a_cache_under_home_is_expanded(tmp_path):
+    env = {**os.environ, "MIMESIS_CACHE": "~/x", "HOME": str(tmp_path),
+           "PYTHONPATH": str(compute.ROOT)}
+    run = subprocess.run([sys.executable, "-c", "from replication import compute; "
+                          "print(compute.CACHE_DIR)"], env=env, capture_output=True, text=True,
+                         check=True)
+    assert run.stdout.strip() == str(tmp_path / "x")
 
 
 def _clean(folder, cache=None):
@@ -266,38 +401,58 @@ def _clean(folder, cache=None):
     if cache is not None:
         env["MIMESIS_CACHE"] = str(cache)
     return subprocess.run(["make", "-s", "-C", str(folder), "-f", str(compute.ROOT / "Makefile"),
-                           "clean"], env=env, capture_output=True, text=True)
+                           f"PYTHON={sys.executable}", "clean"], env=env, capture_output=True,
+                          text=True)
+
+
+def test_make_clean_needs_nothing_but_the_standard_library():
+    code = ("import sys, replication.cache_files; "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in "
+            "('joblib', 'numpy', 'tqdm', 'distributed')))")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env={**os.environ, "PYTHONPATH": str(compute.ROOT)}, check=True)
+    assert run.stdout.strip() == "[]"
 
 
 @pytest.mark.skipif(shutil.which("make") is None, reason="no make")
-def test_make_clean_removes_a_results_cache_and_nothing_else(tmp_path, monkeypatch):
+def test_make_clean_removes_what_the_cache_made_and_nothing_else(tmp_path, monkeypatch):
     assert _clean(tmp_path).returncode == 0, "a fresh clone: nothing to remove"
     (tmp_path / "book" / "_build").mkdir(parents=True)
     home = tmp_path / "home"  # a folder once used as the cache: joblib's files beside others
     (home / "locks").mkdir(parents=True)
     (home / ".gitignore").write_text("# Created by joblib automatically.\n*\n")
     (home / "thesis.tex").write_text("years of it")
+    copied = tmp_path / "copied tag"  # the tag's text without an id of the cache's
+    copied.mkdir()
+    (copied / "CACHEDIR.TAG").write_text(cache_files.OLD_CACHE_TAG)
+    (copied / "notes.txt").write_text("mine")
     (tmp_path / "my").mkdir()
-    (tmp_path / "my cache").mkdir()
-    (tmp_path / "my cache" / "notes.txt").write_text("mine")
-    for folder in (home, tmp_path / "my cache", home / "thesis.tex"):
+    for folder in (home, copied, home / "thesis.tex"):
         run = _clean(tmp_path, folder)
         assert run.returncode != 0
         assert f"make clean: {folder} (MIMESIS_CACHE" in run.stderr
         assert "nothing removed" in run.stderr
-    assert (home / "thesis.tex").exists() and (tmp_path / "my cache" / "notes.txt").exists()
+    assert (home / "thesis.tex").exists() and (copied / "notes.txt").exists()
+    assert (home / "locks").is_dir() and (copied / "CACHEDIR.TAG").exists()
     assert (tmp_path / "my").exists() and (tmp_path / "book" / "_build").exists()
 
     tagged = tmp_path / "a cache;echo INJECT"
     monkeypatch.setattr(compute, "CACHE_DIR", tagged)
     cached()(power)(2)  # a cache as this module makes it
-    old = tmp_path / "old cache"  # a cache from before the tag
-    shutil.copytree(tagged, old)
-    (old / "CACHEDIR.TAG").unlink()
-    for folder in (old, tagged):
-        run = _clean(tmp_path, folder)
-        assert run.returncode == 0 and "INJECT" not in run.stdout.splitlines(), run.stderr
-        assert not folder.exists()
+    mixed = tmp_path / "mixed"  # a cache with a user's tree in it
+    shutil.copytree(tagged, mixed)
+    (mixed / "src" / "project").mkdir(parents=True)
+    (mixed / "src" / "project" / "main.c").write_text("int main(void) { return 0; }\n")
+    run = _clean(tmp_path, mixed)
+    assert run.returncode == 0, run.stderr
+    assert f"kept {mixed / 'src' / 'project' / 'main.c'}: not made by" in run.stdout
+    assert "CACHEDIR.TAG, locks" in run.stdout, "what it removes is listed"
+    assert sorted(str(p.relative_to(mixed)) for p in mixed.rglob("*")) == [
+        "src", "src/project", "src/project/main.c"]
+    (tmp_path / "book" / "_build").mkdir(parents=True, exist_ok=True)
+    run = _clean(tmp_path, tagged)
+    assert run.returncode == 0 and "INJECT" not in run.stdout.splitlines(), run.stderr
+    assert not tagged.exists()
     assert (tmp_path / "my").exists() and not (tmp_path / "book" / "_build").exists()
 
 

@@ -13,7 +13,7 @@ import pytest
 from replication import reproduce as rp
 from replication.__main__ import main
 from replication.compute import use_scheduler
-from replication.output import write_results
+from replication.output import check_out_dir, write_results
 from replication.reproduce import RESULTS_DIR, reproduce
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -123,6 +123,8 @@ def reproduce_in_subprocess(out, set_up, writers):
     after the imports."""
     script = "\n".join([
         "import os, resource, signal",
+        # Ctrl-C raises KeyboardInterrupt even when this test run ignores SIGINT (nohup, &)
+        "signal.signal(signal.SIGINT, signal.default_int_handler)",
         "from replication import reproduce",
         f"reproduce.results_set = lambda **_: {writers}",
         "from replication.__main__ import main",
@@ -147,7 +149,8 @@ def test_a_full_disk_leaves_the_previous_set(previous):
     assert_unchanged(out, files)
 
 
-@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL])
+@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL, signal.SIGTERM, signal.SIGHUP],
+                         ids=lambda how: how.name)
 def test_an_interrupted_run_leaves_the_previous_set(previous, how):
     out, files = previous
     run = reproduce_in_subprocess(
@@ -156,11 +159,22 @@ def test_an_interrupted_run_leaves_the_previous_set(previous, how):
         f'"fig6.png": lambda p: (p.write_bytes(b"half"), os.kill(os.getpid(), {int(how)}))}}',
     )
     assert run.returncode != 0
-    if how == signal.SIGKILL:  # no clean-up possible: the staging folder stays, hidden
-        for staging in out.parent.glob(".results.new-*"):
-            for path in staging.iterdir():
-                path.unlink()
-            staging.rmdir()
+    if how != signal.SIGINT:  # no clean-up possible: the staging folder stays, hidden, ...
+        assert list(out.parent.glob(".results.new-*"))
+        check_out_dir(out)  # ... until the next run's check of the folder removes it
+    assert_unchanged(out, files)
+
+
+def test_an_interrupted_run_under_an_ignored_sigint_still_leaves_the_previous_set(previous):
+    out, files = previous
+    ignoring = signal.signal(signal.SIGINT, signal.SIG_IGN)  # as under nohup or `make test &`
+    try:
+        run = reproduce_in_subprocess(
+            out, "", '{"table1.csv": lambda p: p.write_bytes(b"new\\n"), '
+                     '"fig6.png": lambda p: os.kill(os.getpid(), signal.SIGINT)}')
+    finally:
+        signal.signal(signal.SIGINT, ignoring)
+    assert run.returncode != 0 and "KeyboardInterrupt" in run.stderr
     assert_unchanged(out, files)
 
 
@@ -172,3 +186,60 @@ def test_instruct_refuses_a_start_that_is_not_finite_before_computing(monkeypatc
     assert stop.value.code == 2
     assert ("error: --from needs two finite coefficients; got [nan, 0.5]"
             in capsys.readouterr().err)
+
+
+@pytest.mark.parametrize("command, computing", [
+    ("replication.instruct", "write_results"),
+    ("replication.inamura.__main__", "write"),
+    ("replication.inamura.generation_study", "load_split"),
+    ("replication.inamura.development_study", "run"),
+])
+def test_every_command_checks_the_scheduler_before_computing(command, computing, tmp_path,
+                                                             monkeypatch, capsys):
+    import importlib
+
+    from replication import compute
+
+    module = importlib.import_module("replication.instructions" if command ==
+                                     "replication.instruct" else command)
+    monkeypatch.setattr(module, computing, lambda *a, **k: pytest.fail("computed"))
+    monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
+    use_scheduler("tcp://127.0.0.1:9")  # as MIMESIS_SCHEDULER sets it: nothing listens there
+    try:
+        with pytest.raises(SystemExit) as stop:
+            if command == "replication.instruct":
+                main(["instruct", "--write", "--out", str(tmp_path)])
+            else:
+                module.main(["--out", str(tmp_path)])
+    finally:
+        use_scheduler(None)
+    assert stop.value.code == 2
+    error = capsys.readouterr().err
+    assert "MIMESIS_SCHEDULER" in error and "tcp://127.0.0.1:9" in error, error
+
+
+@pytest.mark.parametrize("argv, dataset, regenerate", [
+    (["reproduce"], "robot.demonstrations", "python -m robot.demonstrator"),
+    (["instruct", "--write"], "robot.demonstrations", "python -m robot.demonstrator"),
+    ("replication.inamura.__main__", "robot.whole_body", "python -m robot.whole_body"),
+])
+def test_missing_data_are_named_with_their_command_before_computing(argv, dataset, regenerate,
+                                                                    tmp_path, monkeypatch,
+                                                                    capsys):
+    import importlib
+
+    import replication.instructions as instructions
+
+    monkeypatch.setattr(importlib.import_module(dataset), "DATA_DIR", tmp_path / "moved")
+    monkeypatch.setattr(rp, "results_set", lambda **_: pytest.fail("computed"))
+    monkeypatch.setattr(instructions, "write_results", lambda *a: pytest.fail("computed"))
+    with pytest.raises(SystemExit) as stop:
+        if isinstance(argv, list):
+            main([*argv, "--out", str(tmp_path / "out")])
+        else:
+            module = importlib.import_module(argv)
+            monkeypatch.setattr(module, "write", lambda *a: pytest.fail("computed"))
+            module.main(["--out", str(tmp_path / "out")])
+    error = capsys.readouterr().err
+    assert stop.value.code == 1 and str(tmp_path / "moved") in error, error
+    assert f"regenerate it with `{regenerate}`" in error
