@@ -33,7 +33,7 @@ book: $(READY)
 	$(BIN)/python -m replication.compute guard-notebook-cache $(NBCACHE)
 	$(BIN)/python -m replication.execution book
 	$(BIN)/jupyter-book build --all -W -n --keep-going book
-	@echo "The book: $(CURDIR)/book/_build/html/notebooks/01_introduction.html"
+	@echo "The book: $(CURDIR)/book/_build/html/notebooks/00_front.html"
 
 # The browser check (tests/test_book.py) needs Chromium: installed with apt-get when missing,
 # as root or with passwordless sudo; otherwise stop, naming the command to run.

@@ -1,7 +1,8 @@
 # One notebook per chapter; book/notebooks is a link to the repository's notebooks/.
 format: jb-book
-root: notebooks/01_introduction
+root: notebooks/00_front
 chapters:
+  - file: notebooks/01_introduction
   - file: notebooks/02_demonstration
   - file: notebooks/03_abstraction
   - file: notebooks/04_interpolation
