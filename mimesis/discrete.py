@@ -208,6 +208,20 @@ class LeftToRightDHMM(BaseEstimator):
         """``(log_prob, states)`` of the best admissible state path (exit included)."""
         return viterbi(self._log_b(labels), self.self_transition_)
 
+    def floor_share(self, labels):
+        """The share of the Viterbi path's log-probability that the emission floor pays.
+
+        The best admissible path's log P(O, Q) (exit included) is a sum of
+        transition and emission terms; this is the sum of the emission terms of the
+        frames whose label the path's state emits at the floor (b <= floor: a label
+        that state never emitted in training), over the whole, in [0, 1].
+        """
+        log_b = self._log_b(labels)
+        log_prob, states = viterbi(log_b, self.self_transition_)
+        emitted = log_b[np.arange(len(states)), states]
+        floored = np.exp(emitted) <= self.emission_floor * (1 + 1e-9)
+        return abs(float(emitted[floored].sum() / log_prob)) if log_prob < 0 else 0.0
+
     def sample(self, n_sequences=1, random_state=None):
         """Label sequences ``[(T_k,) int]``: each state a geometric number of frames, then exit.
 
@@ -253,6 +267,10 @@ class ProtoSymbol:
     def score(self, theta):
         """log P(O | proto-symbol) of a ``(T, D)`` motion, O its Eq. 4 labels."""
         return self.dhmm.score(self.elements.quantize(theta))
+
+    def floor_share(self, theta):
+        """:meth:`LeftToRightDHMM.floor_share` of a ``(T, D)`` motion's Eq. 4 labels."""
+        return self.dhmm.floor_share(self.elements.quantize(theta))
 
     @classmethod
     def fit(cls, elements, sequences, n_states=10, **params):

@@ -12,7 +12,9 @@ motion is then written as the sequence of its most likely elements (Eq. 4).
   ``GMMHMM`` has no exit state, so the E-step is not hmmlearn's; SciPy's
   ``kmeans2`` (SciPy) starts the mixtures.
 * :class:`MotionElements`: one MixtureCHMM per behaviour; the codebook is all
-  their components, tagged ``(behaviour, state, mix)``; :meth:`~MotionElements.quantize`
+  their components, tagged ``(behaviour, state, mix)``; or (``shared=True``) one
+  MixtureCHMM over the whole database D, Eq. 11 read literally, whose components
+  are tagged ``("shared", state, mix)``; :meth:`~MotionElements.quantize`
   is Eq. 4 and :meth:`~MotionElements.decode` maps labels back to element means.
 """
 
@@ -236,11 +238,18 @@ class MotionElements(BaseEstimator):
     ----------
     n_states, n_mix, variance_floor, n_iter, tol, random_state
         Those of the :class:`MixtureCHMM` trained per behaviour.
+    shared : bool
+        If True, one :class:`MixtureCHMM` of ``n_states`` states and
+        ``n_mix`` x K Gaussians per state (K behaviours: the same number of
+        elements M as the per-behaviour codebook) is trained on every sequence of
+        every behaviour pooled, so no element belongs to one behaviour (Eq. 11,
+        B_C over all of D).
 
     Attributes
     ----------
     models_ : dict
-        Behaviour -> its fitted :class:`MixtureCHMM`.
+        Behaviour -> its fitted :class:`MixtureCHMM`; ``{"shared": model}`` when
+        ``shared``.
     means_, variances_ : ndarray (M, D)
         The elements, M = behaviours x N x m, in behaviour, state, mix order.
     tags_ : list of tuple
@@ -248,13 +257,14 @@ class MotionElements(BaseEstimator):
     """
 
     def __init__(self, n_states=8, n_mix=3, variance_floor=1e-4, random_state=0, *,
-                 n_iter=50, tol=1e-2):
+                 n_iter=50, tol=1e-2, shared=False):
         self.n_states = n_states
         self.n_mix = n_mix
         self.variance_floor = variance_floor
         self.random_state = random_state
         self.n_iter = n_iter
         self.tol = tol
+        self.shared = shared
 
     def fit(self, sequences_by_behaviour):
         """Train one MixtureCHMM per behaviour: ``{behaviour: [(T_k, D) arrays]}``.
@@ -275,6 +285,11 @@ class MotionElements(BaseEstimator):
         dims = {b: s[0].shape[1] for b, s in checked.items()}
         if len(set(dims.values())) != 1:
             raise ValueError(f"behaviours have different numbers of columns: {dims}")
+        if self.shared is True:
+            pooled = [s for seqs in checked.values() for s in seqs]
+            return self._assemble({"shared": self._chmm(self.n_mix * len(checked)).fit(pooled)})
+        if self.shared is not False:
+            raise ValueError(f"shared must be True or False, got {self.shared!r}")
         return self._assemble({b: self._chmm().fit(seqs) for b, seqs in checked.items()})
 
     def refit(self, behaviour, sequences):
@@ -286,6 +301,9 @@ class MotionElements(BaseEstimator):
         behaviours whose data did not change.
         """
         self._check_fitted()
+        if self.shared:
+            raise ValueError("a shared codebook has no per-behaviour CHMM to refit: fit() it "
+                             "again on the whole database")
         if behaviour not in self.models_:
             raise ValueError(f"behaviour {behaviour!r} is not among the fitted ones "
                              f"{list(self.models_)}")
@@ -295,9 +313,9 @@ class MotionElements(BaseEstimator):
                              "arrays")
         return clone(self)._assemble({**self.models_, behaviour: self._chmm().fit(sequences)})
 
-    def _chmm(self):
-        return MixtureCHMM(self.n_states, self.n_mix, self.variance_floor, self.n_iter, self.tol,
-                           self.random_state)
+    def _chmm(self, n_mix=None):
+        return MixtureCHMM(self.n_states, self.n_mix if n_mix is None else n_mix,
+                           self.variance_floor, self.n_iter, self.tol, self.random_state)
 
     def _assemble(self, models):
         """Set the fitted attributes from ``{behaviour: fitted MixtureCHMM}``; returns self."""
@@ -305,8 +323,8 @@ class MotionElements(BaseEstimator):
         D = next(iter(models.values())).means_.shape[-1]
         self.means_ = np.concatenate([m.means_.reshape(-1, D) for m in models.values()])
         self.variances_ = np.concatenate([m.variances_.reshape(-1, D) for m in models.values()])
-        self.tags_ = [(b, i, j) for b in models for i in range(self.n_states)
-                      for j in range(self.n_mix)]
+        self.tags_ = [(b, i, j) for b, m in models.items() for i in range(self.n_states)
+                      for j in range(m.n_mix)]
         self._last_quantized = None
         return self
 

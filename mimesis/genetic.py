@@ -27,6 +27,7 @@ bound is never negative). All likelihoods include the exit from the last state
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.special import logsumexp
 
 from .checks import check_positive_integer, check_random_state, check_real
 from .discrete import check_is_proto_symbol, check_proto_symbol
@@ -49,21 +50,25 @@ def label_log_b(emission, labels):
         return np.moveaxis(np.log(emission)[:, labels], 0, -1)
 
 
-def population_log_likelihood(self_transition, emission, population):
+def population_log_likelihood(self_transition, emission, population, exit=True):
     """Forward log P(O) (nats, exit included) of each row of a ``(P, l)`` label array -> ``(P,)``.
 
     The recursion of :func:`mimesis.left_to_right.log_likelihood` run for the
     whole population at once (its batched forward pass): the GA's cost is this
     call, and one chromosome at a time would be P times as many Python loops.
-    Rows with no admissible path give -inf.
+    Rows with no admissible path give -inf. ``exit=False`` drops the exit: the
+    sum over every state the last frame may be in (the ablation of HTK's exit).
     """
     with np.errstate(divide="ignore"):
         log_stay, log_move = np.log(self_transition), np.log1p(-self_transition)
     log_b = label_log_b(emission, population.T)  # (l, P, N), the layout of _forward
-    return _forward(log_b, log_stay, log_move)[-1, :, -1] + log_move[-1]
+    alpha = _forward(log_b, log_stay, log_move)[-1]
+    if not exit:
+        return logsumexp(alpha, axis=1)
+    return alpha[:, -1] + log_move[-1]
 
 
-def memoised_fitness(self_transition, emission):
+def memoised_fitness(self_transition, emission, exit=True):
     """:func:`population_log_likelihood` that computes each distinct chromosome once.
 
     Returns ``fitness(population) -> (P,)``. A GA population repeats itself: elites,
@@ -72,7 +77,7 @@ def memoised_fitness(self_transition, emission):
     pass depends on that row alone, so a remembered value equals, bit for bit, what
     evaluating the chromosome again would give (``tests/test_genetic.py``).
     """
-    known = {}
+    known = {}  # ``exit`` is that of population_log_likelihood
 
     def fitness(population):
         population = np.ascontiguousarray(population, dtype=np.int64)
@@ -83,7 +88,7 @@ def memoised_fitness(self_transition, emission):
                 new.setdefault(key, k)
         if new:
             values = population_log_likelihood(self_transition, emission,
-                                               population[list(new.values())])
+                                               population[list(new.values())], exit)
             known.update(zip(new, values.tolist(), strict=True))
         return np.array([known[key] for key in keys])
 
@@ -136,6 +141,10 @@ def best_path(self_transition, emission, length):
                     upper_bound=log_likelihood(log_b, a))
 
 
+#: How the initial population and the mutations draw labels (:class:`GeneticSettings`).
+OPERATORS = ("model", "uniform")
+
+
 @dataclass(frozen=True)
 class GeneticSettings:
     """Parameters of :func:`genetic_search` (neither Inamura nor the reference code gives any).
@@ -161,6 +170,15 @@ class GeneticSettings:
         Per-gene mutation probability; None means 1 / l (one gene a chromosome
         on average). A mutated gene is drawn from the emissions of the node at
         that gene's relative position, i.e. from labels the model can emit there.
+    initial : str
+        ``"model"``: the initial population is sampled from the model along random
+        admissible paths; ``"uniform"`` (an ablation): every gene uniform in [0, M).
+    mutation : str
+        ``"model"`` as above; ``"uniform"`` (an ablation): a mutated gene that is
+        not copied from its neighbour is uniform in [0, M), the model unread.
+    exit : bool
+        Fitness with the exit from the last node (True, HTK's semantics) or
+        without it (the ablation: a chromosome may end in any node).
     """
 
     population_size: int = 100
@@ -170,6 +188,9 @@ class GeneticSettings:
     n_elite: int = 2
     crossover_rate: float = 0.9
     mutation_rate: float | None = None
+    initial: str = "model"
+    mutation: str = "model"
+    exit: bool = True
 
     def __post_init__(self):
         for name in ("population_size", "n_generations", "patience", "tournament_size",
@@ -192,6 +213,12 @@ class GeneticSettings:
             if not self.mutation_rate <= 1:
                 raise ValueError(f"mutation_rate must lie in (0, 1] or be None, "
                                  f"got {self.mutation_rate!r}")
+        for name in ("initial", "mutation"):
+            if getattr(self, name) not in OPERATORS:
+                raise ValueError(f"{name} must be one of {list(OPERATORS)}, got "
+                                 f"{getattr(self, name)!r}")
+        if not isinstance(self.exit, bool):
+            raise ValueError(f"exit must be True or False, got {self.exit!r}")
 
 
 @dataclass(frozen=True)
@@ -251,6 +278,7 @@ def genetic_search(self_transition, emission, length, settings=None, random_stat
 
     A generational GA over chromosomes of ``length`` labels in [0, M), numpy
     vectorised over the population: fitness the forward log P(O) with the exit
+    (without it if ``settings.exit`` is False; ``log_likelihood`` is then that fitness)
     (:func:`population_log_likelihood`, each distinct chromosome computed once:
     :func:`memoised_fitness`); tournament selection, two-point
     crossover, per-gene mutation from the emissions of the node at the gene's
@@ -272,8 +300,11 @@ def genetic_search(self_transition, emission, length, settings=None, random_stat
     rate = 1.0 / length if settings.mutation_rate is None else settings.mutation_rate
     node_at = _expected_nodes(a, length)
 
-    population = _initial_population(n, a, length, cumulative, rng)
-    evaluate = memoised_fitness(a, b)
+    if settings.initial == "model":
+        population = _initial_population(n, a, length, cumulative, rng)
+    else:
+        population = rng.integers(b.shape[1], size=(n, length))
+    evaluate = memoised_fitness(a, b, settings.exit)
     fitness = evaluate(population)
     history = [fitness.max()]
     stale = 0
@@ -289,7 +320,9 @@ def genetic_search(self_transition, emission, length, settings=None, random_stat
         mothers[swap], fathers[swap] = fathers[swap], mothers[swap].copy()
         children = np.concatenate([mothers, fathers, parents[2 * half:]])
         mutate = rng.random(children.shape) < rate
-        drawn = _draw(cumulative, np.broadcast_to(node_at, children.shape)[mutate], rng)
+        drawn = (_draw(cumulative, np.broadcast_to(node_at, children.shape)[mutate], rng)
+                 if settings.mutation == "model" else
+                 rng.integers(b.shape[1], size=int(mutate.sum())))
         rows, frames = np.nonzero(mutate)
         neighbour = np.clip(frames + rng.choice([-1, 1], size=frames.shape), 0, length - 1)
         copy = rng.random(frames.shape) < 0.5

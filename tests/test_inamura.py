@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mimesis.discrete import ProtoSymbol, generate_by_averaging, generation_error, mean_motion
-from replication.inamura import nodes, recognition, results
+from replication.inamura import claims, nodes, recognition, results
 from replication.inamura.__main__ import main
 from replication.inamura.paper import paper_table1
 from replication.inamura.results import RESULTS_DIR, fold_rows
@@ -138,10 +138,15 @@ def test_held_out_acceptance_judges_each_fold_by_the_others_threshold():
 
 def test_command_line_writes_under_out_and_names_a_bad_out(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(results, "compute", lambda: {"table1.csv": [{"R": 1.0}]})
+    monkeypatch.setattr(claims, "compute", lambda out_dir: [{"verdict": "holds (1 of 1)"}])
     main(["--out", str(tmp_path / "out")])
     assert (tmp_path / "out" / "table1.csv").read_text() == "R\n1.0\n"
-    assert capsys.readouterr().out == f"{tmp_path / 'out' / 'table1.csv'}\n"
-    monkeypatch.setattr(results, "compute", lambda: pytest.fail("computed before checking --out"))
+    assert (tmp_path / "out" / "claims.csv").read_text() == "verdict\nholds (1 of 1)\n"
+    assert capsys.readouterr().out == (f"{tmp_path / 'out' / 'table1.csv'}\n"
+                                       f"{tmp_path / 'out' / 'claims.csv'}\n")
+    monkeypatch.setattr(results, "compute",
+                        lambda: pytest.fail("computed before checking --out"))
+    monkeypatch.setattr(claims, "compute", lambda out_dir: pytest.fail("claims before --out"))
     with pytest.raises(SystemExit) as stop:
         main(["--help"])
     assert stop.value.code == 0 and "--out DIR" in capsys.readouterr().out

@@ -51,10 +51,13 @@ def test_areas_follow_the_stated_rule():
 #: Each study's command line with its computation stubbed: (module, stubs, file written).
 STUDIES = {
     "generation": (generation_study, {"load_split": lambda: ({}, {}), "learn": lambda train: None,
-                                      "generation_rows": lambda learned, train: [{"seed": 0}]},
+                                      "generation_rows": lambda learned, train: [{"seed": 0}],
+                                      "ablation_rows": lambda learned, train: [{"seed": 0}]},
                    "generation.csv"),
     "development": (study, {"run": lambda: (SimpleNamespace(outcome="stubbed"), {}),
-                            "loop_rows": lambda development: [{"loop": 1}]}, "development.csv"),
+                            "loop_rows": lambda development: [{"loop": 1}],
+                            "sweep": lambda: ([{"loop": 1}], [{"seed": 1}])},
+                    "development.csv"),
 }
 
 

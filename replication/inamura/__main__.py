@@ -1,5 +1,6 @@
 """``python -m replication.inamura [--out DIR]``: write data/results/inamura/."""
 
+from replication.inamura import claims
 from replication.inamura.results import parse_out, write
 
 
@@ -8,6 +9,7 @@ def main(argv=None):
                     "Inamura et al.: Table 1 and Fig. 8 results")
     for path in write(out):
         print(path)
+    print(claims.write(out))
 
 
 if __name__ == "__main__":

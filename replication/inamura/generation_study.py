@@ -7,7 +7,10 @@ best path and by averaging, on the synthetic whole-body behaviours.
 for the first seed (``ga_long``) and sampling-and-averaging for each seed
 (``averaging``), with the likelihood reached, its gaps to the DP path and to the
 upper bound, E_theta against the mean demonstration and the GA generations run
-(the time each method takes is measured by ``bench/bench_genetic.py``).
+(the time each method takes is measured by ``bench/bench_genetic.py``), and
+``ga_ablation.csv``: the same rows for the GA with one of its model-informed
+parts replaced (:data:`ABLATIONS`), seeds as ``ga``, so that each compares with
+the GA as built and with the DP path of ``generation.csv``.
 """
 
 from __future__ import annotations
@@ -35,6 +38,10 @@ SEEDS = tuple(range(5))
 LONG_SETTINGS = GeneticSettings(n_generations=1000, patience=100)
 #: Samples averaged per motion by the averaging baseline (the reference code's GEN_NUM).
 N_AVERAGED = 30
+#: The GA ablations: method -> the settings that differ from the GA as built.
+ABLATIONS = {"ga_uniform_initial": {"initial": "uniform"},
+             "ga_uniform_mutation": {"mutation": "uniform"},
+             "ga_no_exit": {"exit": False}}
 
 
 @dataclass(frozen=True)
@@ -101,6 +108,38 @@ def generation_rows(learned: Learned, train, seeds=SEEDS, settings: GeneticSetti
     return [row for rows in parallel_map(behaviour_rows, jobs, desc="GA study") for row in rows]
 
 
+@cached(depends=("replication.inamura.generation_study",))
+def ablation_rows(learned: Learned, train, seeds=SEEDS, behaviours=BEHAVIOURS):
+    """The rows of ``ga_ablation.csv``: :func:`generation_rows`' columns for each of
+    :data:`ABLATIONS` (``method``) and seed, plus ``fitness``, the GA's own objective.
+
+    ``log_likelihood`` is always the forward log P(O) *with* the exit (what
+    recognition scores), so that ``ga_no_exit`` compares with the others; its
+    ``fitness`` is the objective without the exit that it maximised.
+    """
+    jobs = [(learned, train[b], b, seeds) for b in behaviours]
+    return [row for rows in parallel_map(behaviour_ablation_rows, jobs, desc="GA ablations")
+            for row in rows]
+
+
+def behaviour_ablation_rows(learned: Learned, recordings, behaviour, seeds):
+    """:func:`ablation_rows` of one behaviour."""
+    proto = learned.proto_symbols[behaviour]
+    dhmm = proto.dhmm
+    reference = mean_motion(recordings)
+    length = motion_length(recordings)
+    best = best_path(dhmm.self_transition_, dhmm.emission_, length)
+    rows = []
+    for method, changed in ABLATIONS.items():
+        for seed in seeds:
+            motion, result = generate_by_ga(proto, length, GeneticSettings(**changed),
+                                            random_state=seed)
+            row = _row(behaviour, method, seed, dhmm.score(result.labels), motion, proto,
+                       reference, best, len(result.history) - 1)
+            rows.append({**row, "fitness": round(result.log_likelihood, 3)})
+    return rows
+
+
 def behaviour_rows(learned: Learned, recordings, behaviour, seeds, settings):
     """:func:`generation_rows` of one behaviour, whose training ``recordings`` are given."""
     proto = learned.proto_symbols[behaviour]
@@ -126,9 +165,11 @@ def main(argv=None):
     out = parse_out(argv, "python -m replication.inamura.generation_study",
                     "Inamura Sec. 3.3 and 5.2: write generation.csv (GA, best path, averaging)")
     train, _ = load_split()
-    rows = generation_rows(learn(train), train)
-    path, = write_results(out, {"generation.csv": csv_writer(rows)})
-    print(f"wrote {path}")
+    learned = learn(train)
+    paths = write_results(out, {"generation.csv": csv_writer(generation_rows(learned, train)),
+                                "ga_ablation.csv": csv_writer(ablation_rows(learned, train))})
+    for path in paths:
+        print(f"wrote {path}")
 
 
 if __name__ == "__main__":

@@ -1,14 +1,25 @@
 """Sec. 5.1 and Table 1: recognition of whole-body behaviours by likelihood, leave-one-out.
 
-Fold r holds out repetition r of every behaviour. The motion elements are
-learned from the other repetitions of every *observed* behaviour (the six known
-ones and the unknown one: a humanoid forms elements from all it perceives; chosen
-after seeing the known-only results, under which the unknown one is not rejected) or,
-as a variant, of the six known ones only; the six proto-symbols (DHMMs) from the
-other repetitions of the six known behaviours. The held-out repetitions, the
-unknown one included, are then scored under every proto-symbol. For
-comparison the same folds are scored with the continuous
-:class:`~mimesis.LeftToRightHMM` of the Huang chapters on the joint angles.
+Fold r holds out repetition r of every behaviour. The six proto-symbols (DHMMs)
+are learned from the other repetitions of the six known behaviours, over motion
+elements learned (:data:`CODEBOOKS`) from
+
+* ``"known"`` (the headline, the paper as described): the other repetitions of the
+  six known behaviours, one mixture CHMM each; the unknown behaviour is only
+  observed, never learned;
+* ``"shared"``: the same recordings, but one mixture CHMM over all of them (Eq. 11,
+  B_C of the whole database D), so that no element belongs to one behaviour and
+  the DHMMs' temporal structure has to tell the behaviours apart;
+* ``"observed"`` (a variant chosen after seeing the ``"known"`` results, under
+  which the unknown one is not rejected): the six known behaviours and the other
+  repetitions of the unknown one, so that the unknown behaviour has elements of
+  its own.
+
+The held-out repetitions, the unknown one included, are then scored under every
+proto-symbol; with each score, the share of it that the DHMM's emission floor pays
+(:meth:`mimesis.discrete.ProtoSymbol.floor_share`). For comparison the same
+folds are scored with the continuous :class:`~mimesis.LeftToRightHMM` of the
+Huang chapters on the joint angles.
 """
 
 from __future__ import annotations
@@ -30,7 +41,10 @@ ELEMENT_PARAMS = {"n_states": 8, "n_mix": 3, "variance_floor": 1e-4, "random_sta
 N_NODES = 10
 N_CONTINUOUS_STATES = 10
 INPUTS = KNOWN + (UNKNOWN,)
-CODEBOOKS = {"observed": KNOWN + (UNKNOWN,), "known": KNOWN}
+#: Codebook -> the behaviours whose recordings its elements are learned from.
+CODEBOOKS = {"known": KNOWN, "shared": KNOWN, "observed": KNOWN + (UNKNOWN,)}
+#: The codebook of the headline Table 1 (the paper's description).
+HEADLINE = "known"
 #: The models a fold is scored with.
 MODELS = ("discrete", "continuous")
 #: The paper's text (Sec. 5.1) treats (a)-(e) as known and crawling as unknown.
@@ -47,6 +61,9 @@ class Fold:
     log_likelihoods: np.ndarray  #: (n_inputs, n_proto_symbols), nats
     labels: tuple  #: recognised proto-symbol per input (Eq. 6)
     R: np.ndarray  #: (n_inputs,), Eq. 5, nats
+    #: (n_inputs, n_proto_symbols): share of each score paid by the emission floor, or
+    #: None for models without one (the continuous HMMs)
+    floor_shares: np.ndarray | None = None
 
 
 def split(data, holdout):
@@ -64,18 +81,18 @@ def _check(name, value, choices):
 
 
 @cached(depends=("replication.inamura.recognition",))
-def motion_elements(train, codebook="observed", element_params=None) -> MotionElements:
+def motion_elements(train, codebook=HEADLINE, element_params=None) -> MotionElements:
     """The motion elements learnt from ``train``'s ``codebook`` behaviours (:data:`CODEBOOKS`).
 
     Cached: the chapter's looks at one fold read the elements :func:`leave_one_out`
     learnt for it.
     """
     _check("codebook", codebook, CODEBOOKS)
-    return MotionElements(**(element_params or ELEMENT_PARAMS)).fit(
+    return MotionElements(**(element_params or ELEMENT_PARAMS), shared=codebook == "shared").fit(
         {b: train[b] for b in CODEBOOKS[codebook]})
 
 
-def proto_symbols(train, codebook="observed", n_nodes=N_NODES, element_params=None,
+def proto_symbols(train, codebook=HEADLINE, n_nodes=N_NODES, element_params=None,
                   known=KNOWN):
     """The motion elements and the proto-symbols of ``known`` (default the six) of a training set.
 
@@ -92,14 +109,20 @@ def continuous_models(train, n_states=N_CONTINUOUS_STATES):
 
 
 def score_fold(models, test, holdout, inputs=INPUTS):
-    """Recognise each held-out input among ``models``: a :class:`Fold`."""
+    """Recognise each held-out input among ``models``: a :class:`Fold`.
+
+    ``floor_shares`` is set when every model has a ``floor_share`` (proto-symbols).
+    """
     results = [recognize(test[b], models) for b in inputs]
+    shares = None
+    if all(hasattr(m, "floor_share") for m in models.values()):
+        shares = np.array([[m.floor_share(test[b]) for m in models.values()] for b in inputs])
     return Fold(holdout, tuple(inputs), tuple(models),
                 np.array([[r.log_likelihoods[m] for m in models] for r in results]),
-                tuple(r.label for r in results), np.array([r.margin for r in results]))
+                tuple(r.label for r in results), np.array([r.margin for r in results]), shares)
 
 
-def fold(data, holdout, model="discrete", codebook="observed", elements=None):
+def fold(data, holdout, model="discrete", codebook=HEADLINE, elements=None):
     """Train without repetition ``holdout`` and score it: a :class:`Fold`.
 
     ``model`` is ``"discrete"`` (proto-symbols over motion elements; ``elements``
@@ -118,7 +141,7 @@ def fold(data, holdout, model="discrete", codebook="observed", elements=None):
 
 
 @cached(depends=("replication.inamura.recognition",))
-def leave_one_out(data, model="discrete", codebook="observed", holdouts=None):
+def leave_one_out(data, model="discrete", codebook=HEADLINE, holdouts=None):
     """:func:`fold` for every repetition (or ``holdouts``), over both cores or a Dask cluster.
 
     The discrete folds' motion elements are learnt first, each kept in the results
