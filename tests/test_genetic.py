@@ -58,7 +58,8 @@ def test_memoised_fitness_equals_the_whole_batch_bit_for_bit_and_computes_each_r
     evaluated = []
     real = genetic.population_log_likelihood
     monkeypatch.setattr(genetic, "population_log_likelihood",
-                        lambda a, b, rows, exit: evaluated.append(len(rows)) or real(a, b, rows, exit))
+                        lambda a, b, rows, exit: (evaluated.append(len(rows))
+                                                  or real(a, b, rows, exit)))
     fitness = memoised_fitness(a, b)
     seen = set()
     for size in (30, 1, 57, 30):  # batches drawn with repeats from one pool
