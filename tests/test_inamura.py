@@ -37,15 +37,17 @@ def test_paper_table1_as_printed():
     assert (table.log_likelihoods[:6].argmax(axis=1) == np.arange(6)).all()
 
 
-def test_held_out_recognition_is_right_and_the_unknown_is_far_below(last_fold):
+def test_the_headline_recognises_the_known_and_only_the_post_hoc_codebook_rejects_the_unknown(
+        data, last_fold):
     known = [k for k, b in enumerate(last_fold.inputs) if b in KNOWN]
+    assert last_fold.inputs == recognition.INPUTS
     assert [last_fold.labels[k] for k in known] == list(KNOWN)
-    unknown = last_fold.inputs.index(UNKNOWN)
-    assert last_fold.R[unknown] * 10 < last_fold.R[known].min()
-    # the unknown row is flat: every proto-symbol explains it about equally badly
-    row = last_fold.log_likelihoods[unknown]
-    assert (row.max() - row.min()) / abs(row.mean()) < 0.15
-    assert last_fold.R[unknown] < recognition.threshold([last_fold])
+    # elements from the known six only: the unknown is taken for a known behaviour
+    assert not claims.unknown_passes(last_fold)
+    # with the unknown's own elements (chosen after seeing the above) its row is flat
+    post_hoc = recognition.fold(data, N_REPETITIONS, codebook="observed")
+    assert claims.unknown_passes(post_hoc)
+    assert post_hoc.R[-1] < recognition.threshold([post_hoc])
 
 
 def test_table1_csv_is_what_the_pipeline_computes(last_fold):
@@ -57,17 +59,29 @@ def test_table1_csv_is_what_the_pipeline_computes(last_fold):
             assert old[key] == str(value), (new["input"], key)
 
 
-@pytest.mark.parametrize(("model", "codebook"), [("continuous", "none"), ("discrete", "known")])
+@pytest.mark.parametrize(("model", "codebook"), [("continuous", "none"), ("discrete", "shared"),
+                                               ("discrete", "observed")])
 def test_other_variants_rows_of_the_folds_file_are_what_the_pipeline_computes(data, model,
                                                                             codebook):
     fresh = fold_rows(recognition.fold(data, N_REPETITIONS, model=model,
-                                       codebook="observed" if codebook == "none" else codebook))
+                                       codebook="known" if codebook == "none" else codebook))
     committed = [r for r in _committed("table1_folds.csv") if r["model"] == model
                  and r["codebook"] == codebook and r["holdout"] == str(N_REPETITIONS)]
     assert len(committed) == len(fresh) == 7
     for old, new in zip(committed, fresh, strict=True):
         for key, value in new.items():
             assert old[key] == str(value), (new["input"], key)
+
+
+def test_floor_shares_and_claims_files_are_what_the_pipeline_computes(last_fold):
+    fresh = fold_rows(last_fold, floor=True, model="discrete", codebook="known",
+                      holdout=N_REPETITIONS)
+    committed = [r for r in _committed("table1_floor.csv") if r["codebook"] == "known"
+                 and r["holdout"] == str(N_REPETITIONS)]
+    assert [{k: str(v) for k, v in r.items()} for r in fresh] == committed
+    assert all(0.0 <= float(r[m]) <= 1.0 for r in committed for m in last_fold.proto_symbols)
+    assert [{k: str(v) for k, v in r.items()} for r in claims.compute(RESULTS_DIR)] == \
+        _committed("claims.csv")
 
 
 def test_e_theta_zero_against_itself_positive_against_another(data):
@@ -79,7 +93,8 @@ def test_e_theta_zero_against_itself_positive_against_another(data):
     assert 0.0 < own < other
     # the committed Fig. 8 rows: the same computation
     committed = {(int(r["nodes"]), int(r["seed"])): float(r["e_theta"])
-                 for r in _committed("nodes.csv")}
+                 for r in _committed("nodes.csv")
+                 if (r["generator"], r["data"]) == ("averaging", "training")}
     assert committed[(25, 0)] == pytest.approx(own, abs=1e-6)
     assert sorted({n for n, _ in committed}) == list(nodes.NODES)
     again = generate_by_averaging(ProtoSymbol.fit(elements, data["swing"], 25), 30, 0)
@@ -104,14 +119,15 @@ def test_bad_input(data):
 def test_a_fold_scored_with_its_cached_elements_is_the_fold(data, last_fold):
     train, _ = recognition.split(data, N_REPETITIONS)
     again = recognition.fold(data, N_REPETITIONS,
-                             elements=recognition.motion_elements(train, "observed"))
+                             elements=recognition.motion_elements(train))
     np.testing.assert_array_equal(again.log_likelihoods, last_fold.log_likelihoods)
     assert again.labels == last_fold.labels
 
 
 def test_the_texts_reading_crawling_unknown(data):
     train, test = recognition.split(data, N_REPETITIONS)
-    _, symbols = recognition.proto_symbols(train, known=recognition.TEXT_KNOWN)
+    _, symbols = recognition.proto_symbols(train, known=recognition.TEXT_KNOWN)  # crawl's
+    # elements are in the codebook (the six of Table 1), as the post-hoc codebook's unknown
     fold = recognition.score_fold(symbols, test, N_REPETITIONS, inputs=KNOWN)
     assert list(fold.proto_symbols) == list(KNOWN[:5])
     assert list(fold.labels[:5]) == list(KNOWN[:5])

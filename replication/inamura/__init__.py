@@ -7,4 +7,6 @@
   number of nodes (Fig. 8) and the generated right shoulder yaw (Fig. 9).
 * :mod:`~replication.inamura.results`: the rows of ``data/results/inamura/*.csv``;
   ``python -m replication.inamura`` writes them.
+* :mod:`~replication.inamura.claims`: the paper's claims judged by rules fixed before
+  the runs, ``claims.csv``.
 """

@@ -257,3 +257,25 @@ def write(out_dir=RESULTS_DIR):
     out_dir = check_out_dir(out_dir)
     path, = write_results(out_dir, {"claims.csv": csv_writer(compute(out_dir))})
     return path
+
+
+def read_claims(folder=RESULTS_DIR):
+    """The rows of ``claims.csv`` in ``folder`` (dicts of strings), for the chapters."""
+    with open(Path(folder) / "claims.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def floor_summary(folds):
+    """``{input: (own, others)}``: the median over folds of the floor's share of the input's
+    score under its own proto-symbol (the best one for the unknown input) and under the
+    others (median over them), from ``Fold.floor_shares``."""
+    out = {}
+    for k, b in enumerate(folds[0].inputs):
+        own, others = [], []
+        for f in folds:
+            j = (f.proto_symbols.index(b) if b in f.proto_symbols
+                 else int(np.argmax(f.log_likelihoods[k])))
+            own.append(f.floor_shares[k, j])
+            others.append(np.median(np.delete(f.floor_shares[k], j)))
+        out[b] = (float(np.median(own)), float(np.median(others)))
+    return out

@@ -101,3 +101,48 @@ def generated_joint(reference, motions, joint="r_shoulder_yaw"):
     axes[0, 0].legend(fontsize=7)
     fig.tight_layout()
     return fig
+
+
+def nodes_studies(rows):
+    """Fig. 8 for every (generator, data) study of ``nodes.csv``: seed means and their spread.
+
+    ``rows`` are dicts with ``generator``, ``data``, ``nodes``, ``seed``, ``e_theta``;
+    one line per study, the band the range over seeds.
+    """
+    fig, ax = plt.subplots(figsize=(6.8, 3.8))
+    cases = list(dict.fromkeys((r["generator"], r["data"]) for r in rows))
+    for k, case in enumerate(cases):
+        chosen = [r for r in rows if (r["generator"], r["data"]) == case]
+        nodes = np.array([r["nodes"] for r in chosen])
+        errors = np.array([r["e_theta"] for r in chosen], dtype=float)
+        grid = np.unique(nodes)
+        per = [errors[nodes == n] for n in grid]
+        ax.plot(grid, [e.mean() for e in per], color=f"C{k}", marker="o", ms=2.5,
+                label=f"{case[0]}, {case[1].replace('_', '-')}")
+        ax.fill_between(grid, [e.min() for e in per], [e.max() for e in per], color=f"C{k}",
+                        alpha=0.15, lw=0)
+    ax.axvline(25, color="k", ls=":", lw=0.8)
+    ax.set(xlabel="number of nodes N", ylabel=r"$E_\theta$ (rad)", ylim=(0, None))
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def sweep_curves(rows, columns=(("within_limit_fraction", "frames within\nthe limit"),
+                                ("R", "R (nats)"), ("R_observed", "R under D^0's\nproto-symbols"),
+                                ("e_theta", r"$E_\theta$ (rad)"))):
+    """The mimesis loop's log for every run of ``development_sweep.csv`` (one line each)."""
+    fig, axes = plt.subplots(len(columns), 1, figsize=(7, 2.0 * len(columns)), sharex=True)
+    runs = list(dict.fromkeys((r["seed"], r["v_threshold"]) for r in rows))
+    for k, run in enumerate(runs):
+        chosen = [r for r in rows if (r["seed"], r["v_threshold"]) == run]
+        loops = [int(r["loop"]) for r in chosen]
+        for ax, (key, _) in zip(axes, columns, strict=True):
+            ax.plot(loops, [float(r[key]) for r in chosen], lw=0.8, color=f"C{k % 10}",
+                    label=f"seed {run[0]}, V_th {run[1]}")
+    for ax, (_, label) in zip(axes, columns, strict=True):
+        ax.set_ylabel(label, fontsize=8)
+    axes[0].legend(fontsize=6, ncol=3)
+    axes[-1].set_xlabel("loop")
+    fig.tight_layout()
+    return fig
