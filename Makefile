@@ -73,9 +73,9 @@ test: $(READY) browser
 reproduce: $(READY)
 	$(BIN)/python -m replication reproduce $(if $(SCHEDULER),--scheduler $(SCHEDULER))
 	$(BIN)/python -m replication instruct --write
-	$(BIN)/python -m replication.inamura
 	$(BIN)/python -m replication.inamura.generation_study
 	$(BIN)/python -m replication.inamura.development_study
+	$(BIN)/python -m replication.inamura
 
 bench: $(READY)
 	$(BIN)/python -m bench
