@@ -75,6 +75,7 @@ reproduce: $(READY)
 	$(BIN)/python -m replication instruct --write
 	$(BIN)/python -m replication.inamura.generation_study
 	$(BIN)/python -m replication.inamura.development_study
+	$(BIN)/python -m replication.inamura.loop_sweep
 	$(BIN)/python -m replication.inamura
 
 bench: $(READY)

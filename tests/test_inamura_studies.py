@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from replication.inamura import development_study as study
-from replication.inamura import generation_study, results
+from replication.inamura import generation_study, loop_sweep, results
 from robot.whole_body import WHOLE_BODY_JOINTS
 
 
@@ -55,9 +55,9 @@ STUDIES = {
                                       "ablation_rows": lambda learned, train: [{"seed": 0}]},
                    "generation.csv"),
     "development": (study, {"run": lambda: (SimpleNamespace(outcome="stubbed"), {}),
-                            "loop_rows": lambda development: [{"loop": 1}],
-                            "sweep": lambda: ([{"loop": 1}], [{"seed": 1}])},
-                    "development.csv"),
+                            "loop_rows": lambda development: [{"loop": 1}]}, "development.csv"),
+    "loop sweep": (loop_sweep, {"sweep": lambda: ([{"loop": 1}], [{"seed": 1}])},
+                   "development_sweep.csv"),
 }
 
 

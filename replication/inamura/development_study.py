@@ -25,15 +25,12 @@ Choices (the paper gives none of these values):
   than S, in B if within that radius of S and nearer S than H.
 
 ``python -m replication.inamura.development_study [--out DIR]`` writes
-``data/results/inamura/development.csv`` (one row per loop of the headline run,
-seed :data:`SEED`, V_th :data:`V_THRESHOLD`), ``development_sweep.csv`` (the same
-rows for every run of :data:`RUNS`, with ``seed`` and ``v_threshold``) and
-``development_runs.csv`` (one row per run: :func:`run_summary`).
+``data/results/inamura/development.csv`` (one row per loop of the run with seed
+:data:`SEED` and V_th :data:`V_THRESHOLD`); :mod:`replication.inamura.loop_sweep`
+runs the loop over other seeds and thresholds.
 """
 
 from __future__ import annotations
-
-from types import SimpleNamespace
 
 import numpy as np
 
@@ -41,7 +38,7 @@ from mimesis import recognize
 from mimesis.development import JointLimit, Judge, develop
 from mimesis.discrete import fit_proto_symbols, generation_error, mean_motion
 from mimesis.genetic import GeneticSettings, generate_by_ga
-from replication.compute import cached, parallel_map
+from replication.compute import cached
 from replication.inamura.generation_study import Learned, learn, load_split, motion_length
 from replication.inamura.recognition import N_NODES
 from replication.inamura.results import parse_out
@@ -62,12 +59,6 @@ LOOP_SETTINGS = GeneticSettings()
 AREA_RADIUS_DEG = 10.0
 #: Seed of the loop's generations (the calibration uses the seeds before it).
 SEED = 1000
-#: The runs of the sweep, ``(seed, V_th)``: five seeds at V_th, and the headline seed at
-#: V_th -25 %, -10 %, +10 % and +25 % (fixed before any of them ran).
-RUNS = (tuple((SEED + k, V_THRESHOLD) for k in range(5))
-        + tuple((SEED, round(V_THRESHOLD * f, 3)) for f in (0.75, 0.9, 1.1, 1.25)))
-#: Loops per block when the sweep compares the start of a run with its end.
-BLOCK = 10
 KNEES = tuple(WHOLE_BODY_JOINTS.index(f"{side}_knee") for side in "lr")
 LEG_COLUMNS = {side: tuple(WHOLE_BODY_JOINTS.index(f"{side}_{j}")
                            for j in ("hip_pitch", "knee", "ankle_pitch")) for side in "lr"}
@@ -159,66 +150,6 @@ def loop_rows(development, **extra):
             for r in development.records]
 
 
-def observed_R(development, proto_symbols):
-    """``(n_loops,)`` R of each loop's executed motion under ``proto_symbols`` (those of D^0,
-    learnt from observed motions only): R without the self-training."""
-    return np.array([recognize(r.executed, proto_symbols).margin for r in development.records])
-
-
-def run_summary(development, setup, seed, v_threshold, target=STEP):
-    """One row of ``development_runs.csv``: what a run of the loop did, start against end.
-
-    Columns: ``seed``, ``v_threshold``, ``accepted`` (loops), ``self``/``observed``
-    (the target's motions in the final database by source), ``within_first`` and
-    ``within_last`` (mean within-limit fraction of the first and last :data:`BLOCK`
-    loops), ``R_first``/``R_last`` (mean R of the executed motions under the models of
-    the loop), ``R_observed_last`` (the last block's under D^0's proto-symbols),
-    ``e_theta_first``/``e_theta_last``, ``held_out_recognised`` of ``held_out``
-    (human recordings of every behaviour recognised as themselves after the loop),
-    ``area_{a,b}_{start,end}_{l,r}`` (stepping elements in areas A and B per leg, at
-    t = 0 and after).
-    """
-    records = development.records
-    first, last = records[:BLOCK], records[-BLOCK:]
-    after = recognition_rows(development.models.proto_symbols, setup["held_out"])
-    row = {"seed": seed, "v_threshold": v_threshold,
-           "accepted": sum(r.accepted for r in records),
-           "self": development.sources[target].count("self"),
-           "observed": development.sources[target].count("observed"),
-           "within_first": round(float(np.mean([r.within_limit_fraction for r in first])), 4),
-           "within_last": round(float(np.mean([r.within_limit_fraction for r in last])), 4),
-           "R_first": round(float(np.mean([r.judgement.margin for r in first])), 2),
-           "R_last": round(float(np.mean([r.judgement.margin for r in last])), 2),
-           "R_observed_last": round(float(np.mean(observed_R(
-               SimpleNamespace(records=last), setup["start"].proto_symbols))), 2),
-           "e_theta_first": round(float(np.mean([r.judgement.e_theta for r in first])), 4),
-           "e_theta_last": round(float(np.mean([r.judgement.e_theta for r in last])), 4),
-           "held_out_recognised": sum(r["label"] == r["input"] for r in after),
-           "held_out": len(after)}
-    for stage, elements in (("start", setup["start"].elements),
-                            ("end", development.models.elements)):
-        for side in "lr":
-            in_a, in_b = areas(elements, setup["reference"], side, target=target)
-            row[f"area_a_{stage}_{side}"] = len(in_a)
-            row[f"area_b_{stage}_{side}"] = len(in_b)
-    return row
-
-
-def _sweep_run(seed, v_threshold):
-    """``(loop rows, summary row)`` of one run of :data:`RUNS`."""
-    development, setup = run(seed=seed, v_threshold=v_threshold)
-    rows = loop_rows(development, seed=seed, v_threshold=v_threshold)
-    for row, r in zip(rows, observed_R(development, setup["start"].proto_symbols), strict=True):
-        row["R_observed"] = round(float(r), 2)
-    return rows, run_summary(development, setup, seed, v_threshold)
-
-
-def sweep(runs=RUNS):
-    """``(loop rows, summary rows)`` of every run, over both cores (each run cached)."""
-    done = parallel_map(_sweep_run, list(runs), desc="mimesis loop sweep")
-    return [row for rows, _ in done for row in rows], [summary for _, summary in done]
-
-
 def leg_points(motion_or_means, side):
     """The (hip pitch, knee, ankle pitch) columns of one leg, degrees: ``(n, 3)``."""
     return np.rad2deg(np.asarray(motion_or_means)[:, list(LEG_COLUMNS[side])])
@@ -283,13 +214,9 @@ def main(argv=None):
     out = parse_out(argv, "python -m replication.inamura.development_study",
                     "Inamura Sec. 4.2 and 5.3: write development.csv, the mimesis loop")
     development, _ = run()
+    path, = write_results(out, {"development.csv": csv_writer(loop_rows(development))})
     print(development.outcome)
-    loops, summaries = sweep()
-    paths = write_results(out, {"development.csv": csv_writer(loop_rows(development)),
-                                "development_sweep.csv": csv_writer(loops),
-                                "development_runs.csv": csv_writer(summaries)})
-    for path in paths:
-        print(f"wrote {path}")
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":
