@@ -146,3 +146,36 @@ def sweep_curves(rows, columns=(("within_limit_fraction", "frames within\nthe li
     axes[-1].set_xlabel("loop")
     fig.tight_layout()
     return fig
+
+
+def r_variants(folds_by_name, inputs, threshold=None):
+    """Median R over the folds of every input, one bar group per input and a bar per variant
+    (``folds_by_name``: ``{name: [Fold]}``), log scale; dashed: ``threshold``."""
+    fig, ax = plt.subplots(figsize=(7.4, 3.4))
+    x = np.arange(len(inputs))
+    width = 0.8 / len(folds_by_name)
+    for k, (name, folds) in enumerate(folds_by_name.items()):
+        median = [np.median([f.R[f.inputs.index(b)] for f in folds]) for b in inputs]
+        ax.bar(x - 0.4 + (k + 0.5) * width, np.maximum(median, 1e-1), width, label=name)
+    if threshold is not None:
+        ax.axhline(threshold, color="k", ls="--", lw=1, label="headline threshold")
+    ax.set(xticks=x, xticklabels=inputs, yscale="log", ylabel="median R (nats)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def ga_ablations(rows, methods, behaviours):
+    """Each GA run's gap to the DP path (nats) per behaviour, one marker per method."""
+    fig, ax = plt.subplots(figsize=(7.4, 3.4))
+    x = np.arange(len(behaviours))
+    for k, method in enumerate(methods):
+        for j, b in enumerate(behaviours):
+            gaps = [r["gap_to_dp"] for r in rows if r["method"] == method and r["behaviour"] == b]
+            ax.scatter(np.full(len(gaps), x[j] - 0.3 + 0.6 * k / max(len(methods) - 1, 1)), gaps,
+                       s=10, color=f"C{k}", label=method if j == 0 else None)
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set(xticks=x, xticklabels=behaviours, ylabel="log P(GA) - log P(DP path) (nats)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
