@@ -6,7 +6,10 @@ otherwise, and ``not testable: <why>`` when the results it needs were not
 computed. The rules below were written (with this docstring) before any of the
 numbers they judge were computed; the thresholds are those of the design aid's
 acceptance checks (``inamura-spec.md`` Sec. 9), themselves fixed before the
-first chapter ran, and none was changed after:
+first chapter ran, and none was changed after. (Issue 25, which asked for this table,
+had already quoted some earlier numbers: the known-only codebook's unknown R, the
+nodes' Spearman rho on the post-hoc codebook, the GA's gaps; the rules are the design
+aid's, not fitted to them.)
 
 1. **Every known behaviour is recognised** (Sec. 5.1). A fold passes when each of
    its six known held-out inputs is labelled as itself. Per codebook.
