@@ -25,7 +25,9 @@ Choices (the paper gives none of these values):
   than S, in B if within that radius of S and nearer S than H.
 
 ``python -m replication.inamura.development_study [--out DIR]`` writes
-``data/results/inamura/development.csv`` (one row per loop).
+``data/results/inamura/development.csv`` (one row per loop of the run with seed
+:data:`SEED` and V_th :data:`V_THRESHOLD`); :mod:`replication.inamura.loop_sweep`
+runs the loop over other seeds and thresholds.
 """
 
 from __future__ import annotations
@@ -114,7 +116,8 @@ def max_knee_deg(motion):
 
 
 @cached(depends=("replication.inamura.development_study",), data=(DATA_DIR,))
-def run(n_loops=N_LOOPS, limit_deg=KNEE_LIMIT_DEG, rule="below", target=STEP, seed=SEED):
+def run(n_loops=N_LOOPS, limit_deg=KNEE_LIMIT_DEG, rule="below", target=STEP, seed=SEED,
+        v_threshold=V_THRESHOLD):
     """The loop end to end; returns ``(development, setup)``, setup a dict of what it used.
 
     ``limit_deg`` None is a learner without a knee limit. The models learnt from
@@ -127,7 +130,7 @@ def run(n_loops=N_LOOPS, limit_deg=KNEE_LIMIT_DEG, rule="below", target=STEP, se
     length = motion_length(train[target])
     limit = knee_limit(limit_deg) if limit_deg is not None else JointLimit.free(20)
     alpha, beta = calibrate(calibration_motions(target), limit, reference, start.proto_symbols)
-    judge = Judge(alpha, beta, V_THRESHOLD, rule=rule)
+    judge = Judge(alpha, beta, v_threshold, rule=rule)
     development = develop(train, target, learn=relearner(start, target),
                           generate=ga_generator(length), limit=limit, judge=judge,
                           reference=reference, n_loops=n_loops, random_state=seed,
@@ -136,9 +139,10 @@ def run(n_loops=N_LOOPS, limit_deg=KNEE_LIMIT_DEG, rule="below", target=STEP, se
                          "reference": reference, "limit": limit, "judge": judge}
 
 
-def loop_rows(development):
-    """The rows of ``development.csv``, one per loop (:class:`mimesis.development.LoopRecord`)."""
-    return [{"loop": r.loop, "accepted": int(r.accepted), "label": r.judgement.label,
+def loop_rows(development, **extra):
+    """The rows of ``development.csv``, one per loop (:class:`mimesis.development.LoopRecord`),
+    each starting with the ``extra`` columns."""
+    return [{**extra, "loop": r.loop, "accepted": int(r.accepted), "label": r.judgement.label,
              "e_theta": round(r.judgement.e_theta, 4), "R": round(r.judgement.margin, 2),
              "V": round(r.judgement.value, 4), "database_size": r.database_size,
              "max_knee_deg": round(max_knee_deg(r.generated), 2),
