@@ -114,9 +114,19 @@ def test_chapter_renders(pages, chapter):
     assert struct.unpack(">II", header[16:24]) == WINDOW
 
 
+def test_the_front_page_shows_the_scorecard_and_the_robot(pages):
+    """The book opens on the verdicts: the scorecard table with a link to each judging
+    chapter, and a picture of the robot."""
+    dom, _ = pages[chapters()[0]]
+    assert chapters()[0] == "notebooks/00_front"
+    assert "The verdicts" in dom and dom.count("<table") >= 1
+    assert 'href="08_results.html' in dom and 'href="09_inamura_recognition.html' in dom
+    assert len([src for src in IMAGE.findall(dom) if "_images" in src]) == 1
+
+
 def test_chapter_one_has_typeset_math_and_its_figure(pages):
     """The checks above can fail: chapter 1 has math, a figure and tables to check."""
-    dom, _ = pages[chapters()[0]]
+    dom, _ = pages["notebooks/01_introduction"]
     assert len(MATH.findall(dom)) >= 5
     assert len([src for src in IMAGE.findall(dom) if "_images" in src]) >= 1
     # the chapter map, the versions and the paper's four tables, shown with
