@@ -727,7 +727,9 @@ def _claim_counts(result: ScenarioResult, robust, paper_slope):
          f"{result.effect.coef_ * CM:+.1f} cm (paper {paper_slope:+.1f} cm)"),
         ("the motions from the inverted line lift the untrained boxes", facts["lifted"],
          max(facts["n_testing"], 1),
-         "not tested: no line learned" if not facts["n_testing"] else
+         ("not tested: no line learned" if result.effect is None else
+          "not tested: no test motions were run (the tables' test learned no line)")
+         if not facts["n_testing"] else
          f"{facts['lifted']} of {facts['n_testing']} runs (target x seed)"),
     ]
     for table in (training, testing):
