@@ -72,14 +72,20 @@ def scene_picture(width=640, height=400):
                      settings=TRIAL_SETTINGS, stand=scene.stand(centre))[0]
 
 
+#: Each kind of verdict, by how it starts, as a verb (one claim, several).
+VERBS = {"holds": ("holds", "hold"), "partly": ("holds partly", "hold partly"),
+         "does not hold": ("does not hold", "do not hold"),
+         "not testable": ("is not testable", "are not testable")}
+
+
 def scorecard_text(rows) -> str:
     """The front page's summary of the scorecard: per paper, how many claim rows hold, do
     not, hold partly, or could not be tested."""
     sentences = []
     for paper in dict.fromkeys(r["paper"] for r in rows):
         verdicts = [r["verdict"] for r in rows if r["paper"] == paper]
-        counts = {kind: sum(v.startswith(kind) for v in verdicts)
-                  for kind in ("holds", "partly", "does not hold", "not testable")}
+        counts = {kind: sum(v.startswith(kind) for v in verdicts) for kind in VERBS}
         sentences.append(f"{paper}: of {len(verdicts)} claim rows, "
-                         + ", ".join(f"{n} {kind}" for kind, n in counts.items() if n) + ".")
+                         + ", ".join(f"{n} {VERBS[kind][n != 1]}"
+                                     for kind, n in counts.items() if n) + ".")
     return " ".join(sentences)

@@ -32,8 +32,10 @@ def test_the_scorecard_joins_both_papers_with_their_chapters(tmp_path):
     assert [r["chapter"] for r in rows] == ["08_results", "08_results",
                                             "09_inamura_recognition", "11_generation_ga"]
     assert front.scorecard_text(rows) == (
-        "Huang 2013: of 2 claim rows, 1 holds, 1 not testable. "
+        "Huang 2013: of 2 claim rows, 1 holds, 1 is not testable. "
         "Inamura: of 2 claim rows, 1 holds, 1 does not hold.")
+    assert front.scorecard_text(rows * 2).startswith(
+        "Huang 2013: of 4 claim rows, 2 hold, 2 are not testable.")
 
 
 def test_a_missing_claims_table_names_the_command(tmp_path):
