@@ -29,12 +29,31 @@ def scenes():
     return json.loads((DATA_DIR / "scenes.json").read_text())
 
 
+#: How far a regenerated recording may be from the committed one: one unit of the files'
+#: sixth and last decimal. The generator's least squares and filters run on the machine's
+#: BLAS, whose kernels differ between processors in the last bits; on this project's CI
+#: machine (AMD EPYC) 10 of the 80 recordings made on the machine that committed them
+#: differ in one sixth decimal somewhere, by exactly that unit.
+LAST_DIGIT = 1e-6
+
+
 def test_committed_files_equal_what_the_generator_makes(regenerated):
     out, _ = regenerated
     committed = sorted(p.name for p in DATA_DIR.iterdir())
     assert sorted(p.name for p in out.iterdir()) == committed
     for name in committed:
-        assert (out / name).read_bytes() == (DATA_DIR / name).read_bytes(), name
+        made, kept = (out / name).read_bytes(), (DATA_DIR / name).read_bytes()
+        if made == kept:
+            continue
+        # Not byte-equal: a recording whose header and times are the same and whose angles
+        # differ by at most one unit of the last decimal; the manifest and scenes are exact.
+        assert name.endswith(".csv") and name != "manifest.csv", name
+        made_lines, kept_lines = made.decode().splitlines(), kept.decode().splitlines()
+        assert made_lines[0] == kept_lines[0] and len(made_lines) == len(kept_lines), name
+        made_values = np.array([line.split(",") for line in made_lines[1:]], dtype=float)
+        kept_values = np.array([line.split(",") for line in kept_lines[1:]], dtype=float)
+        np.testing.assert_array_equal(made_values[:, 0], kept_values[:, 0], err_msg=name)
+        assert np.abs(made_values - kept_values).max() <= LAST_DIGIT * 1.01, name
 
 
 def test_manifest_lists_15_training_sequences_and_5_raw_per_primitive():

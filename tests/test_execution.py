@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_the_book_s_notebooks_are_those_of_its_table_of_contents_in_order():
     paths = book_notebooks(ROOT / "book")
     names = [p.stem for p in paths]
-    assert names[0] == "01_introduction" and len(names) == len(set(names))
+    assert names[0] == "00_front" and len(names) == len(set(names))
     assert names == sorted(names)  # chapters are numbered in reading order
     assert {p.name for p in (ROOT / "notebooks").glob("*.ipynb")} == {p.name for p in paths}
     assert execution_config(ROOT / "book")["execute_notebooks"] == "cache"
