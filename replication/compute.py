@@ -35,6 +35,7 @@ import contextlib
 import fcntl
 import functools
 import hashlib
+import importlib
 import importlib.util
 import inspect
 import logging
@@ -313,6 +314,20 @@ def _module_name(function) -> str:
     return function.__module__
 
 
+def _by_name(function):
+    """``function``, or, when its module runs as ``python -m name`` (``__main__``), the same
+    function of the module imported by that name. Its result then holds that module's
+    classes, which any other process (a notebook, another command) can read back; a
+    ``__main__`` class exists in this process only, and the entry would read as damaged."""
+    name = _module_name(function)
+    if function.__module__ != "__main__" or name == "__main__":
+        return function
+    named = importlib.import_module(name)
+    for part in function.__qualname__.split("."):
+        named = getattr(named, part)
+    return getattr(named, "uncached", named)
+
+
 def _store(function):
     """The joblib-memoized entry of ``function`` in the current :data:`CACHE_DIR`.
 
@@ -425,7 +440,8 @@ def cached(*, depends: tuple[str, ...] = (), data=(), data_args: tuple[str, ...]
                 store = _store(function)
                 result = _read(store, key, args, kwargs)
                 if result is _MISSING:
-                    result = store(key, args, kwargs, lambda: function(*args, **kwargs))
+                    compute = _by_name(function)
+                    result = store(key, args, kwargs, lambda: compute(*args, **kwargs))
                 return result
 
         wrapper.uncached = function

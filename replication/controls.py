@@ -96,6 +96,20 @@ class SceneRule:
     dims: str = "demonstrated"
     squeeze: bool = False
 
+    def __post_init__(self):
+        if self.dims not in DIMS:
+            raise ValueError(f"SceneRule {self.name!r}: dims must be one of {DIMS}; "
+                             f"got {self.dims!r}")
+        for field_name in ("replay", "squeeze"):
+            if not isinstance(getattr(self, field_name), bool):
+                raise ValueError(f"SceneRule {self.name!r}: {field_name} must be True or "
+                                 f"False; got {getattr(self, field_name)!r}")
+
+
+#: The box's depth and height in a replay scene: the demonstrated boxes' own, or the tables'
+#: scaled by body height.
+DIMS = ("demonstrated", "scaled")
+
 
 #: The candidate scenes, in the order of preference stated before any control ran: the
 #: tables' scene, then the issue's rule taken literally (the replay's palm separation

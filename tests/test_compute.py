@@ -273,6 +273,30 @@ def test_an_edit_of_grasp_py_invalidates_the_trials_and_not_the_training(monkeyp
     assert after[1] == before[1], "the trained models must be kept"
 
 
+def test_a_result_computed_under_python_m_is_read_by_other_processes(tmp_path):
+    # A module run as `python -m study` makes a dataclass; another process importing the
+    # module by name reads the stored result back: it holds study.Result, not
+    # __main__.Result (which only the first process had: the entry read as damaged).
+    folder = tmp_path / "modules"
+    folder.mkdir()
+    (folder / "study.py").write_text(
+        "from dataclasses import dataclass\n"
+        "from replication.compute import cached\n\n\n"
+        "@dataclass(frozen=True)\nclass Result:\n    value: int\n\n\n"
+        "@cached()\ndef run(n):\n    print('computed')\n    return Result(n * n)\n\n\n"
+        "if __name__ == '__main__':\n    print(run(7))\n")
+    env = {**os.environ, "MIMESIS_CACHE": str(tmp_path / "cache"),
+           "PYTHONPATH": os.pathsep.join([str(folder), str(compute.ROOT)])}
+    first = subprocess.run([sys.executable, "-m", "study"], env=env, capture_output=True,
+                           text=True, check=True, cwd=folder)
+    assert first.stdout.splitlines() == ["computed", "Result(value=49)"]
+    second = subprocess.run([sys.executable, "-W", "error::RuntimeWarning", "-c",
+                             "import study; print(type(study.run(7)).__module__)"],
+                            env=env, capture_output=True, text=True, cwd=tmp_path)
+    assert second.returncode == 0, second.stderr
+    assert second.stdout.splitlines() == ["study"]  # read, not computed again
+
+
 def test_a_partial_shares_the_entries_of_its_function(cache):
     from functools import partial
 

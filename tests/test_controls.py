@@ -45,6 +45,11 @@ def test_the_scene_rules_are_stated_in_order_with_the_tables_first():
     assert len({r.name for r in ctl.SCENE_RULES}) == len(ctl.SCENE_RULES)
     with pytest.raises(ValueError, match="unknown scene rule 'best'"):
         ctl.get_rule("best")
+    with pytest.raises(ValueError, match=r"dims must be one of \('demonstrated', 'scaled'\); "
+                                         r"got 'human'"):
+        ctl.SceneRule("x", dims="human")
+    with pytest.raises(ValueError, match="squeeze must be True or False; got 'yes'"):
+        ctl.SceneRule("x", squeeze="yes")
 
 
 def test_the_replay_scene_follows_its_rule():
