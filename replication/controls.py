@@ -266,7 +266,21 @@ def gate(trials, scene="tables", physics="nominal", test=TRIAL_SETTINGS.test) ->
     if not counts:
         raise ValueError(f"no control trials in scene {scene!r} under physics {physics!r}")
     return [f"{control_name(control, primitive)}: {lifted} of {n} lifted (needs {GATE:.0%})"
-            for (control, primitive), (lifted, n) in counts.items() if lifted < GATE * n]
+            for (control, primitive), (lifted, n) in counts.items() if not passes(lifted, n)]
+
+
+def passes(lifted, n) -> bool:
+    """The gate's rule for one control and primitive: at least :data:`GATE` of ``n`` lifted."""
+    return lifted >= GATE * n
+
+
+def combinations(trials):
+    """``(scene, physics, test, counts)`` for every scene, physics and test of ``trials``, in
+    their order, with :func:`control_counts` of each."""
+    for scene in dict.fromkeys(t.scene for t in trials):
+        for physics in dict.fromkeys(t.physics for t in trials):
+            for test in TESTS:
+                yield scene, physics, test, control_counts(trials, scene, physics, test)
 
 
 def control_name(control, primitive) -> str:
@@ -296,17 +310,11 @@ def control_rows(trials) -> list[dict]:
 def gate_rows(trials) -> list[dict]:
     """``controls_gate.csv``: per scene, physics, test, control and primitive, the trials
     lifted of those run and whether that passes :data:`GATE`."""
-    rows = []
-    for scene in dict.fromkeys(t.scene for t in trials):
-        for physics in dict.fromkeys(t.physics for t in trials):
-            for test in TESTS:
-                for (control, primitive), (lifted, n) in control_counts(
-                        trials, scene, physics, test).items():
-                    rows.append({"scenario": trials[0].scenario, "scene": scene,
-                                 "physics": physics, "test": test, "control": control,
-                                 "primitive": primitive, "lifted": lifted, "trials": n,
-                                 "passes": lifted >= GATE * n})
-    return rows
+    return [{"scenario": trials[0].scenario, "scene": scene, "physics": physics, "test": test,
+             "control": control, "primitive": primitive, "lifted": lifted, "trials": n,
+             "passes": passes(lifted, n)}
+            for scene, physics, test, counts in combinations(trials)
+            for (control, primitive), (lifted, n) in counts.items()]
 
 
 def first_passing(trials, test="restated", physics="nominal") -> str | None:
@@ -322,18 +330,10 @@ def first_passing(trials, test="restated", physics="nominal") -> str | None:
 def calibration_rows(trials) -> list[dict]:
     """One row per scene rule, physics and test of a scenario's controls: each control's
     count ("small_box 3/5") and whether all pass the gate."""
-    rows = []
-    for scene in dict.fromkeys(t.scene for t in trials):
-        for physics in dict.fromkeys(t.physics for t in trials):
-            for test in TESTS:
-                counts = control_counts(trials, scene, physics, test)
-                rows.append({"scenario": trials[0].scenario, "scene": scene,
-                             "physics": physics, "test": test,
-                             **{primitive: f"{lifted}/{n}"
-                                for (_, primitive), (lifted, n) in counts.items()},
-                             "gate": "passes" if all(lifted >= GATE * n for lifted, n
-                                                     in counts.values()) else "fails"})
-    return rows
+    return [{"scenario": trials[0].scenario, "scene": scene, "physics": physics, "test": test,
+             **{primitive: f"{lifted}/{n}" for (_, primitive), (lifted, n) in counts.items()},
+             "gate": "passes" if all(passes(*c) for c in counts.values()) else "fails"}
+            for scene, physics, test, counts in combinations(trials)]
 
 
 def gate_text(trials, test=TRIAL_SETTINGS.test) -> str:
@@ -354,15 +354,15 @@ def controls_text(trials_by_scenario) -> str:
     """The book's paragraph on the controls of every scenario: what passes where, computed."""
     sentences = []
     for name, trials in trials_by_scenario.items():
-        passing = [(r["scene"], r["physics"], r["test"]) for r in calibration_rows(trials)
-                   if r["gate"] == "passes"]
+        rows = calibration_rows(trials)
+        passing = [(r["scene"], r["physics"], r["test"]) for r in rows if r["gate"] == "passes"]
         verdicts = {test: "pass" if not gate(trials, "tables", "nominal", test) else "fail"
                     for test in TESTS}
         sentence = f"{name.capitalize()} scenario: in the tables' scene the controls "
         sentence += (f"{verdicts[TESTS[0]]} under both tests" if len(set(verdicts.values())) == 1
                      else " and ".join(f"{v} under the {test} test"
                                        for test, v in verdicts.items()))
-        sentence += (f"; {len(passing)} of {len(calibration_rows(trials))} combinations of "
+        sentence += (f"; {len(passing)} of {len(rows)} combinations of "
                      "scene, physics and test pass every control"
                      + (": " + ", ".join(f"{s} / {p} / {t}" for s, p, t in passing)
                         if passing else "") + ".")

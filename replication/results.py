@@ -16,7 +16,7 @@ import numpy as np
 
 from replication.controls import (
     CONTROL_COLUMNS,
-    calibration_rows,
+    combinations,
     control_counts,
     control_rows,
     controls,
@@ -886,10 +886,9 @@ def factors_text(controls_by_scenario, lift_summary_rows) -> str:
             + ". ")
     best = []
     for name, trials in controls_by_scenario.items():
-        rows = [r for r in calibration_rows(trials)
-                if r["physics"] == "nominal" and r["test"] == new]
-        lifted = {r["scene"]: sum(lifted for (_, _), (lifted, _n) in control_counts(
-            trials, r["scene"], "nominal", new).items()) for r in rows}
+        lifted = {scene: sum(k for k, _ in counts.values())
+                  for scene, physics, test, counts in combinations(trials)
+                  if physics == "nominal" and test == new}
         scene = max(lifted, key=lifted.get)
         best.append(f"{name}: {scene} ({_counts_text(trials, scene, 'nominal', new)})")
     passing = {name: first_passing(trials, new) for name, trials in
