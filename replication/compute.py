@@ -58,7 +58,9 @@ ROOT = Path(__file__).resolve().parents[1]
 CACHE_DIR = Path(os.path.expanduser(os.environ.get("MIMESIS_CACHE") or "") or ROOT / ".cache")
 #: Processes of the default (loky) backend: the machine has two cores.
 N_JOBS = 2
-#: Files whose content is part of every key: the pinned library versions.
+#: Files whose content is part of every key: the pinned versions of the libraries that
+#: compute. ``requirements-book.txt`` (plotly, the video encoder) only draws: no cached
+#: result imports it, so it is in the notebook guard's stamp only (:data:`BOOK_SOURCES`).
 ENVIRONMENT_FILES = (ROOT / "requirements.txt",)
 #: Seconds to wait for a Dask scheduler (connection and handshake) before giving up.
 CONNECT_TIMEOUT = 10
@@ -193,7 +195,8 @@ def code_key(function, depends=(), data=()) -> str:
 
 #: What every notebook's outputs may depend on besides its own cells: the library, the
 #: data and the pinned environment (see :func:`guard_notebook_cache`).
-BOOK_SOURCES = ("mimesis", "robot", "replication", "data", "requirements.txt", "pyproject.toml")
+BOOK_SOURCES = ("mimesis", "robot", "replication", "data", "requirements.txt",
+                "requirements-book.txt", "pyproject.toml")
 
 
 def sources_stamp(root=ROOT, sources=BOOK_SOURCES) -> str:
