@@ -27,11 +27,11 @@ $(READY): requirements.txt requirements-book.txt pyproject.toml
 # Every notebook executed, or its outputs reused when neither its cells nor the library, data
 # and pins changed (see book/_config.yml); Sphinx warnings are errors. Heavy results come
 # from the results cache. The notebooks to execute run two at a time first
-# (replication.execution), into the notebook cache the build then reads.
+# (replication.pipeline.execution), into the notebook cache the build then reads.
 NBCACHE := book/_build/.jupyter_cache
 book: $(READY)
-	$(BIN)/python -m replication.compute guard-notebook-cache $(NBCACHE)
-	$(BIN)/python -m replication.execution book
+	$(BIN)/python -m replication.pipeline.notebook_cache $(NBCACHE)
+	$(BIN)/python -m replication.pipeline.execution book
 	$(BIN)/jupyter-book build --all -W -n --keep-going book
 	@echo "The book: $(CURDIR)/book/_build/html/notebooks/00_front.html"
 
@@ -82,12 +82,12 @@ bench: $(READY)
 	$(BIN)/python -m bench
 
 # The built book and the results cache, whose path is read from the environment (never pasted
-# into the command). The cache is cleaned by replication.cache_files (standard library only,
-# so no environment is needed): only a folder replication.compute tagged (CACHEDIR.TAG with
+# into the command). The cache is cleaned by replication.pipeline.cache_files (standard library
+# only, so no environment is needed): only a folder replication.pipeline.cache tagged (CACHEDIR.TAG with
 # its id), and in it only the files the cache made, listed; any other file is kept and named.
 # A folder that is not a tagged cache is refused, and nothing is removed (book/_build neither).
 HERE := $(dir $(abspath $(lastword $(MAKEFILE_LIST))))
 clean:
 	@python=$(if $(wildcard $(HERE)$(BIN)/python),$(HERE)$(BIN)/python,$(PYTHON)); \
-	PYTHONPATH="$(HERE)" $$python -m replication.cache_files "$${MIMESIS_CACHE:-.cache}" \
+	PYTHONPATH="$(HERE)" $$python -m replication.pipeline.cache_files "$${MIMESIS_CACHE:-.cache}" \
 	    && echo "rm -rf book/_build" && rm -rf -- book/_build

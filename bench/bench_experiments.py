@@ -12,16 +12,18 @@ import time
 
 
 def main():
-    with tempfile.TemporaryDirectory() as cache:
-        os.environ["MIMESIS_CACHE"] = cache
-        import replication.compute as compute
+    with tempfile.TemporaryDirectory() as folder:
+        os.environ["MIMESIS_CACHE"] = folder
+        from replication.pipeline import cache
 
-        compute.CACHE_DIR = compute.Path(cache)
-        from replication import experiments as ex
+        cache.CACHE_DIR = cache.Path(folder)
+        from replication.huang import experiment as ex
+        from replication.huang import robustness as rb
+        from replication.huang import scenarios as sc
 
         print(f"load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
         total = time.perf_counter()
-        for name in ex.SCENARIOS:
+        for name in sc.SCENARIOS:
             start = time.perf_counter()
             result = ex.run_scenario(name)
             trials = sum(r.trials for r in result.training) + len(result.testing)
@@ -33,7 +35,7 @@ def main():
             print(f"{name} success map: {len(cells)} trials in "
                   f"{time.perf_counter() - start:.1f} s")
             start = time.perf_counter()
-            robust = ex.robustness(name)
+            robust = rb.robustness(name)
             print(f"{name} robustness: {len(robust)} trials in "
                   f"{time.perf_counter() - start:.1f} s")
         print(f"chapters 6-8, all MuJoCo work: {time.perf_counter() - total:.1f} s "

@@ -16,9 +16,9 @@ from pathlib import Path
 
 from mimesis import genetic
 from mimesis.genetic import GeneticSettings, best_path, genetic_search
-from replication import compute
 from replication.inamura import development_study
 from replication.inamura.generation_study import learn, load_split, motion_length
+from replication.pipeline import cache
 from robot.whole_body import STEP
 
 
@@ -51,14 +51,14 @@ def main():
           f"evaluated ({sum(computed) / evaluated:.0%}; the others were seen before)")
     dp = _best_seconds(lambda: best_path(a, b, length), 5, number=10)
     print(f"best path (DP): {dp * 1e3:.2f} ms (target < 50 ms)")
-    kept = compute.CACHE_DIR
+    kept = cache.CACHE_DIR
     with tempfile.TemporaryDirectory(prefix="bench-loop-") as empty:
-        compute.CACHE_DIR = Path(empty)  # D^0's models, the calibration and the loop computed
+        cache.CACHE_DIR = Path(empty)  # D^0's models, the calibration and the loop computed
         try:
             begin = time.perf_counter()
             development, _ = development_study.run()
             loop = time.perf_counter() - begin
         finally:
-            compute.CACHE_DIR = kept
+            cache.CACHE_DIR = kept
     print(f"mimesis loop: {development_study.N_LOOPS} loops in {loop:.0f} s, set-up and "
           f"calibration included (target < 120 s); {development.outcome}")

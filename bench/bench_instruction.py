@@ -62,7 +62,7 @@ def main():
 
 FOUR_WAY = """
 import time
-from replication import four_way
+from replication.beyond import four_way
 start = time.perf_counter()
 grid = four_way.run_four_way()
 seconds = time.perf_counter() - start

@@ -31,7 +31,7 @@ STAND = Stand(tuple(CENTRE[:2]))
 MASSES = (0.15, 0.5, 1.0, 2.0, 4.0)  # kg
 FRICTIONS = (0.05, 0.1, 0.2, 0.5, 1.0)
 REPEATS = 7
-#: The physics variants of the robustness study (replication.experiments.VARIANTS).
+#: The physics variants of the robustness study (replication.huang.robustness.VARIANTS).
 VARIANTS = (Physics(noslip_iterations=0), Physics(noslip_iterations=50),
             Physics(cone="pyramidal"), Physics(timestep=0.001), Physics(arm_damping=5.0),
             Physics(arm_damping=0.0), Physics(held_joints="servo"))

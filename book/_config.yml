@@ -7,7 +7,7 @@ only_build_toc_files: true
 execute:
   # A notebook runs when its cells changed (jupyter-cache) or when anything else its outputs
   # depend on changed: `make book` first empties this cache if the library, data/ or
-  # requirements.txt changed (python -m replication.compute guard-notebook-cache). Heavy
+  # requirements.txt changed (python -m replication.pipeline.notebook_cache). Heavy
   # results come from the results cache (.cache/) either way. Paths are relative to the
   # repository root, where make runs.
   execute_notebooks: cache

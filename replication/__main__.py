@@ -6,10 +6,10 @@ import argparse
 import math
 import sys
 
-from replication.compute import check_scheduler_option
-from replication.experiments import GENERATION_SEEDS
-from replication.output import check_data_option, check_out_option
-from replication.reproduce import RESULTS_DIR, reproduce
+from replication.huang.reproduce import RESULTS_DIR, reproduce
+from replication.huang.scenarios import GENERATION_SEEDS
+from replication.pipeline.output import check_data_option, check_out_option
+from replication.pipeline.parallel import check_scheduler_option
 from robot.demonstrations import load_manifest
 
 
@@ -42,7 +42,7 @@ def add_instruct(commands):
     """Add the ``instruct`` subcommand (one instruction applied to a mixture, or ``--write``)
     to ``commands``; return its parser."""
     from mimesis.effect import REGRESSORS
-    from replication.instructions import EFFECT_MODELS
+    from replication.beyond.instructions import EFFECT_MODELS
 
     instruct = commands.add_parser(
         "instruct", help="apply an instruction in words to a mixture ('go higher', ...), or "
@@ -70,7 +70,7 @@ def add_instruct(commands):
 def instruct_command(args, parser):
     """Run ``instruct``: a bad argument is a usage error of ``parser`` (exit 2) before any
     computing; an instruction refused or without an effect model exits 1, saying why."""
-    from replication.instructions import NoEffectModelError, instruct_once, write_results
+    from replication.beyond.instructions import NoEffectModelError, instruct_once, write_results
 
     if args.write:
         out = check_out_option(parser, args.out)  # all checked before any computing

@@ -40,7 +40,7 @@ def test_every_code_cell_was_executed_in_order(path):
     assert counts, f"{path.name} has no code cell"
     assert counts == list(range(1, len(counts) + 1)), (
         f"{path.name}: execution counts {counts}; re-run it top to bottom "
-        f"(.venv/bin/python -m replication.notebook notebooks/{path.name})"
+        f"(.venv/bin/python -m replication.pipeline.notebook notebooks/{path.name})"
     )
 
 

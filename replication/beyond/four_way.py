@@ -3,7 +3,7 @@
 The paper mixes two proto symbols per scenario and leaves "control in multiple
 dimensions, through interpolation between multiple proto symbols" to future
 work (Sec. IV). Here the four proto symbols (all with the same number of
-states, :data:`replication.experiments.N_STATES`) are mixed over the bilinear
+states, :data:`replication.huang.scenarios.N_STATES`) are mixed over the bilinear
 square of :class:`mimesis.family.BilinearSquare`, corners in the order of
 :data:`CORNERS`: small (u, v) = (0, 0), big (1, 0), high (1, 1), low (0, 1).
 That order follows the four primitives around the outline of their effects
@@ -13,7 +13,7 @@ small-big segment (u = c_big), v = 1 is Table III's low-high segment
 (u = c_high).
 
 The scene (:func:`four_way_scene`) follows the rule of
-:func:`replication.experiments.scenario_scene` over all four primitives: box
+:func:`replication.huang.scenarios.scenario_scene` over all four primitives: box
 depth and height the mean of the four demonstrated boxes scaled to the iCub,
 centre at the mean distance x of the FK box centres of all their recordings,
 on the midplane. Training: the mixtures of a :data:`TRAINING_GRID` x
@@ -21,7 +21,7 @@ on the midplane. Training: the mixtures of a :data:`TRAINING_GRID` x
 seed; the widths it lifts (success set over the size scenario's width grid) at
 the height where its hands close (FK), then the heights it lifts (over the
 height grid) with a box of the width found; each effect is the centre of the
-widest run of successes (:func:`replication.experiments.effect_of`). The width
+widest run of successes (:func:`replication.huang.experiment.effect_of`). The width
 search's height is the one thing here that depends on the motion: a scene of
 fixed height cannot test widths for mixtures whose hands close 30 cm apart in
 height. A two-output :class:`~mimesis.effect.EffectModel` maps (u, v) to (width,
@@ -40,24 +40,26 @@ import numpy as np
 
 from mimesis import BilinearSquare, EffectModel
 from mimesis.effect import REGRESSORS, min_points
-from replication.compute import cached
-from replication.experiments import (
+from replication.huang.experiment import (
     CACHE_DATA,
-    COARSE,
-    GENERATION_SEEDS,
-    HEIGHT_RANGE,
-    RESOLUTION,
-    STAND_FRACTION,
-    WIDTH_RANGE,
     Motion,
-    ScenarioScene,
-    body_scale,
     effect_of,
     generate_motion,
     run_many,
     train_models,
     trial_job,
 )
+from replication.huang.scenarios import (
+    COARSE,
+    GENERATION_SEEDS,
+    HEIGHT_RANGE,
+    RESOLUTION,
+    STAND_FRACTION,
+    WIDTH_RANGE,
+    ScenarioScene,
+    body_scale,
+)
+from replication.pipeline.cache import cached
 from robot.confirmation import success_sets
 from robot.demonstrations import load_primitive, load_scenes
 from robot.estimate import GraspEstimate, estimate_grasp
@@ -242,7 +244,7 @@ def run_testing(scene: FourWayScene, models, body, effects: dict, targets, runne
     return tuple(BoxTrial(*p, trial) for p, trial in zip(planned, trials, strict=True))
 
 
-@cached(depends=("replication.four_way",), data=CACHE_DATA)
+@cached(depends=("replication.beyond.four_way",), data=CACHE_DATA)
 def run_four_way(regressors=REGRESSORS) -> FourWay:
     """Training grid, one effect model per regressor, test grid (module docstring)."""
     models = train_models(CORNERS)

@@ -4,7 +4,7 @@ The paper's example: from the "grasp low box" motion, "not high enough, go
 higher to grasp" should give a motion closer to "grasp high box". Here each
 scenario's proto symbols carry their effect labels (:data:`LABELS`) and the
 effect model learned from its training mixtures (Table I or III, every seed:
-:func:`replication.experiments.run_scenario`), forming a
+:func:`replication.huang.experiment.run_scenario`), forming a
 :class:`mimesis.instruction.LabelledSpace`; a session starts from one
 demonstrated primitive with a box it misses, and a scripted person
 (:func:`person`) watches each failed attempt and says what a person would,
@@ -12,7 +12,7 @@ until the box is lifted or :data:`MAX_ATTEMPTS` attempts have been made.
 
 Fixed before any session was run:
 
-- the boxes: the scenario's own scene (:func:`replication.experiments.scenario_scene`,
+- the boxes: the scenario's own scene (:func:`replication.huang.scenarios.scenario_scene`,
   the same box and stand as Tables I-IV), at the effect the *other* primitive
   achieved in training (the median over seeds): the height session starts from
   "grasp low box" with the box at the height "grasp high box" lifts; the width
@@ -37,7 +37,7 @@ chapters' test (both stopped without a lift; chapter 13 labels the additions):
   mixture has whether or not it lifted a box: where too few mixtures lift for a
   confirmed line, only the FK model can size a step.
 - the success tests a session is judged by (:data:`SUCCESS_TESTS`): the chapters'
-  (:data:`replication.experiments.TRIAL_SETTINGS`), and the same with the tilt limit
+  (:data:`replication.huang.scenarios.TRIAL_SETTINGS`), and the same with the tilt limit
   times 1.5, the threshold study's value of the limit that binds (chapter 8); the
   training effects, the box and every attempt are then judged by it from the same
   recorded trials.
@@ -53,31 +53,32 @@ import numpy as np
 
 from mimesis import EffectModel, LabelledSpace
 from mimesis.instruction import STEPS, InstructionError, parse
-from replication import four_way
-from replication.compute import cached
-from replication.experiments import (
+from replication.beyond import four_way
+from replication.beyond.regressors import fit_regressor
+from replication.huang.experiment import (
     CACHE_DATA,
-    GENERATION_SEEDS,
-    TRIAL_SETTINGS,
-    VARIANTS,
     Motion,
-    Scenario,
-    ScenarioScene,
     effects_by_mixture,
     fk_value,
     generate_motion,
-    get_scenario,
-    rejudged,
     run_many,
     run_scenario,
     train_models,
     trial_job,
-    variant_job,
 )
-from replication.output import check_out_dir, write_csv
-from replication.output import write_results as write_set
-from replication.regressors import fit_regressor
-from replication.reproduce import RESULTS_DIR
+from replication.huang.reproduce import RESULTS_DIR
+from replication.huang.robustness import VARIANTS, variant_job
+from replication.huang.scenarios import (
+    GENERATION_SEEDS,
+    TRIAL_SETTINGS,
+    Scenario,
+    ScenarioScene,
+    get_scenario,
+)
+from replication.huang.thresholds import rejudged
+from replication.pipeline.cache import cached
+from replication.pipeline.output import check_out_dir, write_csv
+from replication.pipeline.output import write_results as write_set
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import TrialResult, TrialSettings, judge
 from robot.icub import load_icub
@@ -125,7 +126,7 @@ def labelled_space(scenario: Scenario, training, models, regressor="linear",
     """The scenario's proto symbols with their labels and an effect model of its training runs.
 
     ``effect_model`` "confirmed" learns from the MuJoCo-confirmed effects, leaving
-    out the runs that lifted nothing (as :func:`replication.experiments.fit_effect`);
+    out the runs that lifted nothing (as :func:`replication.huang.experiment.fit_effect`);
     "fk" from every run's forward-kinematics estimate (:func:`fk_effect`).
     """
     if effect_model not in EFFECT_MODELS:
@@ -299,7 +300,7 @@ class Session:
                 + (f" ({last.note})" if last.note else ""))
 
 
-@cached(depends=("replication.instructions",), data=CACHE_DATA)
+@cached(depends=("replication.beyond.instructions",), data=CACHE_DATA)
 def run_sessions(regressor="linear", max_attempts=MAX_ATTEMPTS) -> dict:
     """Every session of :data:`SESSIONS` with every effect model of :data:`EFFECT_MODELS`
     under every success test of :data:`SUCCESS_TESTS`, in MuJoCo:
@@ -328,10 +329,10 @@ def run_sessions(regressor="linear", max_attempts=MAX_ATTEMPTS) -> dict:
     return out
 
 
-@cached(depends=("replication.instructions",), data=CACHE_DATA)
+@cached(depends=("replication.beyond.instructions",), data=CACHE_DATA)
 def lifting_attempts_under_variants(regressor="linear", variants=VARIANTS) -> dict:
     """The lifting attempt of every session that lifts, re-run under each physics variant
-    of chapter 8 (:data:`replication.experiments.VARIANTS`) and judged by the session's
+    of chapter 8 (:data:`replication.huang.robustness.VARIANTS`) and judged by the session's
     success test: ``{session key: ((variant name, TrialResult), ...)}`` (no records)."""
     plan = []
     for key, session in run_sessions(regressor).items():

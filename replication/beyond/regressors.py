@@ -3,7 +3,7 @@ regression may need to be employed").
 
 For each scenario, each regressor of :data:`mimesis.effect.REGRESSORS` is fitted
 to the same training runs as the paper's line (every seed,
-:func:`replication.experiments.run_scenario`); its leave-one-out error is
+:func:`replication.huang.experiment.run_scenario`); its leave-one-out error is
 reported, and its inverse gives the coefficients for the same untrained targets
 as Tables II and IV, whose motions (one per seed) are tried on the same scene.
 """
@@ -16,8 +16,7 @@ import numpy as np
 
 from mimesis import EffectModel
 from mimesis.effect import REGRESSORS, min_points
-from replication.compute import cached
-from replication.experiments import (
+from replication.huang.experiment import (
     CACHE_DATA,
     TestingRun,
     run_scenario,
@@ -25,6 +24,7 @@ from replication.experiments import (
     train_models,
     trained_range,
 )
+from replication.pipeline.cache import cached
 from robot.icub import load_icub
 
 
@@ -56,7 +56,7 @@ def fit_regressor(training, regressor) -> EffectModel | None:
                                       np.array([r.effect for r in held]))
 
 
-@cached(depends=("replication.regressors",), data=CACHE_DATA)
+@cached(depends=("replication.beyond.regressors",), data=CACHE_DATA)
 def compare_regressors(scenario_name, regressors=REGRESSORS) -> tuple[RegressorResult, ...]:
     """Every regressor on one scenario's training runs, and its inverse tried in MuJoCo.
 

@@ -26,19 +26,16 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from replication.compute import cached
-from replication.experiments import (
-    CACHE_DATA,
-    CACHE_DEPENDS,
+from replication.huang.experiment import CACHE_DATA, CACHE_DEPENDS, fk_value, run_many
+from replication.huang.scenarios import (
     STAND_FRACTION,
     TRIAL_SETTINGS,
     WIDTH_RANGE,
     ScenarioScene,
-    fk_value,
     get_scenario,
-    run_many,
     scenario_scene,
 )
+from replication.pipeline.cache import cached
 from robot.demonstrations import DATA_DIR, load_scenes, read_recording
 from robot.estimate import estimate_grasp
 from robot.grasp import TESTS, judge
@@ -86,8 +83,9 @@ def squeeze_allowance(scenario) -> float:
 
 @dataclass(frozen=True)
 class SceneRule:
-    """A rule for a scenario's scene: the tables' (:func:`~replication.experiments.scenario_scene`)
-    or one taken from the replay (:func:`replay_scene`) with the box's depth and height
+    """A rule for a scenario's scene: the tables'
+    (:func:`~replication.huang.scenarios.scenario_scene`) or one taken from the replay
+    (:func:`replay_scene`) with the box's depth and height
     ``dims`` ("demonstrated": the human boxes' own; "scaled": scaled by body height, as the
     tables' scene) and the ``squeeze`` allowance on the width or not."""
 
@@ -147,7 +145,7 @@ def replay_scene(scenario, rule: SceneRule) -> ScenarioScene:
       grasped where the robot's palms meet. Their depth (15-17.5 cm) covers both
       primitives' grasp points, up to 10 cm apart along x (the demonstrator's trunk lean,
       ``torso_pitch_rad`` of ``scenes.json``). ``"scaled"`` keeps the tables' scaled ones.
-    - **The stand** as in :func:`~replication.experiments.scenario_scene`.
+    - **The stand** as in :func:`~replication.huang.scenarios.scenario_scene`.
     """
     body = load_icub()
     base = scenario_scene(scenario, body)
@@ -228,7 +226,7 @@ def control_jobs(scenario, rule: SceneRule, physics: Physics):
     return jobs
 
 
-@cached(depends=CACHE_DEPENDS + ("replication.controls",), data=CACHE_DATA)
+@cached(depends=CACHE_DEPENDS + ("replication.huang.controls",), data=CACHE_DATA)
 def controls(name, rules=SCENE_RULES, physics=tuple(PHYSICS)) -> list[ControlTrial]:
     """Every control trial of scenario ``name`` in the scene of each of ``rules`` under each
     of ``physics`` (names of :data:`PHYSICS`), judged under every test of

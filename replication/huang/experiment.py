@@ -1,21 +1,13 @@
-"""The Table I-IV experiments: what mixed motions do on the iCub (Huang 2013 Sec. II-E, III).
+"""The Table I-IV experiment end to end: motions, trials, success sets, the line, the maps.
 
-This module ties the body-agnostic Mimesis Model (:mod:`mimesis`) to a body
-(:mod:`robot`). For each scenario, two proto symbols trained on the human
-demonstrations are mixed with the paper's coefficients, a motion is generated
-from each mixture with each of :data:`GENERATION_SEEDS`, and the iCub replays it
-in one scene fixed for the whole scenario (:func:`scenario_scene`): MuJoCo finds
-every box width (or height) the motion lifts (its success set), and the motion's
-effect is one statistic of that set (:func:`effect_of`). A line is fitted from
-coefficient to effect over every seed's points; for untrained boxes the line gives
-coefficients, and the motions generated with them (one per seed) are tried on
-boxes of exactly those sizes or heights (testing, Tables II and IV).
-
-Everything that decides a number is fixed here before any trial runs: the scene
-rule, the seeds, the statistic, the grids, the physics variants and the
-threshold factors. The paper's test values (27, 30, 36, 40 cm in its trained
-25-43 cm; 50, 55, 60, 63 cm in 49-64 cm) are moved to the same relative positions
-inside our own trained ranges, because our robot's ranges are not the paper's.
+For each scenario (:mod:`replication.huang.scenarios`), two proto symbols trained on
+the human demonstrations are mixed with the paper's coefficients, a motion is
+generated from each mixture with each seed, and the iCub replays it in the
+scenario's scene: MuJoCo finds every box width (or height) the motion lifts (its
+success set), and the motion's effect is one statistic of that set
+(:func:`effect_of`). A line is fitted from coefficient to effect over every seed's
+points; for untrained boxes the line gives coefficients, and the motions generated
+with them are tried on boxes of exactly those sizes or heights (Tables II and IV).
 """
 
 from __future__ import annotations
@@ -25,187 +17,35 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from mimesis import EffectModel, LeftToRightHMM, generate, interpolate
-from replication.compute import cached, parallel_map
-from replication.paper import paper_table
-from robot.confirmation import grid, success_sets
+from replication.huang.paper import paper_table
+from replication.huang.scenarios import (
+    COARSE,
+    COARSE_STEP,
+    GENERATION_SEEDS,
+    MAP_COEFFICIENTS,
+    N_SAMPLES,
+    N_STATES,
+    RESOLUTION,
+    TRAINING_COEFFICIENTS,
+    TRIAL_SETTINGS,
+    Scenario,
+    ScenarioScene,
+    get_scenario,
+    scenario_scene,
+)
+from replication.pipeline.cache import cached
+from replication.pipeline.parallel import parallel_map
+from robot.confirmation import success_sets
 from robot.demonstrations import (  # SAMPLE_RATE_HZ: of every generated motion too
     DATA_DIR,
     PRIMITIVES,
     SAMPLE_RATE_HZ,
     load_primitive,
-    load_scenes,
 )
 from robot.estimate import GraspEstimate, estimate_grasp
-from robot.grasp import Box, Stand, TrialSettings, arm_reach, judge, trial
-from robot.human import ANTHROPOMETRY, BODY_HEIGHT
+from robot.grasp import trial
 from robot.icub import load_icub
 from robot.kinematics import Body, LimitViolation
-from robot.support import support
-
-#: States per proto symbol. Huang 2013 uses ten, "determined by five-fold cross
-#: validation"; chapter 3 runs that cross-validation on our demonstrations.
-N_STATES = 10
-#: Sampled motions averaged into one generated motion (Huang 2013 Sec. II-D; the
-#: reference C++ code also uses 30).
-N_SAMPLES = 30
-#: Seeds of the generation, fixed before any trial: every mixture is generated once
-#: per seed, with the same seeds for every mixture, so that a table's rows differ by
-#: their coefficients and the spread over seeds shows what the draw alone changes.
-#: ``python -m replication reproduce --seeds N`` runs more.
-GENERATION_SEEDS = (0, 1, 2, 3, 4)
-#: Coefficients of the first primitive in the training rows (Tables I and III).
-TRAINING_COEFFICIENTS = (0.0, 0.2, 0.5, 0.8, 1.0)
-#: Coefficients of the second primitive in the success maps.
-MAP_COEFFICIENTS = tuple(round(0.1 * k, 1) for k in range(11))
-#: Every MuJoCo trial of the experiments. A generated motion may pass a joint limit
-#: (the paper warns of it for extrapolation); the robot's position control cannot
-#: go there, so the set-points are clipped, and :attr:`Motion.violations` and each
-#: trial's ``violations`` report where and by how much. The tables are judged with the
-#: success test they were first computed with (``"absolute tilt"``); the restated test of
-#: :mod:`robot.grasp` re-judges the same records (:func:`rejudged`) and the positive
-#: controls (:mod:`replication.controls`) calibrate both.
-TRIAL_SETTINGS = TrialSettings(clip=True, test="absolute tilt")
-#: Fine resolution of every success set, metres (the issue's 5 mm).
-RESOLUTION = 0.005
-#: Fine steps between the points of the coarse scan that starts every success set
-#: (2 cm): a run of successes, or a gap, shorter than that can be missed
-#: (:func:`robot.confirmation.success_set`). The success maps use the same step.
-COARSE = 4
-COARSE_STEP = COARSE * RESOLUTION
-#: The grids searched, metres. Box widths from a box the palms can just pinch to
-#: one whose faces lie at the arms' reach (0.38 m from the shoulders) at the scene's
-#: distance; box-centre heights from below the iCub's waist to above its head (a box
-#: the arms cannot reach there is an "out of reach" failure, not simulated).
-WIDTH_RANGE = (0.02, 0.50)
-HEIGHT_RANGE = (0.30, 1.10)
-#: The stand's top, as a fraction of the narrowest box it carries in the squeezing
-#: direction (and of the box depth along x): narrower than every box tested, so that
-#: palms closing on a box can never land on the stand instead.
-STAND_FRACTION = 0.75
-#: Threshold factors of the sensitivity study: each success threshold moved by -50 %
-#: and +50 %, one at a time, on the recorded trials.
-THRESHOLD_FACTORS = (0.5, 1.5)
-#: The success thresholds of :class:`~robot.grasp.TrialSettings` the study moves.
-THRESHOLDS = ("min_lift", "max_slip", "max_tilt")
-
-
-@dataclass(frozen=True)
-class Scenario:
-    """One of the paper's two experiments.
-
-    ``primitives`` are the two mixed demonstrations in the paper's column order;
-    ``quantity`` is ``"size"`` (box width between the palms) or ``"height"``
-    (box centre above the floor); ``tables`` the paper's (training, testing) tables.
-    """
-
-    name: str
-    primitives: tuple[str, str]
-    quantity: str
-    tables: tuple[int, int]
-
-
-SCENARIOS = {
-    "size": Scenario("size", ("small_box", "big_box"), "size", (1, 2)),
-    "height": Scenario("height", ("high_box", "low_box"), "height", (3, 4)),
-}
-
-
-def get_scenario(name) -> Scenario:
-    """The scenario called ``name`` (``"size"`` or ``"height"``), or a ValueError naming it."""
-    if name not in SCENARIOS:
-        raise ValueError(f"unknown scenario {name!r}; choose one of {sorted(SCENARIOS)}")
-    return SCENARIOS[name]
-
-
-# --- The scene of a scenario: fixed by a rule, before any trial -------------------------
-
-
-def body_scale() -> float:
-    """The iCub's size relative to the demonstrator: the ratio of their shoulder heights.
-
-    The iCub's shoulders stand about 0.79 m above its soles, the demonstrator's
-    0.818 x 1.75 m (Winter's anthropometry, :mod:`robot.human`).
-    """
-    shoulders, _ = arm_reach()
-    return float(shoulders[:, 2].mean() / (ANTHROPOMETRY["shoulder_height"] * BODY_HEIGHT))
-
-
-@dataclass(frozen=True)
-class ScenarioScene:
-    """The one scene of a scenario, the same for every row, motion and seed.
-
-    The box is ``depth`` x width x ``height`` metres; in the size scenario its
-    width is the tested value and its centre is fixed at ``centre``; in the
-    height scenario the width is ``width`` and the tested value is the centre's
-    height above the floor, ``centre[2]`` being unused. The stand is a post under
-    the box centre, from the floor to the box bottom, with a ``stand_top``
-    (x, y) metres narrower than every box it carries. ``values`` is the grid of
-    tested widths or heights, metres.
-    """
-
-    quantity: str
-    depth: float
-    height: float
-    width: float | None
-    centre: np.ndarray
-    stand_top: tuple[float, float]
-    value_range: tuple[float, float]
-
-    @property
-    def values(self) -> np.ndarray:
-        """The fine grid of tested values, metres."""
-        return grid(self.value_range)
-
-    def stand(self, centre) -> Stand:
-        """The stand under a box ``centre`` (3,) metres."""
-        return Stand(position=tuple(np.asarray(centre, dtype=float)[:2]), top=self.stand_top)
-
-    def placement(self, value) -> tuple[Box, np.ndarray]:
-        """The box and its centre (3,) metres for a tested width or height ``value``."""
-        value = float(value)
-        if self.quantity == "size":
-            return Box(size=(self.depth, value, self.height)), self.centre.copy()
-        return Box(size=(self.depth, self.width, self.height)), np.r_[self.centre[:2], value]
-
-
-def scenario_scene(scenario: Scenario, body: Body | None = None, data_dir=None) -> ScenarioScene:
-    """The scene rule, stated before any trial and independent of the motion under test.
-
-    - **Box dimensions** are the demonstrated boxes scaled to the iCub by
-      :func:`body_scale` (the paper's human boxes for a human body, ours for the
-      iCub): the mean of the scenario's two demonstrated boxes. In the size
-      scenario the width is the tested value (depth and height from the two
-      boxes); in the height scenario the width is the scaled demonstrated width.
-    - **Box position** is where the iCub's own palms meet when it replays the
-      demonstrations of the two primitives: the mean of the forward-kinematics
-      box centres (:func:`robot.estimate.estimate_grasp`) over all their training
-      recordings, on the robot's midplane (y = 0). The size scenario keeps the
-      whole centre; the height scenario keeps its distance (x) and tests heights.
-    - **The stand** reaches from the floor to the box bottom, under the box
-      centre, with a top :data:`STAND_FRACTION` of the narrowest box in the
-      squeezing direction (and of the box depth along x).
-    """
-    body = body if body is not None else load_icub()
-    scale = body_scale()
-    demonstrated = load_scenes(data_dir)["primitives"]
-    boxes = np.array([demonstrated[p]["box_size_m"] for p in scenario.primitives]) * scale
-    depth, width, height = boxes.mean(axis=0)
-    centres = []
-    for name in scenario.primitives:
-        demos = load_primitive(name, data_dir)
-        centres += [estimate_grasp(body, q, t).box_centre
-                    for q, t in zip(demos.sequences, demos.times, strict=True)]
-    centre = np.mean(centres, axis=0)
-    centre[1] = 0.0
-    if scenario.quantity == "size":
-        narrowest = WIDTH_RANGE[0]
-        return ScenarioScene("size", float(depth), float(height), None, centre,
-                             (float(STAND_FRACTION * depth), STAND_FRACTION * narrowest),
-                             WIDTH_RANGE)
-    return ScenarioScene("height", float(depth), float(height), float(width), centre,
-                         (float(STAND_FRACTION * depth), float(STAND_FRACTION * width)),
-                         HEIGHT_RANGE)
-
 
 # --- Motions --------------------------------------------------------------------------
 
@@ -392,7 +232,7 @@ def mapped_targets(scenario: Scenario, trained: tuple[float, float]):
 
 #: What the cached experiments depend on: this module and every project module it
 #: imports (robot, mimesis, ...), the demonstrations and the paper's tables.
-CACHE_DEPENDS = ("replication.experiments",)
+CACHE_DEPENDS = ("replication.huang.experiment",)
 CACHE_DATA = ("data/demonstrations", "data/paper")
 
 
@@ -492,143 +332,6 @@ def success_map(name, coefficients=MAP_COEFFICIENTS, seed=GENERATION_SEEDS[0],
     return [(c2, v, replace(result, record=None))
             for (c2, v, _), result in zip(cells, trials, strict=True)]
 
-
-# --- Physics robustness of the final rows ---------------------------------------------
-
-
-@dataclass(frozen=True)
-class Variant:
-    """A change of the physics or of the box, and what a failure under it would say.
-
-    ``physics`` holds :class:`~robot.scene.Physics` fields to replace; the box's
-    mass and friction are multiplied by ``mass_factor`` and ``friction_factor``.
-    """
-
-    name: str
-    physics: tuple = ()
-    mass_factor: float = 1.0
-    friction_factor: float = 1.0
-    meaning: str = ""
-
-
-#: Passive damping of the arm joints in the "arm damping" variant, N m s / rad: five
-#: times the iCub model's own 1.0 (its URDF), against the arm servos' kp of 60 N m / rad.
-ARM_DAMPING = 5.0
-#: The variants every final row is re-run under, fixed before the results.
-VARIANTS = (
-    Variant("noslip 0", (("noslip_iterations", 0),),
-            meaning="soft contacts creep without the no-slip pass: a failure here only is "
-                    "the solver's, not the grasp's"),
-    Variant("noslip 50", (("noslip_iterations", 50),),
-            meaning="a stricter no-slip pass: a grasp that fails here leans on solver slack"),
-    Variant("pyramidal cone", (("cone", "pyramidal"),),
-            meaning="another friction-cone model: a failure says the outcome hangs on it"),
-    Variant("1 ms step", (("timestep", 0.001),),
-            meaning="half the time step: a failure says the outcome is a discretisation effect"),
-    Variant("arm damping", (("arm_damping", ARM_DAMPING),),
-            meaning="five times the model's arm-joint damping: a failure says the grasp needs "
-                    "arms that follow their set-points briskly"),
-    Variant("undamped arms", (("arm_damping", 0.0),),
-            meaning="no arm-joint damping at all: a failure says the grasp needs the model's "
-                    "damping to keep the servos from overshooting into the box"),
-    Variant("non-arm joints as servos", (("held_joints", "servo"),),
-            meaning="torso, legs, head and wrists held by stiff servos instead of welds: a "
-                    "failure says the grasp needs a perfectly rigid body"),
-    Variant("compliant wrists", (("held_joints", "compliant wrists"),),
-            meaning="the six wrist joints as passive spring-dampers (7.9 N m/rad, the URDF's "
-                    "1 N m s/rad), giving under the squeeze as the paper's robot's wrists did: "
-                    "a failure says the grasp needs rigid wrists"),
-    Variant("box mass x2", mass_factor=2.0,
-            meaning="a heavier box: a failure says the squeeze holds the nominal box only"),
-    Variant("friction x0.5", friction_factor=0.5,
-            meaning="a more slippery box: a failure says the grip relies on high friction"),
-)
-
-
-def variant_job(job: tuple, variant: Variant) -> tuple:
-    """A trial's arguments (:func:`trial_job`) under ``variant``."""
-    trajectory, times, box, centre, stand, settings = job
-    box = replace(box, mass=box.mass * variant.mass_factor,
-                  friction=box.friction * variant.friction_factor)
-    settings = replace(settings, physics=replace(settings.physics, **dict(variant.physics)))
-    return trajectory, times, box, centre, stand, settings
-
-
-@dataclass(frozen=True)
-class RobustnessTrial:
-    """One final row (``table``, ``row``, ``seed``) at ``value`` metres under ``variant``.
-
-    ``trial`` is kept without its record; ``support`` is what carried the box in the final
-    hold (:func:`robot.support.support`, read from the record) if it was lifted, else None.
-    """
-
-    variant: str
-    table: int
-    row: int
-    seed: int
-    value: float
-    trial: object
-    support: object = None
-
-
-def final_rows(result: ScenarioResult):
-    """``(table, row, seed, value, job)`` of every final row: each training run at its effect,
-    each test run at its target."""
-    training, testing = result.scenario.tables
-    mixtures = list(effects_by_mixture(result.training))
-    targets = sorted({t.target for t in result.testing})
-    rows = [(training, mixtures.index(round(float(r.motion.coefficients[1]), 6)) + 1,
-             r.motion.seed, r.effect, trial_job(result.scene, r.motion, r.effect))
-            for r in result.training if r.effect is not None]
-    rows += [(testing, targets.index(r.target) + 1, r.motion.seed, r.target,
-              trial_job(result.scene, r.motion, r.target)) for r in result.testing]
-    return rows
-
-
-@cached(depends=CACHE_DEPENDS, data=CACHE_DATA)
-def robustness(name, seeds=GENERATION_SEEDS, variants=VARIANTS) -> list[RobustnessTrial]:
-    """Every final row of a scenario re-run under every variant (plus the nominal physics)."""
-    rows = final_rows(run_scenario(name, seeds))
-    plan = [(Variant("nominal"), row) for row in rows]
-    plan += [(variant, row) for variant in variants for row in rows]
-    trials = run_many([variant_job(row[4], variant) for variant, row in plan], "robustness")
-    return [RobustnessTrial(variant.name, table, row, seed, value, replace(result, record=None),
-                            support(result.record, TRIAL_SETTINGS.min_hold)
-                            if result.success else None)
-            for (variant, (table, row, seed, value, _)), result in zip(plan, trials, strict=True)]
-
-
-# --- Threshold sensitivity: the recorded trials re-judged -----------------------------
-
-
-def threshold_variants(settings: TrialSettings = TRIAL_SETTINGS):
-    """``(threshold, factor, settings)`` for each of :data:`THRESHOLDS` moved by each factor."""
-    return [(name, factor, replace(settings, **{name: getattr(settings, name) * factor}))
-            for name in THRESHOLDS for factor in THRESHOLD_FACTORS]
-
-
-def _rejudge(result, settings):
-    return result if result.record is None else judge(result.record, settings)
-
-
-def rejudged(result: ScenarioResult, settings: TrialSettings) -> ScenarioResult:
-    """``result`` with every recorded trial judged again under ``settings``, no new trial.
-
-    Success sets are recomputed from the tried values (an edge that moves between
-    two tried values is located to them only); the line is refitted to the new
-    effects (``effect`` is None when fewer than three remain); the test trials are
-    re-judged on the same targets.
-    """
-    training = []
-    for run in result.training:
-        results = {v: _rejudge(r, settings) for v, r in run.results.items()}
-        found = success_runs(list(results), [r.success for r in results.values()])
-        training.append(replace(run, results=results, runs=tuple(found),
-                                effect=effect_of(found, fk_value(result.scenario.quantity,
-                                                                 run.estimate))))
-    testing = tuple(replace(run, trial=_rejudge(run.trial, settings)) for run in result.testing)
-    effect = learn(training)
-    return replace(result, training=tuple(training), effect=effect, testing=testing)
 
 
 def map_estimates(name, coefficients=MAP_COEFFICIENTS, seed=GENERATION_SEEDS[0]):

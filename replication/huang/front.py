@@ -2,7 +2,7 @@
 
 The scorecard reads the claims tables that ``make reproduce`` writes
 (``data/results/claims.csv`` for Huang 2013, ``data/results/inamura/claims.csv`` for
-Inamura), which ``tests/test_reproduce.py`` and the Inamura tests recompute and compare,
+Inamura), which ``tests/huang/test_reproduce.py`` and the Inamura tests recompute and compare,
 so the front page states what the chapters compute without recomputing it.
 """
 
@@ -11,15 +11,15 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-from replication.controls import SCRIPTED_ABOVE
-from replication.experiments import TRIAL_SETTINGS, get_scenario, scenario_scene
-from replication.learning_figures import keyframes
+from replication.huang.controls import SCRIPTED_ABOVE
+from replication.huang.learning_figures import keyframes
+from replication.huang.scenarios import TRIAL_SETTINGS, get_scenario, scenario_scene
 from robot.estimate import estimate_grasp
 from robot.icub import load_icub
 from robot.render import key_times
 from robot.scripted import scripted_grasp
 
-RESULTS = Path(__file__).resolve().parents[1] / "data" / "results"
+RESULTS = Path(__file__).resolve().parents[2] / "data" / "results"
 #: The chapter that judges each Huang claim, and each Inamura claim by a word of its text.
 HUANG_CHAPTER = "08_results"
 INAMURA_CHAPTERS = (("recognised", "09_inamura_recognition"),

@@ -5,11 +5,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from replication.compute import cached
-from replication.experiments import (
-    GENERATION_SEEDS,
-    SCENARIOS,
-    TRIAL_SETTINGS,
+from replication.huang.experiment import (
     ScenarioResult,
     effects_by_mixture,
     fk_value,
@@ -17,9 +13,11 @@ from replication.experiments import (
     run_scenario,
     success_map,
 )
-from replication.paper import paper_effect, paper_table
-from replication.results import CM
-from replication.scene_sensitivity import scene_sensitivity
+from replication.huang.paper import paper_effect, paper_table
+from replication.huang.scenarios import GENERATION_SEEDS, SCENARIOS, TRIAL_SETTINGS
+from replication.huang.scene_sensitivity import scene_sensitivity
+from replication.huang.tables import CM
+from replication.pipeline.cache import cached
 from robot.render import key_times, render_keyframes
 
 KEY_FRAME_TITLES = ("start", "reach", "grasp", "hold")
@@ -146,7 +144,8 @@ def success_map_figure(cells, result: ScenarioResult, fk_estimates):
 
 
 def scene_sensitivity_figure(cells, result: ScenarioResult, fk_estimates):
-    """The success map once per stand top (:mod:`replication.scene_sensitivity`), side by side.
+    """The success map once per stand top (:mod:`~replication.huang.scene_sensitivity`), side by
+    side.
 
     ``cells`` are ``(stand_top, c_2, value, TrialResult)``, metres; blank cells hold a box
     not wider than the stand's top (not simulated).

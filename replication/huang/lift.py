@@ -5,7 +5,7 @@ Two measures of a trajectory come from its FK estimate
 closing (:attr:`~robot.estimate.GraspEstimate.lift`) and the height at which they
 stop (``box_height``, the closing height). For each of the four primitives, mixed
 with c = 1 in its scenario as in the tables, the generated motion of every seed of
-:data:`~replication.experiments.GENERATION_SEEDS` is compared with the primitive's 15
+:data:`~replication.huang.scenarios.GENERATION_SEEDS` is compared with the primitive's 15
 training recordings, for the paper's averaging and for the reference code's
 (:data:`AVERAGINGS`). The diagnosis (:func:`diagnosis`) says where the lift is lost:
 in the states (their means) or in the averaging (when the sampled state paths
@@ -19,15 +19,9 @@ import numpy as np
 from mimesis import interpolate
 from mimesis.checks import check_random_state
 from mimesis.generation import REFERENCE_STATE_PATHS, averaged_states
-from replication.compute import cached
-from replication.experiments import (
-    CACHE_DATA,
-    GENERATION_SEEDS,
-    N_SAMPLES,
-    SCENARIOS,
-    generate_motion,
-    train_models,
-)
+from replication.huang.experiment import CACHE_DATA, generate_motion, train_models
+from replication.huang.scenarios import GENERATION_SEEDS, N_SAMPLES, SCENARIOS
+from replication.pipeline.cache import cached
 from robot.demonstrations import SAMPLE_RATE_HZ, load_primitive
 from robot.estimate import estimate_grasp
 from robot.icub import load_icub

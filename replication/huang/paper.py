@@ -17,7 +17,7 @@ import numpy as np
 
 from mimesis import EffectModel
 
-PAPER_TABLES = Path(__file__).resolve().parents[1] / "data" / "paper" / "huang2013_tables.csv"
+PAPER_TABLES = Path(__file__).resolve().parents[2] / "data" / "paper" / "huang2013_tables.csv"
 """The transcribed file of the paper's Tables I-IV."""
 
 COLUMNS = (

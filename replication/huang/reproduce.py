@@ -1,11 +1,11 @@
 """Regenerate Tables I-IV and Figures 6, 7, 9, 10 into ``data/results/`` without the book.
 
 ``python -m replication reproduce`` trains the four proto symbols on the
-demonstrations, runs both scenarios on the iCub (:mod:`replication.experiments`)
+demonstrations, runs both scenarios on the iCub (:mod:`replication.huang.experiment`)
 and writes the tables as CSV and the figures as PNG, so that results can be
 diffed and reused. Every value is computed; the paper's appear only in the
 ``paper_*`` columns, read from ``data/paper/``. Heavy work is read from the
-results cache (:mod:`replication.compute`) when the book or an earlier run
+results cache (:mod:`replication.pipeline.cache`) when the book or an earlier run
 computed it.
 
 Results are written whole or not at all (:func:`write_results`): the output
@@ -21,12 +21,73 @@ from pathlib import Path
 
 import matplotlib
 
-from replication.experiments import GENERATION_SEEDS
-from replication.learning_figures import result_figures
-from replication.output import Writer, check_out_dir, csv_writer, write_results
-from replication.results import CSV_COLUMNS, result_tables
+from replication.huang.claims import paper_claims
+from replication.huang.controls import (
+    control_rows,
+    controls,
+    gate_rows,
+)
+from replication.huang.experiment import (
+    run_scenario,
+    success_map,
+)
+from replication.huang.learning_figures import result_figures
+from replication.huang.robustness import robustness
+from replication.huang.scenarios import GENERATION_SEEDS, SCENARIOS
+from replication.huang.scene_sensitivity import scene_sensitivity
+from replication.huang.tables import (
+    CSV_COLUMNS,
+    arrival_rows,
+    effect_summary,
+    map_rows,
+    paper_self_check,
+    robustness_counts,
+    robustness_rows,
+    seeds_rows,
+    sensitivity_counts,
+    sensitivity_rows,
+    support_rows,
+    testing_rows,
+    threshold_summary,
+    training_rows,
+)
+from replication.pipeline.output import Writer, check_out_dir, csv_writer, write_results
 
-RESULTS_DIR = Path(__file__).resolve().parents[1] / "data" / "results"
+RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results"
+
+def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
+    """Every CSV of ``data/results/`` by file name, from the cached experiments."""
+    tables: dict[str, list[dict]] = {"seeds.csv": [], "robustness.csv": [],
+                                     "robustness_counts.csv": [], "thresholds.csv": [],
+                                     "claims.csv": [], "scene_sensitivity.csv": [],
+                                     "scene_sensitivity_counts.csv": [], "palm_arrival.csv": [],
+                                     "support.csv": [], "controls.csv": [],
+                                     "controls_gate.csv": []}
+    lines = []
+    for name, scenario in SCENARIOS.items():
+        checked = controls(name)  # first: the gate decides what the claims can say
+        result = run_scenario(name, seeds)
+        training, testing = scenario.tables
+        tables[f"table{training}.csv"] = training_rows(result)
+        tables[f"table{testing}.csv"] = testing_rows(result)
+        tables[f"paper_check_table{testing}.csv"] = paper_self_check(name)
+        tables[f"success_map_{name}.csv"] = map_rows(success_map(name), scenario.quantity)
+        tables["seeds.csv"] += seeds_rows(result)
+        tables["robustness.csv"] += robustness_rows(robustness(name, seeds))
+        tables["robustness_counts.csv"] += robustness_counts(robustness(name, seeds))
+        tables["claims.csv"] += paper_claims(result, robustness(name, seeds), checked)
+        tables["controls.csv"] += control_rows(checked)
+        tables["controls_gate.csv"] += gate_rows(checked)
+        tables["thresholds.csv"] += threshold_summary(result)
+        cells = scene_sensitivity(name)
+        tables["scene_sensitivity.csv"] += sensitivity_rows(cells, name)
+        tables["scene_sensitivity_counts.csv"] += sensitivity_counts(cells, name)
+        tables["palm_arrival.csv"] += arrival_rows(result)
+        tables["support.csv"] += support_rows(result, robustness(name, seeds))
+        lines.append(effect_summary(result))
+    tables["effect_lines.csv"] = lines
+    return tables
+
 
 def _figure_writer(figure) -> Writer:
     return lambda path: figure.savefig(path, dpi=100, metadata={"Software": None})

@@ -1,7 +1,7 @@
 """How the success maps move with the stand's top: the scene half of the sensitivity study.
 
-The primary scene (:func:`replication.experiments.scenario_scene`) puts every box
-on a stand whose top is :data:`~replication.experiments.STAND_FRACTION` of the
+The primary scene (:func:`replication.huang.scenarios.scenario_scene`) puts every box
+on a stand whose top is :data:`~replication.huang.scenarios.STAND_FRACTION` of the
 narrowest box in the squeezing direction: 1.5 cm in the size scenario, 8.3 cm in
 the height scenario. That rule stays the primary result. Here the success maps
 (coefficient x width, coefficient x height, the map's seed, grid and coefficients)
@@ -23,29 +23,31 @@ wider than the stand's top cannot be squeezed without the palms landing on the
 stand (:func:`robot.grasp.check_stand` refuses it); such a cell is not simulated
 and gets the outcome :data:`NOT_WIDER`. Cells where a wide top gets in the way of a
 narrow box show up as "hit the stand". Module of its own so that the primary
-run's cache key (:mod:`replication.experiments`) does not depend on it.
+run's cache key (:mod:`replication.huang.experiment`) does not depend on it.
 """
 
 from __future__ import annotations
 
 from dataclasses import replace
 
-from replication.compute import cached
-from replication.experiments import (
+from replication.huang.experiment import (
     CACHE_DATA,
+    generate_motion,
+    run_many,
+    success_map,
+    train_models,
+    trial_job,
+)
+from replication.huang.scenarios import (
     COARSE_STEP,
     GENERATION_SEEDS,
     MAP_COEFFICIENTS,
     RESOLUTION,
     ScenarioScene,
-    generate_motion,
     get_scenario,
-    run_many,
     scenario_scene,
-    success_map,
-    train_models,
-    trial_job,
 )
+from replication.pipeline.cache import cached
 from robot.grasp import failure
 from robot.icub import load_icub
 
@@ -77,13 +79,13 @@ def sensitivity_values(scene: ScenarioScene, step) -> list[float]:
     return [float(v) for v in scene.values[::every]]
 
 
-@cached(depends=("replication.scene_sensitivity",), data=CACHE_DATA)
+@cached(depends=("replication.huang.scene_sensitivity",), data=CACHE_DATA)
 def scene_sensitivity(name, stand_tops=STAND_TOPS, coefficients=MAP_COEFFICIENTS,
                       seed=GENERATION_SEEDS[0], step=COARSE_STEP):
     """The success map of scenario ``name`` with each stand top of ``stand_tops`` and the rule's.
 
     Returns ``(stand_top, c_2, value, TrialResult)`` tuples (metres; results without
-    records), the rule's top first, read from :func:`~replication.experiments.success_map`
+    records), the rule's top first, read from :func:`~replication.huang.experiment.success_map`
     at the same cells; ``step`` metres is the maps' grid step (the primary map's 2 cm).
     """
     scenario = get_scenario(name)

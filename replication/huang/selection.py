@@ -3,14 +3,14 @@
 Grouped five-fold cross-validation (:func:`mimesis.select_n_states`) of every
 primitive's training demonstrations, one group per repetition. It is the
 slowest computation of the Huang chapters outside MuJoCo, so it is kept in
-the results cache (:mod:`replication.compute`) that the book, nbval and the
+the results cache (:mod:`replication.pipeline.cache`) that the book, nbval and the
 tests share.
 """
 
 from __future__ import annotations
 
 from mimesis import select_n_states
-from replication.compute import cached
+from replication.pipeline.cache import cached
 from robot.demonstrations import DATA_DIR, PRIMITIVES, load_primitive
 
 #: Numbers of states tried (the paper's ten among them).
@@ -19,7 +19,7 @@ CANDIDATES = (2, 4, 6, 8, 10, 12, 16)
 N_FOLDS = 5
 
 
-@cached(depends=("replication.selection",), data=(DATA_DIR,))
+@cached(depends=("replication.huang.selection",), data=(DATA_DIR,))
 def state_selections(candidates=CANDIDATES, n_folds=N_FOLDS, primitives=PRIMITIVES):
     """``{primitive: StateSelection}`` over ``candidates`` for each of ``primitives``."""
     selections = {}

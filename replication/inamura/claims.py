@@ -49,7 +49,7 @@ from scipy.stats import spearmanr
 
 from replication.inamura.nodes import nodes_rows
 from replication.inamura.results import RESULTS_DIR, all_folds
-from replication.output import check_out_dir, csv_writer, write_results
+from replication.pipeline.output import check_out_dir, csv_writer, write_results
 from robot.whole_body import KNOWN, UNKNOWN, load_all
 
 #: Claim 2's bounds: R ratio and flatness.

@@ -22,10 +22,11 @@ import numpy as np
 from mimesis.discrete import fit_proto_symbols, generate_by_averaging, generation_error, mean_motion
 from mimesis.elements import MotionElements
 from mimesis.genetic import GeneticSettings, best_path, generate_by_ga
-from replication.compute import cached, parallel_map
 from replication.inamura.recognition import ELEMENT_PARAMS, N_NODES
 from replication.inamura.results import parse_out
-from replication.output import csv_writer, write_results
+from replication.pipeline.cache import cached
+from replication.pipeline.output import csv_writer, write_results
+from replication.pipeline.parallel import parallel_map
 from robot.whole_body import KNOWN, STEP, load_all
 
 #: The behaviours learnt: the six of Table 1 and the stepping of Sec. 5.2.
@@ -102,7 +103,7 @@ def generation_rows(learned: Learned, train, seeds=SEEDS, settings: GeneticSetti
     behaviour's training recordings; ``generations`` the GA generations run.
     Timings are measured by ``bench/bench_genetic.py``, not here: every column
     is the same on every run. The behaviours run in parallel (both cores, or a
-    Dask cluster: :func:`replication.compute.parallel_map`).
+    Dask cluster: :func:`replication.pipeline.parallel.parallel_map`).
     """
     jobs = [(learned, train[b], b, seeds, settings) for b in behaviours]
     return [row for rows in parallel_map(behaviour_rows, jobs, desc="GA study") for row in rows]

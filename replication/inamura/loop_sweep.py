@@ -21,10 +21,10 @@ from types import SimpleNamespace
 import numpy as np
 
 from mimesis import recognize
-from replication.compute import parallel_map
 from replication.inamura import development_study as study
 from replication.inamura.results import parse_out
-from replication.output import csv_writer, write_results
+from replication.pipeline.output import csv_writer, write_results
+from replication.pipeline.parallel import parallel_map
 from robot.whole_body import STEP
 
 #: The runs, ``(seed, V_th)``: five loop seeds at V_th, and the headline seed at V_th

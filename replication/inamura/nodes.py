@@ -22,8 +22,9 @@ from mimesis import select_n_states
 from mimesis.discrete import ProtoSymbol, generate_by_averaging, generation_error, mean_motion
 from mimesis.elements import MotionElements
 from mimesis.genetic import generate_by_ga
-from replication.compute import cached, parallel_map
 from replication.inamura.recognition import CODEBOOKS, ELEMENT_PARAMS, HEADLINE
+from replication.pipeline.cache import cached
+from replication.pipeline.parallel import parallel_map
 
 NODES = tuple(range(10, 41))
 SEEDS = tuple(range(5))

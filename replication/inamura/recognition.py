@@ -31,7 +31,8 @@ import numpy as np
 from mimesis import LeftToRightHMM, recognize
 from mimesis.discrete import fit_proto_symbols
 from mimesis.elements import MotionElements
-from replication.compute import cached, parallel_map
+from replication.pipeline.cache import cached
+from replication.pipeline.parallel import parallel_map
 from robot.whole_body import KNOWN, UNKNOWN
 
 #: Our choices (the paper gives none): elements from 8-state, 3-mixture CHMMs (the

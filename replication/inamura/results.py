@@ -22,17 +22,17 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from replication.compute import check_scheduler_option
 from replication.inamura.nodes import nodes_rows
 from replication.inamura.paper import paper_table1
 from replication.inamura.recognition import HEADLINE, leave_one_out
-from replication.output import (
+from replication.pipeline.output import (
     check_data_option,
     check_out_dir,
     check_out_option,
     csv_writer,
     write_results,
 )
+from replication.pipeline.parallel import check_scheduler_option
 from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all, load_manifest
 
 RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results" / "inamura"
@@ -48,7 +48,7 @@ def parse_out(argv, prog, description) -> Path:
     ``MIMESIS_SCHEDULER`` that is malformed, unreachable or not Dask, is a usage error
     (exit 2) naming it, and missing or malformed whole-body data exit 1 naming the file
     and the command that regenerates them, before any computing (:func:`check_out_option`,
-    :func:`~replication.compute.check_scheduler_option`).
+    :func:`~replication.pipeline.parallel.check_scheduler_option`).
     """
     parser = argparse.ArgumentParser(prog=prog, description=description)
     parser.add_argument("--out", default=RESULTS_DIR, metavar="DIR",

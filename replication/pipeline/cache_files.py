@@ -1,4 +1,4 @@
-"""What the results cache (:mod:`replication.compute`) makes in its folder: its tag, and
+"""What the results cache (:mod:`replication.pipeline.cache`) makes in its folder: its tag, and
 ``make clean``, which removes those files and nothing else.
 
 A cache folder is tagged ``CACHEDIR.TAG`` (the Cache Directory Tagging Specification's
@@ -7,7 +7,7 @@ signature, so that backup tools skip it) with an id line of its own (:func:`cach
 files the cache writes: the tag, joblib's ``.gitignore``, the locks, each function's
 ``func_code.py`` and each result's folder. Any other file is kept and named. Standard
 library only: ``make clean`` runs without the project's environment
-(``python -m replication.cache_files FOLDER``).
+(``python -m replication.pipeline.cache_files FOLDER``).
 """
 
 from __future__ import annotations
@@ -19,14 +19,15 @@ import sys
 import uuid
 from pathlib import Path
 
-#: The head of the tag replication.compute writes into a results cache it creates: the Cache
+#: The head of the tag the results cache writes into a folder it creates: the Cache
 #: Directory Tagging Specification's signature (backup tools skip the folder), and
 #: ``make clean``'s proof that the folder is a results cache, with the id line
 #: (:func:`cache_tag`) below it.
 CACHE_TAG_HEAD = ("Signature: 8a477f597d28d172789f06886806bc55\n"
                   "# A results cache of replication.compute: `make clean` removes what it holds.\n"
                   "# For information about cache directory tags, see https://bford.info/cachedir/\n")
-#: The tag replication.compute wrote before it had an id line: replaced by one with an id.
+#: The tag the cache wrote before it had an id line: replaced by one with an id. The tags name
+#: the cache's first module, ``replication.compute``: kept, so existing caches stay recognised.
 OLD_CACHE_TAG = ("Signature: 8a477f597d28d172789f06886806bc55\n"
                  "# A results cache of replication.compute: `make clean` removes this folder.\n"
                  "# For information about cache directory tags, see https://bford.info/cachedir/\n")
@@ -39,7 +40,7 @@ def cache_tag() -> str:
 
 
 def is_cache_tag(text: str) -> bool:
-    """Whether ``text`` is a tag replication.compute wrote (:func:`cache_tag`)."""
+    """Whether ``text`` is a tag replication.pipeline.cache wrote (:func:`cache_tag`)."""
     return (text.startswith(CACHE_TAG_HEAD)
             and _TAG_ID.fullmatch(text[len(CACHE_TAG_HEAD):]) is not None)
 
@@ -51,7 +52,7 @@ _ENTRY_FILES = ("output.pkl", "metadata.json")
 
 def _made_by_cache(relative: Path) -> bool:
     """Whether the file at ``relative`` (to the cache folder) is one that
-    replication.compute or joblib writes there: the tag, joblib's ``.gitignore``, a
+    replication.pipeline.cache or joblib writes there: the tag, joblib's ``.gitignore``, a
     lock, a function's code, a result."""
     parts = relative.parts
     if len(parts) == 1:
@@ -81,7 +82,7 @@ def clean_cache(folder) -> tuple[list[Path], list[Path]]:
     if not (folder.is_dir() and not folder.is_symlink() and tag.is_file()
             and is_cache_tag(tag.read_text(errors="replace"))):
         raise ValueError(f"{folder} (MIMESIS_CACHE, or .cache when unset) is not a results "
-                         "cache (no CACHEDIR.TAG with replication.compute's id): nothing removed")
+                         "cache (no CACHEDIR.TAG with the results cache's id): nothing removed")
     removed, kept = [], []
     for path in sorted(folder.rglob("*")):
         if path.is_symlink() or not path.is_dir():
@@ -101,11 +102,11 @@ def clean_cache(folder) -> tuple[list[Path], list[Path]]:
 
 
 def main(argv=None) -> None:
-    """``python -m replication.cache_files FOLDER`` (``make clean``): :func:`clean_cache`,
+    """``python -m replication.pipeline.cache_files FOLDER`` (``make clean``): :func:`clean_cache`,
     listing what it removes and what it keeps; a folder that is not a tagged cache exits 1."""
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 1:
-        sys.exit("usage: python -m replication.cache_files FOLDER")
+        sys.exit("usage: python -m replication.pipeline.cache_files FOLDER")
     folder = Path(os.path.expanduser(argv[0]))
     try:
         removed, kept = clean_cache(folder)

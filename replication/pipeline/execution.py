@@ -14,13 +14,13 @@ a notebook this step did not execute (none, unless it failed) is executed by the
 build as before.
 
 Chapters read each other's heavy results from the results cache
-(:mod:`replication.compute`); a result that two chapters ask for at once is
+(:mod:`replication.pipeline.cache`); a result that two chapters ask for at once is
 computed by one of them while the other waits for it (its lock), never twice. The
 later chapters hold the long computations (they build on what the earlier ones
 learn), so notebooks start last chapter first: the short first chapters then fill
 the cores at the end instead of a long chapter running alone.
 
-    python -m replication.execution book        # as `make book` does
+    python -m replication.pipeline.execution book        # as `make book` does
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ from pathlib import Path
 import nbformat
 import yaml
 
-from replication.compute import check_scheduler
+from replication.pipeline.parallel import check_scheduler
 
 #: Notebooks executed at once: the machine has two cores.
 WORKERS = 2
@@ -145,9 +145,10 @@ def execute_book(book, workers: int = WORKERS, log=None) -> list[Path]:
 
 
 def main(argv=None) -> None:
-    """``python -m replication.execution BOOK_FOLDER``: :func:`execute_book`, errors as messages."""
+    """``python -m replication.pipeline.execution BOOK_FOLDER``: :func:`execute_book`, errors
+    as messages."""
     argv = sys.argv[1:] if argv is None else argv
-    usage = "usage: python -m replication.execution BOOK_FOLDER"
+    usage = "usage: python -m replication.pipeline.execution BOOK_FOLDER"
     if argv in (["-h"], ["--help"]):
         print(usage)
         return
@@ -156,12 +157,12 @@ def main(argv=None) -> None:
     try:  # the notebooks' sweeps connect to it: checked before any of them runs
         check_scheduler()
     except (ConnectionError, ValueError) as error:
-        print(f"replication.execution: MIMESIS_SCHEDULER: {error}", file=sys.stderr)
+        print(f"replication.pipeline.execution: MIMESIS_SCHEDULER: {error}", file=sys.stderr)
         sys.exit(2)
     try:
         execute_book(argv[0])
     except (RuntimeError, ValueError, OSError) as error:
-        sys.exit(f"replication.execution: {error}")
+        sys.exit(f"replication.pipeline.execution: {error}")
 
 
 if __name__ == "__main__":

@@ -8,7 +8,7 @@ formats, and ``markdown_table`` rounds every number to a fixed number of decimal
 Store a notebook executed, top to bottom, without per-cell timestamps (so that a re-run
 that changes nothing changes no byte)::
 
-    .venv/bin/python -m replication.notebook notebooks/02_demonstration.ipynb
+    .venv/bin/python -m replication.pipeline.notebook notebooks/02_demonstration.ipynb
 """
 
 from __future__ import annotations
@@ -154,12 +154,13 @@ def execute_in_place(path: str | Path, timeout: int = 1800) -> None:
 
 
 def main(argv=None) -> None:
-    """``python -m replication.notebook NOTEBOOK...``: :func:`execute_in_place` on each in turn.
+    """``python -m replication.pipeline.notebook NOTEBOOK...``: :func:`execute_in_place` on each in
+    turn.
 
     Stops at the first that cannot be read or executed, naming it (it is left as it was).
     """
     argv = sys.argv[1:] if argv is None else argv
-    usage = "usage: python -m replication.notebook NOTEBOOK.ipynb [NOTEBOOK.ipynb ...]"
+    usage = "usage: python -m replication.pipeline.notebook NOTEBOOK.ipynb [NOTEBOOK.ipynb ...]"
     if argv in (["-h"], ["--help"]):
         print(usage)
         return
@@ -171,7 +172,7 @@ def main(argv=None) -> None:
         try:
             execute_in_place(name)
         except (OSError, ValueError, CellExecutionError) as error:
-            sys.exit(f"replication.notebook: {name} not executed: {error}")
+            sys.exit(f"replication.pipeline.notebook: {name} not executed: {error}")
         print(f"executed and stored: {name}")
 
 

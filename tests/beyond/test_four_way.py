@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from mimesis import LeftToRightHMM, interpolate
-from replication import four_way, instructions
+from replication.beyond import four_way, instructions
 
 
 def _models(seed=0, n_states=4, dims=3):
@@ -147,7 +147,7 @@ def test_the_four_way_scene_tests_widths_at_a_height_and_heights_with_a_width():
 
 
 def test_the_csv_columns_are_those_the_rows_have():
-    from replication.instructions import COLUMNS
+    from replication.beyond.instructions import COLUMNS
     rows = _rows(lambda t: (0.07 + 0.13 * t[0], 0.6 + 0.2 * t[1]))
     assert tuple(four_way.csv_rows(rows, ())[0]) == COLUMNS["four_way.csv"]
     c = np.array([0.25, 0.75])

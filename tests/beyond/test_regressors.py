@@ -3,7 +3,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from replication.regressors import RegressorResult, fit_regressor
+from replication.beyond.regressors import RegressorResult, fit_regressor
 
 
 def _runs(c2, effects):

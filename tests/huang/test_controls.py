@@ -1,12 +1,12 @@
-"""Positive controls (replication.controls): the gate's rule, and a scene broken on purpose."""
+"""Positive controls (replication.huang.controls): the gate's rule, a scene broken on purpose."""
 
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
-import replication.controls as ctl
-from replication.experiments import SCENARIOS, TRIAL_SETTINGS
+import replication.huang.controls as ctl
+from replication.huang.scenarios import SCENARIOS, TRIAL_SETTINGS
 from robot.grasp import TESTS, failure, trial
 
 TEST = TRIAL_SETTINGS.test
@@ -104,7 +104,7 @@ def test_the_texts_say_what_passes_and_where():
 
 
 def test_the_factors_paragraph_names_the_passing_scene_only_when_one_passes():
-    from replication.results import factors_text
+    from replication.huang.prose import factors_text
 
     lift = [{"source": "paper", "lift_ratio": 0.3}, {"source": "paper", "lift_ratio": 0.5},
             {"source": "recordings"}]

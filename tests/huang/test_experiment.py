@@ -7,7 +7,9 @@ import numpy as np
 import pytest
 
 from mimesis import LeftToRightHMM, generate
-from replication import experiments as ex
+from replication.huang import experiment as ex
+from replication.huang import robustness as rb
+from replication.huang import scenarios as sc
 from robot.grasp import failure
 from robot.icub import load_icub
 
@@ -32,12 +34,12 @@ def body():
 
 @pytest.fixture(scope="module")
 def scenes(body):
-    return {name: ex.scenario_scene(s, body) for name, s in ex.SCENARIOS.items()}
+    return {name: sc.scenario_scene(s, body) for name, s in sc.SCENARIOS.items()}
 
 
 def test_pure_mixture_is_the_first_model_and_seeded(models, body):
     motion = ex.generate_motion(models, ("a", "b"), (1.0, 0.0), body, seed=3)
-    np.testing.assert_array_equal(motion.trajectory, generate(models["a"], ex.N_SAMPLES, 3))
+    np.testing.assert_array_equal(motion.trajectory, generate(models["a"], sc.N_SAMPLES, 3))
     np.testing.assert_allclose(np.diff(motion.times), 1.0 / ex.SAMPLE_RATE_HZ)
     again = ex.generate_motion(models, ("a", "b"), (1.0, 0.0), body, seed=3)
     np.testing.assert_array_equal(motion.trajectory, again.trajectory)
@@ -46,8 +48,8 @@ def test_pure_mixture_is_the_first_model_and_seeded(models, body):
 
 def test_seeds_change_the_generated_motion(models, body):
     motions = [ex.generate_motion(models, ("a", "b"), (0.5, 0.5), body, seed=s)
-               for s in ex.GENERATION_SEEDS]
-    assert len(ex.GENERATION_SEEDS) >= 5
+               for s in sc.GENERATION_SEEDS]
+    assert len(sc.GENERATION_SEEDS) >= 5
     for i, first in enumerate(motions):
         for second in motions[i + 1:]:
             assert (first.trajectory.shape != second.trajectory.shape
@@ -97,7 +99,7 @@ def test_the_scene_rule(scenes):
     assert size.stand_top[1] < size.values.min()
     assert height.stand_top[1] < height.width
     # The boxes are the demonstrated ones scaled to the iCub: smaller than the human's.
-    scale = ex.body_scale()
+    scale = sc.body_scale()
     assert 0.4 < scale < 0.7
     assert height.width == pytest.approx(0.20 * scale)  # both height boxes are 20 cm wide
     assert size.depth == pytest.approx((0.15 + 0.20) / 2 * scale)
@@ -109,7 +111,7 @@ def _result(success):
 
 
 def test_training_runs_every_seed_in_one_scene_and_takes_the_widest_run(models, body, scenes):
-    scenario = ex.Scenario("test", ("a", "b"), "size", (1, 2))
+    scenario = sc.Scenario("test", ("a", "b"), "size", (1, 2))
     scene = scenes["size"]
     jobs = []
 
@@ -119,7 +121,7 @@ def test_training_runs_every_seed_in_one_scene_and_takes_the_widest_run(models, 
                         or 0.15 - 1e-9 <= j[2].width <= 0.22 + 1e-9) for j in batch]
 
     runs = ex.run_training(scenario, scene, models, body, seeds=(0, 1), runner=runner)
-    assert len(runs) == 2 * len(ex.TRAINING_COEFFICIENTS)
+    assert len(runs) == 2 * len(sc.TRAINING_COEFFICIENTS)
     assert [r.motion.seed for r in runs] == [0] * 5 + [1] * 5
     assert not np.array_equal(runs[0].motion.trajectory, runs[5].motion.trajectory)
     for run in runs:
@@ -175,7 +177,7 @@ def test_trained_range_is_that_of_the_medians():
 
 
 def test_paper_targets_keep_their_relative_position():
-    targets, paper = ex.mapped_targets(ex.SCENARIOS["size"], (0.05, 0.20))
+    targets, paper = ex.mapped_targets(sc.SCENARIOS["size"], (0.05, 0.20))
     np.testing.assert_allclose(paper, [0.27, 0.30, 0.36, 0.40])
     # Table I spans 25-43 cm: 27 cm sits 2/18 of the way up, so at 5 + 15 * 2/18 cm here.
     np.testing.assert_allclose(targets, 0.05 + 0.15 * (paper - 0.25) / 0.18)
@@ -184,19 +186,19 @@ def test_paper_targets_keep_their_relative_position():
 def test_variants_change_only_what_they_name(scenes, models, body):
     motion = ex.generate_motion(models, ("a", "b"), (0.5, 0.5), body, seed=0)
     job = ex.trial_job(scenes["size"], motion, 0.1)
-    by_name = {v.name: v for v in ex.VARIANTS}
-    heavy = ex.variant_job(job, by_name["box mass x2"])
+    by_name = {v.name: v for v in rb.VARIANTS}
+    heavy = rb.variant_job(job, by_name["box mass x2"])
     assert heavy[2].mass == 2 * job[2].mass and heavy[5] == job[5]
     assert heavy[2].friction == job[2].friction and heavy[4] == job[4]
-    loose = ex.variant_job(job, by_name["noslip 0"])
+    loose = rb.variant_job(job, by_name["noslip 0"])
     assert loose[5].physics.noslip_iterations == 0 and loose[2] == job[2]
     assert replace(loose[5].physics, noslip_iterations=job[5].physics.noslip_iterations) == (
         job[5].physics)
-    servo = ex.variant_job(job, by_name["non-arm joints as servos"])
+    servo = rb.variant_job(job, by_name["non-arm joints as servos"])
     assert servo[5].physics.held_joints == "servo"
 
 
 def test_unknown_scenario_is_named():
     with pytest.raises(ValueError, match="unknown scenario 'width'"):
-        ex.get_scenario("width")
+        sc.get_scenario("width")
 

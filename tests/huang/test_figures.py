@@ -4,7 +4,7 @@ import pytest
 from toy_models import A, B, toy
 
 from mimesis import ProtoSymbolSpace, StateSelection, generate, interpolate
-from replication import figures
+from replication.huang import figures
 
 
 @pytest.fixture(autouse=True)

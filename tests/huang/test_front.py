@@ -1,10 +1,10 @@
-"""The front page's scorecard (replication.front) on small claims tables."""
+"""The front page's scorecard (replication.huang.front) on small claims tables."""
 
 import csv
 
 import pytest
 
-from replication import front
+from replication.huang import front
 
 
 def write(path, rows):

@@ -2,7 +2,13 @@ import numpy as np
 import pytest
 
 from mimesis import LeftToRightHMM
-from replication.lift import AVERAGINGS, MEASURES, boundary_spread, lift_summary, pure_primitives
+from replication.huang.lift import (
+    AVERAGINGS,
+    MEASURES,
+    boundary_spread,
+    lift_summary,
+    pure_primitives,
+)
 
 
 def model(stay, n_states=6):

@@ -5,7 +5,7 @@ import shutil
 import numpy as np
 import pytest
 
-from replication.paper import PAPER_TABLES, paper_effect, paper_table, read_paper_tables
+from replication.huang.paper import PAPER_TABLES, paper_effect, paper_table, read_paper_tables
 
 
 def test_table_one_as_printed():

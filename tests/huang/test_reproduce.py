@@ -10,18 +10,18 @@ from pathlib import Path
 
 import pytest
 
-from replication import reproduce as rp
 from replication.__main__ import main
-from replication.compute import use_scheduler
-from replication.output import check_out_dir, write_results
-from replication.reproduce import RESULTS_DIR, reproduce
+from replication.huang import reproduce as rp
+from replication.huang.reproduce import RESULTS_DIR, reproduce
+from replication.pipeline.output import check_out_dir, write_results
+from replication.pipeline.parallel import use_scheduler
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_committed_tables_regenerate(tmp_path):
     """Every CSV in data/results/: Tables I-IV and companions, and chapter 13's two files."""
-    from replication import instructions
+    from replication.beyond import instructions
 
     written = [*reproduce(tmp_path, renders=False, progress=False),
                *instructions.write_results(tmp_path)]
@@ -125,7 +125,7 @@ def reproduce_in_subprocess(out, set_up, writers):
         "import os, resource, signal",
         # Ctrl-C raises KeyboardInterrupt even when this test run ignores SIGINT (nohup, &)
         "signal.signal(signal.SIGINT, signal.default_int_handler)",
-        "from replication import reproduce",
+        "from replication.huang import reproduce",
         f"reproduce.results_set = lambda **_: {writers}",
         "from replication.__main__ import main",
         set_up,
@@ -179,7 +179,7 @@ def test_an_interrupted_run_under_an_ignored_sigint_still_leaves_the_previous_se
 
 
 def test_instruct_refuses_a_start_that_is_not_finite_before_computing(monkeypatch, capsys):
-    import replication.instructions as instructions
+    import replication.beyond.instructions as instructions
     monkeypatch.setattr(instructions, "instruct_once", lambda *a: pytest.fail("computed"))
     with pytest.raises(SystemExit) as stop:
         main(["instruct", "go higher", "--from", "nan", "0.5"])
@@ -198,12 +198,12 @@ def test_every_command_checks_the_scheduler_before_computing(command, computing,
                                                              monkeypatch, capsys):
     import importlib
 
-    from replication import compute
+    from replication.pipeline import parallel
 
-    module = importlib.import_module("replication.instructions" if command ==
+    module = importlib.import_module("replication.beyond.instructions" if command ==
                                      "replication.instruct" else command)
     monkeypatch.setattr(module, computing, lambda *a, **k: pytest.fail("computed"))
-    monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
+    monkeypatch.setattr(parallel, "CONNECT_TIMEOUT", 1)
     use_scheduler("tcp://127.0.0.1:9")  # as MIMESIS_SCHEDULER sets it: nothing listens there
     try:
         with pytest.raises(SystemExit) as stop:
@@ -228,7 +228,7 @@ def test_missing_data_are_named_with_their_command_before_computing(argv, datase
                                                                     capsys):
     import importlib
 
-    import replication.instructions as instructions
+    import replication.beyond.instructions as instructions
 
     monkeypatch.setattr(importlib.import_module(dataset), "DATA_DIR", tmp_path / "moved")
     monkeypatch.setattr(rp, "results_set", lambda **_: pytest.fail("computed"))

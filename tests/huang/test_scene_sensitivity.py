@@ -6,12 +6,13 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-
-from replication import results as rs
-from replication import scene_sensitivity as ss
-from replication.experiments import SCENARIOS, STAND_FRACTION, WIDTH_RANGE, ScenarioScene
-from robot.grasp import failure
 from tests.test_palm_arrival import record
+
+from replication.huang import prose as pr
+from replication.huang import scene_sensitivity as ss
+from replication.huang import tables as tb
+from replication.huang.scenarios import SCENARIOS, STAND_FRACTION, WIDTH_RANGE, ScenarioScene
+from robot.grasp import failure
 
 
 def outcome(reason):
@@ -57,21 +58,21 @@ def cells():
 
 
 def test_sensitivity_rows_and_counts(cells):
-    rows = rs.sensitivity_rows(cells, "size")
+    rows = tb.sensitivity_rows(cells, "size")
     assert list(rows[0]) == ["scenario", "stand_top_cm", "coefficient", "value_cm", "outcome",
                              "reason"]
     assert [r["outcome"] for r in rows] == ["not lifted", "not lifted", "lifted", "not tried",
                                             "lifted", "not lifted"]
-    counts = rs.sensitivity_counts(cells, "size")
+    counts = tb.sensitivity_counts(cells, "size")
     assert [(c["stand_top_cm"], c["lifted"], c["tried"], c["not_tried"], c["hit_the_stand"])
             for c in counts] == [(1.5, 1, 3, 0, 0), (10.0, 1, 2, 1, 1)]
 
 
 def test_scene_attribution_counts_what_the_stand_decides(cells):
-    share = rs.scene_attribution(cells)
+    share = tb.scene_attribution(cells)
     # 8 cm is not tried with the 10 cm top; 16 cm lifts with 10 cm only, 20 cm with 1.5 only
     assert share == {"cells": 2, "every_top": 0, "some_tops": 2, "no_top": 0, "rescued": 1}
-    text = rs.sensitivity_text(cells, "size")
+    text = pr.sensitivity_text(cells, "size")
     assert "1.5 cm stand top: 1 of 3 cells" in text and "with a 10.0 cm top: 1 of 2" in text
     assert "of the cells that fail with the rule's top, 1 lift with another" in text
 
@@ -86,13 +87,13 @@ def test_arrival_rows_summarise_the_failed_trials():
                0.16: outcome("lifted")}
     result = SimpleNamespace(scenario=SCENARIOS["size"],
                              training=[SimpleNamespace(results=results)])
-    rows = {r["reason"]: r for r in rs.arrival_rows(result)}
+    rows = {r["reason"]: r for r in tb.arrival_rows(result)}
     assert rows["knocked off"]["failures"] == 2
     assert rows["knocked off"]["one_palm_only"] == 1 and rows["knocked off"]["both_palms"] == 1
     assert rows["knocked off"]["gap_over_0.5_s"] == 1  # 20 samples of 40 ms
     assert rows["knocked off"]["pushed_before_second_palm"] == 2
     assert rows["slipped"]["gap_under_0.1_s"] == 1 and rows["slipped"]["gap_median_s"] == 0.08
-    assert "Of 3 failed training trials" in rs.arrival_text(list(rows.values()))
+    assert "Of 3 failed training trials" in pr.arrival_text(list(rows.values()))
 
 
 def test_scene_verdict_text_names_the_scene_s_failures(cells):
@@ -100,7 +101,7 @@ def test_scene_verdict_text_names_the_scene_s_failures(cells):
                  "pushed_before_second_palm": 0},
                 {"reason": "knocked off", "failures": 2, "both_palms": 1, "gap_under_0.1_s": 0,
                  "pushed_before_second_palm": 2}]
-    text = rs.scene_verdict_text("size", cells, arrivals)
+    text = pr.scene_verdict_text("size", cells, arrivals)
     assert "rule's 1.5 cm top: 1; with the best other top (10.0 cm): 1" in text
     assert "Of the rule's failed cells, 1 lift with another top" in text
     assert "0 of the 2 cells tried with every top fail" in text
@@ -112,7 +113,7 @@ def test_the_sensitivity_figure_has_one_map_per_stand_top(cells):
     import matplotlib
 
     matplotlib.use("Agg")
-    from replication.learning_figures import scene_sensitivity_figure
+    from replication.huang.learning_figures import scene_sensitivity_figure
 
     result = SimpleNamespace(scenario=SCENARIOS["size"], effect=None, seeds=(0,))
     fig = scene_sensitivity_figure(cells, result, {0.5: 0.15})

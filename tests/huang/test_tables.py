@@ -1,4 +1,4 @@
-"""The table builders of replication.results on synthetic results (no MuJoCo): seeds
+"""The table builders of replication.huang.tables on synthetic results (no MuJoCo): seeds
 aggregated, counts, the CSV columns, the paper's line and self-check."""
 
 import csv
@@ -8,11 +8,14 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from replication import results as rs
-from replication.controls import ControlTrial
-from replication.experiments import SCENARIOS, TRIAL_SETTINGS, RobustnessTrial
-from replication.output import write_csv
-from replication.paper import paper_table
+from replication.huang import claims as cl
+from replication.huang import prose as pr
+from replication.huang import tables as tb
+from replication.huang.controls import ControlTrial
+from replication.huang.paper import paper_table
+from replication.huang.robustness import RobustnessTrial
+from replication.huang.scenarios import SCENARIOS, TRIAL_SETTINGS
+from replication.pipeline.output import write_csv
 from robot.grasp import failure
 
 
@@ -51,7 +54,7 @@ def result():
 
 
 def test_training_rows_give_median_and_range_over_seeds(result):
-    rows = rs.training_rows(result)
+    rows = tb.training_rows(result)
     assert [r["c_big_box"] for r in rows] == [1.0, 0.8, 0.5, 0.2, 0.0]  # the paper's order
     first = rows[0]
     assert (first["effect_median_cm"], first["effect_min_cm"], first["effect_max_cm"]) == (
@@ -64,7 +67,7 @@ def test_training_rows_give_median_and_range_over_seeds(result):
 
 
 def test_testing_rows_count_the_seeds_that_lifted(result):
-    rows = rs.testing_rows(result)
+    rows = tb.testing_rows(result)
     assert [r["target_cm"] for r in rows] == [7.0, 9.0, 13.0, 16.0]
     # Target k, seed s lifts unless (k + s) is a multiple of 3: 2 of 3 seeds every time.
     assert [r["seeds_lifted"] for r in rows] == [2, 2, 2, 2]
@@ -73,7 +76,7 @@ def test_testing_rows_count_the_seeds_that_lifted(result):
 
 
 def test_seeds_rows_have_one_row_per_table_row_and_seed(result, tmp_path):
-    rows = rs.seeds_rows(result)
+    rows = tb.seeds_rows(result)
     assert len(rows) == 15 + 12
     assert {"scenario", "table", "row", "seed", "effect_cm", "outcome"} <= set(rows[0])
     training = [r for r in rows if r["table"] == 1]
@@ -89,7 +92,7 @@ def test_seeds_rows_have_one_row_per_table_row_and_seed(result, tmp_path):
 
 
 def test_scenario_facts_count_runs_mixtures_and_targets(result):
-    facts = rs.scenario_facts(result)
+    facts = cl.scenario_facts(result)
     assert (facts["held"], facts["n_training"]) == (13, 15)
     assert (facts["mixtures_held"], facts["n_mixtures"]) == (4, 5)
     assert facts["monotone"] is True
@@ -100,19 +103,19 @@ def test_scenario_facts_count_runs_mixtures_and_targets(result):
 
 def test_robustness_and_map_rows_have_the_issue_columns(tmp_path):
     trial = replace(outcome("slipped"), arm_stand=True)
-    rows = rs.robustness_rows([RobustnessTrial("noslip 0", 2, 1, 0, 0.07, trial)])
+    rows = tb.robustness_rows([RobustnessTrial("noslip 0", 2, 1, 0, 0.07, trial)])
     assert rows == [{"variant": "noslip 0", "table": 2, "row": 1, "seed": 0, "target_cm": 7.0,
                      "outcome": "slipped", "hand_stand_contact": False,
                      "arm_stand_contact": True}]
-    counts = rs.robustness_counts([RobustnessTrial("noslip 0", 2, 1, 0, 0.07, trial),
+    counts = tb.robustness_counts([RobustnessTrial("noslip 0", 2, 1, 0, 0.07, trial),
                                    RobustnessTrial("noslip 0", 2, 2, 0, 0.09, outcome("lifted"))])
     assert counts == [{"variant": "noslip 0", "table": 2, "lifted": 1, "trials": 2,
                        "failures": "slipped 1"}]
-    size = rs.map_rows([(0.5, 0.1, outcome("lifted")), (0.5, 0.12, outcome("no contact"))],
+    size = tb.map_rows([(0.5, 0.1, outcome("lifted")), (0.5, 0.12, outcome("no contact"))],
                        "size")
     assert list(size[0]) == ["coefficient", "width_cm", "outcome", "reason"]
     assert [r["outcome"] for r in size] == ["lifted", "not lifted"]
-    assert list(rs.map_rows([(0.5, 0.7, outcome("lifted"))], "height")[0])[1] == "height_cm"
+    assert list(tb.map_rows([(0.5, 0.7, outcome("lifted"))], "height")[0])[1] == "height_cm"
 
 
 def test_write_csv_refuses_rows_of_other_columns(tmp_path):
@@ -128,18 +131,18 @@ def test_paper_line_is_the_least_squares_line_of_its_training_table():
     for name in SCENARIOS:
         table = paper_table(SCENARIOS[name].tables[0])
         slope, intercept = np.polyfit(table.coefficients[:, 1], table.values_cm, 1)
-        line = rs.paper_effect_summary(name)
+        line = tb.paper_effect_summary(name)
         assert line["slope_cm"] == pytest.approx(slope, abs=0.005)
         assert line["intercept_cm"] == pytest.approx(intercept, abs=0.005)
         assert line["points"] == 5 and 0 < line["r2"] <= 1
     # Table I grows with the big box, Table III falls with the low box.
-    assert rs.paper_effect_summary("size")["slope_cm"] > 0 > rs.paper_effect_summary(
+    assert tb.paper_effect_summary("size")["slope_cm"] > 0 > tb.paper_effect_summary(
         "height")["slope_cm"]
 
 
 def test_paper_self_check_is_the_same_line_as_polyfit():
     slope, intercept = np.polyfit([1.0, 0.8, 0.5, 0.2, 0.0], [43, 39, 35, 28, 25], 1)
-    rows = rs.paper_self_check("size")
+    rows = tb.paper_self_check("size")
     for row in rows:
         assert row["refit_c_big"] == pytest.approx((row["target_cm"] - intercept) / slope,
                                                    abs=5e-4)
@@ -148,12 +151,12 @@ def test_paper_self_check_is_the_same_line_as_polyfit():
 
 
 def test_runs_text_lists_every_run():
-    assert rs.runs_text([(0.06, 0.085), (0.15, 0.22)]) == "6.0-8.5; 15.0-22.0"
-    assert rs.runs_text([]) == "none"
+    assert tb.runs_text([(0.06, 0.085), (0.15, 0.22)]) == "6.0-8.5; 15.0-22.0"
+    assert tb.runs_text([]) == "none"
 
 
 def test_every_outcome_has_its_colour_in_the_success_maps():
-    from replication.learning_figures import REASON_COLOURS
+    from replication.huang.learning_figures import REASON_COLOURS
     from robot.grasp import REASONS
 
     assert set(REASON_COLOURS) == set(REASONS)
@@ -163,7 +166,8 @@ def test_every_outcome_has_its_colour_in_the_success_maps():
 def test_threshold_summary_rejudges_recorded_trials(monkeypatch):
     """A fake judge: lifted when the recorded lift reaches min_lift. Moving the threshold
     changes the success sets, the effects, the line and the test counts, with no simulation."""
-    from replication import experiments as ex
+    from replication.huang import experiment as ex
+    from replication.huang import scenarios as sc
 
     monkeypatch.setattr(ex, "judge", lambda record, settings: replace(
         failure("not raised"), success=record.lift >= settings.min_lift,
@@ -172,7 +176,7 @@ def test_threshold_summary_rejudges_recorded_trials(monkeypatch):
     def recorded(lift):
         return replace(failure("?"), record=SimpleNamespace(lift=lift))
 
-    nominal = ex.TRIAL_SETTINGS.min_lift
+    nominal = sc.TRIAL_SETTINGS.min_lift
     training = []
     for c2, top in ((0.0, 0.06), (0.5, 0.10), (1.0, 0.14)):
         # lifts 1.2 x min_lift at the run's two ends' inner values, 2 x in its middle
@@ -183,7 +187,7 @@ def test_threshold_summary_rejudges_recorded_trials(monkeypatch):
                                        (), None, 5, 9))
     testing = (ex.TestingRun(0.1, 0.27, motion(0.5, 0), None, recorded(1.2 * nominal)),)
     result = ex.ScenarioResult(SCENARIOS["size"], None, (0,), tuple(training), None, testing)
-    rows = {(r["threshold"], r["factor"]): r for r in rs.threshold_summary(result)}
+    rows = {(r["threshold"], r["factor"]): r for r in tb.threshold_summary(result)}
     assert rows["nominal", 1.0]["training_lifted"] == 3
     assert rows["nominal", 1.0]["median_effects_cm"] == "7.0; 11.0; 15.0"
     assert rows["nominal", 1.0]["slope_cm"] == pytest.approx(8.0)
@@ -199,11 +203,11 @@ def test_threshold_summary_rejudges_recorded_trials(monkeypatch):
 
 
 def test_verdict_rule():
-    assert rs.verdict(5, 5) == "holds"
-    assert rs.verdict(3, 6) == "partly (3 of 6)"
-    assert rs.verdict(2, 6) == "does not hold (2 of 6)"
+    assert cl.verdict(5, 5) == "holds"
+    assert cl.verdict(3, 6) == "partly (3 of 6)"
+    assert cl.verdict(2, 6) == "does not hold (2 of 6)"
     with pytest.raises(ValueError, match="at least one case"):
-        rs.verdict(0, 0)
+        cl.verdict(0, 0)
 
 
 def test_a_scenario_without_a_line_is_reported_not_crashed():
@@ -212,13 +216,13 @@ def test_a_scenario_without_a_line_is_reported_not_crashed():
         run.results = {0.1: outcome("knocked off")}
     result = SimpleNamespace(scenario=SCENARIOS["size"], seeds=(0,), training=training,
                              testing=(), effect=None)
-    rows = rs.testing_rows(result)
+    rows = tb.testing_rows(result)
     assert [r["paper_target_cm"] for r in rows] == list(paper_table(2).values_cm)
     assert {r["outcomes"] for r in rows} == {"not tested: no line learned"}
-    assert rs.effect_summary(result)["slope_cm"] is None
-    assert "no line can be fitted" in rs.training_text(result)
-    assert "knocked off 5" in rs.training_text(result)
-    claims = rs.paper_claims(result, [], tests=(TRIAL_SETTINGS.test,))
+    assert tb.effect_summary(result)["slope_cm"] is None
+    assert "no line can be fitted" in pr.training_text(result)
+    assert "knocked off 5" in pr.training_text(result)
+    claims = cl.paper_claims(result, [], tests=(TRIAL_SETTINGS.test,))
     assert [c["test"] for c in claims] == ["none (kinematics)"] + [TRIAL_SETTINGS.test] * 3
     assert [c["verdict"] for c in claims[1:]] == ["does not hold (0 of 5)",
                                                   "does not hold (0 of 1)",
@@ -228,14 +232,14 @@ def test_a_scenario_without_a_line_is_reported_not_crashed():
     # naming the failed control; the kinematic claim is judged as before.
     controls = [ControlTrial("size", "tables", "nominal", "recording", "small_box", 0.1,
                              {TRIAL_SETTINGS.test: outcome("slipped")})] * 5
-    gated = rs.paper_claims(result, [], controls, tests=(TRIAL_SETTINGS.test,))
+    gated = cl.paper_claims(result, [], controls, tests=(TRIAL_SETTINGS.test,))
     assert gated[0] == claims[0]
     assert {c["verdict"] for c in gated[1:]} == {
         "not testable: positive controls failed (the recordings of small_box: 0 of 5 lifted "
         "(needs 90%))"}
     assert [c["ours"] for c in gated] == [c["ours"] for c in claims]
-    assert rs.robustness_text([]).startswith("No final row")
-    assert rs.markdown_rows([], empty="nothing") == "nothing"
+    assert pr.robustness_text([]).startswith("No final row")
+    assert tb.markdown_rows([], empty="nothing") == "nothing"
 
 
 def test_reproduce_refuses_zero_seeds(capsys):
@@ -258,7 +262,7 @@ def test_threshold_text_names_the_change_that_lifts_most():
     rows = [row("size", "nominal", 1.0, 6), row("size", "max_tilt", 1.5, 24, 13.9, 6),
             row("size", "max_slip", 0.5, 5), row("height", "nominal", 1.0, 4),
             row("height", "min_lift", 0.5, 4)]
-    text = rs.threshold_text(rows)
+    text = pr.threshold_text(rows)
     assert text.startswith("Box size: 6 of 25 training runs lift with the nominal thresholds; "
                            "the most with max_tilt x 1.5 (8.6 deg): 24 of 25")
     assert "slope is +13.9 cm with R^2 0.50, and 6 of 20 test runs lift." in text
@@ -267,8 +271,9 @@ def test_threshold_text_names_the_change_that_lifts_most():
 
 
 def test_support_rows_summarise_the_lifted_trials_and_skip_the_others():
-    from robot.support import GRAVITY, support
     from tests.test_support import record
+
+    from robot.support import GRAVITY, support
 
     def lifted(**kwargs):
         return replace(failure("lifted"), success=True, reason="lifted", record=record(**kwargs))
@@ -285,7 +290,7 @@ def test_support_rows_summarise_the_lifted_trials_and_skip_the_others():
               RobustnessTrial("mass x 2", 2, 1, 0, 0.07, variant,
                               support(record(left=0.5, right=0.5, arm=1.0), 1.0)),
               RobustnessTrial("friction x 0.5", 2, 1, 0, 0.07, outcome("slipped"))]
-    rows = {r["trials"]: r for r in rs.support_rows(result, robust)}
+    rows = {r["trials"]: r for r in tb.support_rows(result, robust)}
     assert rows["training"]["lifted"] == 2
     assert rows["training"]["palm_capacity_min"] == round(4.0 / weight, 2)
     assert rows["training"]["palm_capacity_median"] == round(7.0 / weight, 2)
@@ -296,10 +301,10 @@ def test_support_rows_summarise_the_lifted_trials_and_skip_the_others():
     assert rows["physics variants"]["lifted"] == 1
     assert rows["physics variants"]["palm_capacity_min"] == round(1.0 / weight, 2)
     assert rows["physics variants"]["arm_or_body_force_max"] == round(1.0 / weight, 3)
-    text = rs.support_text(list(rows.values()))
+    text = pr.support_text(list(rows.values()))
     assert "all 4 lifted trials (2 training, 1 testing, 1 physics variants)" in text
     assert f"{1.0 / weight:.1f} times" in text
     assert "in 2 of them" in text and f"{1.0 / weight:.2f} times its weight" in text
-    none = rs.support_rows(SimpleNamespace(scenario=SCENARIOS["size"], training=(),
+    none = tb.support_rows(SimpleNamespace(scenario=SCENARIOS["size"], training=(),
                                            testing=()))
-    assert rs.support_text(none) == "No trial lifted a box."
+    assert pr.support_text(none) == "No trial lifted a box."

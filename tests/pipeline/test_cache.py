@@ -1,4 +1,4 @@
-"""The results cache and the sweep runner (replication.compute)."""
+"""The results cache and the sweep runner (replication.pipeline.cache)."""
 
 import contextlib
 import importlib
@@ -12,8 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from replication import cache_files, compute
-from replication.compute import cached, connect, parallel_map, use_scheduler
+from replication.pipeline import cache as results_cache
+from replication.pipeline import cache_files, keys, notebook_cache, parallel
+from replication.pipeline.cache import cached
+from replication.pipeline.parallel import connect, parallel_map, use_scheduler
 
 CALLS = []
 
@@ -21,7 +23,7 @@ CALLS = []
 @pytest.fixture
 def cache(tmp_path, monkeypatch):
     """An empty cache of this test's own, and no scheduler."""
-    monkeypatch.setattr(compute, "CACHE_DIR", tmp_path / "cache")
+    monkeypatch.setattr(results_cache, "CACHE_DIR", tmp_path / "cache")
     CALLS.clear()
     yield tmp_path / "cache"
     use_scheduler(None)
@@ -92,11 +94,11 @@ def test_a_hidden_temporary_file_beside_the_data_is_no_part_of_the_key(cache, tm
     data = tmp_path / "data"
     data.mkdir()
     (data / "walk_1.csv").write_text("time\n0\n")
-    key = compute.code_key(power, (), (data,))
+    key = keys.code_key(power, (), (data,))
     (data / ".walk_1.csv.12345.tmp").write_text("half a recording")
-    assert compute.code_key(power, (), (data,)) == key
+    assert keys.code_key(power, (), (data,)) == key
     (data / "walk_2.csv").write_text("time\n0\n")
-    assert compute.code_key(power, (), (data,)) != key
+    assert keys.code_key(power, (), (data,)) != key
 
 
 def test_unknown_dependency_is_named(cache):
@@ -110,9 +112,9 @@ def test_parallel_map_is_the_same_on_every_backend(cache, monkeypatch):
     jobs = [(b, e) for b in range(-3, 4) for e in (1, 2, 3)]
     expected = [power(*job) for job in jobs]
     CALLS.clear()
-    monkeypatch.setattr(compute, "N_JOBS", 1)
+    monkeypatch.setattr(parallel, "N_JOBS", 1)
     serial = parallel_map(power, jobs, desc="serial")
-    monkeypatch.setattr(compute, "N_JOBS", 2)
+    monkeypatch.setattr(parallel, "N_JOBS", 2)
     loky = parallel_map(power, jobs, desc="loky")
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                       dashboard_address=None) as cluster:
@@ -149,7 +151,7 @@ def _damage(cache, how):
 @pytest.mark.parametrize("how", ["truncated", "garbled"])
 @pytest.mark.parametrize("read", ["direct", "sweep"])
 def test_a_damaged_entry_is_named_and_computed_again(cache, how, read, monkeypatch):
-    monkeypatch.setattr(compute, "N_JOBS", 1)  # the calls are counted in this process
+    monkeypatch.setattr(parallel, "N_JOBS", 1)  # the calls are counted in this process
     direct = cached()(power)
     jobs = [(2, 3), (5, 1)]
     assert [r["value"] for r in parallel_map(direct, jobs, desc="sweep")] == [8, 5]
@@ -168,7 +170,7 @@ def test_a_damaged_entry_is_named_and_computed_again(cache, how, read, monkeypat
 
 
 def test_bad_scheduler_address_is_a_clear_error(cache, monkeypatch):
-    monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
+    monkeypatch.setattr(parallel, "CONNECT_TIMEOUT", 1)
     use_scheduler("tcp://127.0.0.1:9")
     with pytest.raises(ConnectionError, match=r"tcp://127\.0\.0\.1:9"):
         parallel_map(power, [(1, 1), (2, 2)], desc="unreachable")
@@ -209,7 +211,7 @@ def test_a_server_that_is_not_dask_is_named_within_the_timeout(cache, monkeypatc
 
     import distributed
 
-    monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
+    monkeypatch.setattr(parallel, "CONNECT_TIMEOUT", 1)
     monkeypatch.setattr(distributed, "Client", lambda *a, **k: pytest.fail("a Client was made"))
     address = _loopback_server(answer)
     use_scheduler(address)
@@ -228,7 +230,7 @@ def test_a_real_scheduler_passes_the_handshake(cache):
 
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                       dashboard_address=None) as cluster:
-        compute._handshake(cluster.scheduler_address, 5)
+        parallel._handshake(cluster.scheduler_address, 5)
 
 
 @pytest.mark.parametrize("address, reason", [
@@ -250,25 +252,25 @@ def test_a_malformed_scheduler_address_is_refused_before_any_client(cache, monke
     with pytest.raises(ValueError, match=rf"{re.escape(repr(address))} is malformed: .*{reason}"):
         connect()
     for good in ("127.0.0.1:8786", "tls://[::1]:8786", "inproc://10.0.0.5/123/1"):
-        compute._check_address(good)
+        parallel._check_address(good)
 
 
 def test_an_edit_of_grasp_py_invalidates_the_trials_and_not_the_training(monkeypatch):
-    from replication.experiments import train_models
+    from replication.huang.experiment import train_models
     from robot.grasp import run_trial
 
-    def keys():
-        return (compute.code_key(run_trial, ("robot.grasp",)),
-                compute.code_key(train_models.uncached, train_models.depends, train_models.data))
+    def both():
+        return (keys.code_key(run_trial, ("robot.grasp",)),
+                keys.code_key(train_models.uncached, train_models.depends, train_models.data))
 
-    before = keys()
-    real = compute._hash_file
+    before = both()
+    real = keys.hash_file
 
     def edited(path):  # as if one line of robot/grasp.py had changed
         return real(path) + ("edited" if path.name == "grasp.py" else "")
 
-    monkeypatch.setattr(compute, "_hash_file", edited)
-    after = keys()
+    monkeypatch.setattr(keys, "hash_file", edited)
+    after = both()
     assert after[0] != before[0], "the MuJoCo trials must rerun"
     assert after[1] == before[1], "the trained models must be kept"
 
@@ -281,12 +283,12 @@ def test_a_result_computed_under_python_m_is_read_by_other_processes(tmp_path):
     folder.mkdir()
     (folder / "study.py").write_text(
         "from dataclasses import dataclass\n"
-        "from replication.compute import cached\n\n\n"
+        "from replication.pipeline.cache import cached\n\n\n"
         "@dataclass(frozen=True)\nclass Result:\n    value: int\n\n\n"
         "@cached()\ndef run(n):\n    print('computed')\n    return Result(n * n)\n\n\n"
         "if __name__ == '__main__':\n    print(run(7))\n")
     env = {**os.environ, "MIMESIS_CACHE": str(tmp_path / "cache"),
-           "PYTHONPATH": os.pathsep.join([str(folder), str(compute.ROOT)])}
+           "PYTHONPATH": os.pathsep.join([str(folder), str(keys.ROOT)])}
     first = subprocess.run([sys.executable, "-m", "study"], env=env, capture_output=True,
                            text=True, check=True, cwd=folder)
     assert first.stdout.splitlines() == ["computed", "Result(value=49)"]
@@ -314,7 +316,7 @@ def test_the_notebook_cache_is_emptied_when_the_sources_change(tmp_path):
     notebooks = tmp_path / "_build" / ".jupyter_cache"
 
     def guard():
-        return compute.guard_notebook_cache(notebooks, root=tmp_path)
+        return notebook_cache.guard_notebook_cache(notebooks, root=tmp_path)
 
     assert guard(), "no stamp yet: every notebook runs"
     (notebooks / "executed").mkdir(parents=True)
@@ -338,33 +340,33 @@ def test_the_notebook_cache_guard_removes_only_a_notebook_cache(tmp_path, capsys
     thesis.parent.mkdir(parents=True)
     thesis.write_text("years of it")
     with pytest.raises(ValueError, match=r"work is neither empty nor a jupyter-cache folder"):
-        compute.guard_notebook_cache(tmp_path / "work", root=tmp_path)
+        notebook_cache.guard_notebook_cache(tmp_path / "work", root=tmp_path)
     assert thesis.exists()
     (tmp_path / "work" / "global.db").write_bytes(b"")
     with pytest.raises(ValueError, match="not removed"):  # a database beside other things
-        compute.guard_notebook_cache(tmp_path / "work", root=tmp_path)
+        notebook_cache.guard_notebook_cache(tmp_path / "work", root=tmp_path)
     assert thesis.exists()
-    with pytest.raises(SystemExit, match=r"guard-notebook-cache: .*thesis\.tex is neither"):
-        compute.main(["guard-notebook-cache", str(thesis)])  # a file
+    with pytest.raises(SystemExit, match=r"notebook_cache: .*thesis\.tex is neither"):
+        notebook_cache.main([str(thesis)])  # a file
     assert thesis.read_text() == "years of it"
     with pytest.raises(SystemExit, match="usage"):
-        compute.main(["guard-notebook-cache"])
+        notebook_cache.main([])
     assert capsys.readouterr().out == ""
 
 
 def test_an_empty_mimesis_cache_means_the_default_one():
-    env = {**os.environ, "MIMESIS_CACHE": "", "PYTHONPATH": str(compute.ROOT)}
-    run = subprocess.run([sys.executable, "-c", "from replication import compute; "
-                          "print(compute.CACHE_DIR)"], env=env, capture_output=True, text=True,
+    env = {**os.environ, "MIMESIS_CACHE": "", "PYTHONPATH": str(keys.ROOT)}
+    run = subprocess.run([sys.executable, "-c", "from replication.pipeline import cache; "
+                          "print(cache.CACHE_DIR)"], env=env, capture_output=True, text=True,
                          check=True)
-    assert run.stdout.strip() == str(compute.ROOT / ".cache")
+    assert run.stdout.strip() == str(keys.ROOT / ".cache")
 
 
 @pytest.mark.parametrize("where", ["file", "file/cache"])
 def test_a_cache_that_cannot_be_written_is_named_before_anything_runs(tmp_path, monkeypatch,
                                                                      where):
     (tmp_path / "file").write_text("not a folder")
-    monkeypatch.setattr(compute, "CACHE_DIR", tmp_path / where)
+    monkeypatch.setattr(results_cache, "CACHE_DIR", tmp_path / where)
     CALLS.clear()
     message = rf"results cache {re.escape(str(tmp_path / where))} \(MIMESIS_CACHE.*\) is not"
     with pytest.raises(OSError, match=message):
@@ -400,20 +402,20 @@ def test_an_older_cache_s_tag_gets_an_id(cache):
     ("data", r"inside the repository's sources \(data/\)"),
 ])
 def test_a_cache_among_the_sources_or_relative_is_refused(monkeypatch, where, reason):
-    folder = Path(where) if where.startswith(("relative", "~")) else compute.ROOT / where
-    monkeypatch.setattr(compute, "CACHE_DIR", folder)
+    folder = Path(where) if where.startswith(("relative", "~")) else keys.ROOT / where
+    monkeypatch.setattr(results_cache, "CACHE_DIR", folder)
     CALLS.clear()
     with pytest.raises(ValueError, match=rf"results cache .* {reason}"):
         cached()(power)(2)
-    assert CALLS == [] and not (compute.ROOT / "replication" / "cache").exists()
-    compute.check_cache_location(compute.ROOT / ".cache")  # the default: accepted
+    assert CALLS == [] and not (keys.ROOT / "replication" / "cache").exists()
+    results_cache.check_cache_location(keys.ROOT / ".cache")  # the default: accepted
 
 
 def test_a_cache_under_home_is_expanded(tmp_path):
     env = {**os.environ, "MIMESIS_CACHE": "~/x", "HOME": str(tmp_path),
-           "PYTHONPATH": str(compute.ROOT)}
-    run = subprocess.run([sys.executable, "-c", "from replication import compute; "
-                          "print(compute.CACHE_DIR)"], env=env, capture_output=True, text=True,
+           "PYTHONPATH": str(keys.ROOT)}
+    run = subprocess.run([sys.executable, "-c", "from replication.pipeline import cache; "
+                          "print(cache.CACHE_DIR)"], env=env, capture_output=True, text=True,
                          check=True)
     assert run.stdout.strip() == str(tmp_path / "x")
 
@@ -424,17 +426,17 @@ def _clean(folder, cache=None):
     env.pop("MIMESIS_CACHE", None)
     if cache is not None:
         env["MIMESIS_CACHE"] = str(cache)
-    return subprocess.run(["make", "-s", "-C", str(folder), "-f", str(compute.ROOT / "Makefile"),
+    return subprocess.run(["make", "-s", "-C", str(folder), "-f", str(keys.ROOT / "Makefile"),
                            f"PYTHON={sys.executable}", "clean"], env=env, capture_output=True,
                           text=True)
 
 
 def test_make_clean_needs_nothing_but_the_standard_library():
-    code = ("import sys, replication.cache_files; "
+    code = ("import sys, replication.pipeline.cache_files; "
             "print(sorted(m for m in sys.modules if m.split('.')[0] in "
             "('joblib', 'numpy', 'tqdm', 'distributed')))")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env={**os.environ, "PYTHONPATH": str(compute.ROOT)}, check=True)
+                         env={**os.environ, "PYTHONPATH": str(keys.ROOT)}, check=True)
     assert run.stdout.strip() == "[]"
 
 
@@ -461,7 +463,7 @@ def test_make_clean_removes_what_the_cache_made_and_nothing_else(tmp_path, monke
     assert (tmp_path / "my").exists() and (tmp_path / "book" / "_build").exists()
 
     tagged = tmp_path / "a cache;echo INJECT"
-    monkeypatch.setattr(compute, "CACHE_DIR", tagged)
+    monkeypatch.setattr(results_cache, "CACHE_DIR", tagged)
     cached()(power)(2)  # a cache as this module makes it
     mixed = tmp_path / "mixed"  # a cache with a user's tree in it
     shutil.copytree(tagged, mixed)
@@ -484,10 +486,10 @@ SLOW_CALL = """
 import time
 from pathlib import Path
 
-from replication import compute
+from replication.pipeline import cache
 
 
-@compute.cached()
+@cache.cached()
 def slow(value, log):
     with open(log, "a") as handle:
         handle.write(f"{value}\\n")
@@ -496,13 +498,13 @@ def slow(value, log):
 
 
 def call(cache_dir, log):
-    compute.CACHE_DIR = Path(cache_dir)
+    cache.CACHE_DIR = Path(cache_dir)
     return slow(21, log)
 """
 
 
 def test_two_processes_asking_for_one_result_at_once_compute_it_once(tmp_path, modules):
-    # Two chapters executed side by side (replication.execution) ask for the same heavy
+    # Two chapters executed side by side (replication.pipeline.execution) ask for the same heavy
     # result: the second waits on the first's lock and reads what it stored.
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
@@ -529,19 +531,19 @@ def test_a_cache_on_a_file_system_without_locks_still_computes(cache, monkeypatc
     def refuse(handle, operation):
         raise OSError(38, "Function not implemented")
 
-    monkeypatch.setattr(compute.fcntl, "flock", refuse)
+    monkeypatch.setattr(results_cache.fcntl, "flock", refuse)
     with pytest.warns(RuntimeWarning, match=r"cannot lock .*Function not implemented.* may "
                                             r"both compute it"):
         assert cached()(power)(4)["value"] == 16
     assert CALLS == [(4, 2)]
 
 
-def test_the_cache_s_own_module_is_not_part_of_any_key():
-    # replication.compute decides where results are kept, not what they are.
-    sources = compute.project_sources(("replication.experiments",))
-    names = {p.relative_to(compute.ROOT).as_posix() for p in sources}
-    assert {"replication/experiments.py", "robot/grasp.py", "mimesis/hmm.py"} <= names
-    assert "replication/compute.py" not in names
+def test_the_machinery_is_part_of_no_key():
+    # the cache and the runner decide where and how results are computed, not what they are.
+    sources = keys.project_sources(("replication.huang.experiment",))
+    names = {p.relative_to(keys.ROOT).as_posix() for p in sources}
+    assert {"replication/huang/experiment.py", "robot/grasp.py", "mimesis/hmm.py"} <= names
+    assert not {f"{m.replace('.', '/')}.py" for m in keys.MACHINERY} & names
 
 
 def test_a_module_run_as_a_command_shares_its_results_with_importers(tmp_path, modules,
@@ -550,8 +552,8 @@ def test_a_module_run_as_a_command_shares_its_results_with_importers(tmp_path, m
     import os
     import subprocess
 
-    modules("h9main", "from replication import compute\n\n\n"
-                      "@compute.cached()\n"
+    modules("h9main", "from replication.pipeline import cache\n\n\n"
+                      "@cache.cached()\n"
                       "def answer(log):\n"
                       "    open(log, 'a').write('computed\\n')\n"
                       "    return 42\n\n\n"
@@ -560,12 +562,12 @@ def test_a_module_run_as_a_command_shares_its_results_with_importers(tmp_path, m
                       "    print(answer(sys.argv[1]))\n")
     log, cache_dir, folder = tmp_path / "log.txt", tmp_path / "cache", tmp_path / "modules"
     env = {**os.environ, "MIMESIS_CACHE": str(cache_dir),
-           "PYTHONPATH": os.pathsep.join([str(folder), str(compute.ROOT)])}
+           "PYTHONPATH": os.pathsep.join([str(folder), str(keys.ROOT)])}
     run = subprocess.run([sys.executable, "-m", "h9main", str(log)], env=env, cwd=folder,
                          capture_output=True, text=True, check=True)
     assert run.stdout.strip() == "42"
     import h9main
 
-    monkeypatch.setattr(compute, "CACHE_DIR", cache_dir)
+    monkeypatch.setattr(results_cache, "CACHE_DIR", cache_dir)
     assert h9main.answer(str(log)) == 42
     assert log.read_text() == "computed\n"  # the import read what the command computed

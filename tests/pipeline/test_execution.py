@@ -1,4 +1,4 @@
-"""Executing the book's notebooks two at a time into its notebook cache (replication.execution)."""
+"""The book's notebooks executed two at a time into its notebook cache (pipeline.execution)."""
 
 from pathlib import Path
 
@@ -6,9 +6,9 @@ import nbformat
 import pytest
 from jupyter_cache import get_cache
 
-from replication.execution import book_notebooks, execute_book, execution_config, main
+from replication.pipeline.execution import book_notebooks, execute_book, execution_config, main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_the_book_s_notebooks_are_those_of_its_table_of_contents_in_order():
@@ -93,12 +93,14 @@ def test_a_malformed_table_of_contents_is_named(tmp_path, text):
 
 def test_the_command_line_names_what_is_wrong(tmp_path, capsys):
     main(["--help"])
-    assert capsys.readouterr().out.startswith("usage: python -m replication.execution BOOK")
+    usage = "usage: python -m replication.pipeline.execution BOOK"
+    assert capsys.readouterr().out.startswith(usage)
     with pytest.raises(SystemExit, match="^usage: "):
         main([])
     file = tmp_path / "notes.txt"
     file.write_text("not a book")
-    with pytest.raises(SystemExit, match=r"replication.execution: .*Not a directory: .*notes.txt"):
+    with pytest.raises(SystemExit,
+                       match=r"replication.pipeline.execution: .*Not a directory: .*notes.txt"):
         main([str(file)])
     with pytest.raises(SystemExit, match=r"No such file or directory: .*nowhere"):
         main([str(tmp_path / "nowhere")])
@@ -106,16 +108,16 @@ def test_the_command_line_names_what_is_wrong(tmp_path, capsys):
 
 def test_an_unreachable_scheduler_stops_the_book_before_any_notebook(tmp_path, monkeypatch,
                                                                      capsys):
-    from replication import compute, execution
+    from replication.pipeline import execution, parallel
 
     monkeypatch.setattr(execution, "execute_book", lambda *a: pytest.fail("executed"))
-    monkeypatch.setattr(compute, "CONNECT_TIMEOUT", 1)
-    compute.use_scheduler("tcp://127.0.0.1:9")
+    monkeypatch.setattr(parallel, "CONNECT_TIMEOUT", 1)
+    parallel.use_scheduler("tcp://127.0.0.1:9")
     try:
         with pytest.raises(SystemExit) as stop:
             main([str(tmp_path)])
     finally:
-        compute.use_scheduler(None)
+        parallel.use_scheduler(None)
     assert stop.value.code == 2
     assert "MIMESIS_SCHEDULER: cannot reach the Dask scheduler at 'tcp://127.0.0.1:9'" in (
         capsys.readouterr().err)

@@ -6,7 +6,7 @@ import nbformat
 import numpy as np
 import pytest
 
-from replication.notebook import (
+from replication.pipeline.notebook import (
     NotebookOrderError,
     execute_in_place,
     main,
@@ -15,7 +15,7 @@ from replication.notebook import (
     unguarded_names,
 )
 
-NOTEBOOKS = sorted(Path(__file__).resolve().parents[1].glob("notebooks/[0-9]*.ipynb"))
+NOTEBOOKS = sorted(Path(__file__).resolve().parents[2].glob("notebooks/[0-9]*.ipynb"))
 
 
 def test_require_names_what_is_missing():
@@ -73,7 +73,8 @@ def test_execute_in_place_stores_outputs_without_timestamps(tmp_path):
 
 def test_the_command_line_names_what_is_wrong(tmp_path, capsys):
     main(["-h"])
-    assert capsys.readouterr().out.startswith("usage: python -m replication.notebook NOTEBOOK")
+    usage = "usage: python -m replication.pipeline.notebook NOTEBOOK"
+    assert capsys.readouterr().out.startswith(usage)
     with pytest.raises(SystemExit, match="^usage: "):
         main([])
     with pytest.raises(SystemExit, match=r"missing.ipynb not executed: .*No such file"):

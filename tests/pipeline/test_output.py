@@ -6,7 +6,7 @@ import subprocess
 
 import pytest
 
-from replication.output import check_out_dir, csv_writer, write_csv, write_results
+from replication.pipeline.output import check_out_dir, csv_writer, write_csv, write_results
 from robot import files
 
 

@@ -379,7 +379,7 @@ def test_a_trial_too_long_to_simulate_is_named(motion, scale, settings):
 
 
 def test_max_steps_leaves_a_wide_margin_over_the_longest_motion(motion):
-    demonstrations = Path(__file__).parents[1] / "data" / "demonstrations"
+    demonstrations = Path(__file__).parents[2] / "data" / "demonstrations"
     longest = max([motion[1][-1], *(np.loadtxt(f, delimiter=",", skiprows=1, usecols=0)[-1]
                                     for f in demonstrations.glob("*_rep*.csv"))])
     # Its trial, with the hold, fits even at a 0.1 ms step (ten times finer than any variant's).

@@ -65,11 +65,11 @@ def test_key_times_give_four_panels_ending_after_the_hold(motion):
 
 def test_the_books_keyframes_come_from_the_results_cache(motion, tmp_path, monkeypatch):
     """replication.learning_figures.keyframes renders once; later calls read the pictures."""
-    import replication.compute as compute
     import robot.render
-    from replication.learning_figures import keyframes
+    from replication.huang.learning_figures import keyframes
+    from replication.pipeline import cache
 
-    monkeypatch.setattr(compute, "CACHE_DIR", tmp_path)
+    monkeypatch.setattr(cache, "CACHE_DIR", tmp_path)
     args = (*motion, Box.of_width(0.17), CENTRE, [0.5, 6.5])
     first = keyframes(*args, width=64, height=48)
     fresh = render_keyframes(*args, width=64, height=48)
