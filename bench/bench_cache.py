@@ -90,7 +90,7 @@ def main(book=True):
     with tempfile.TemporaryDirectory(prefix="bench-cache-") as work:
         stages(Path(work), [reproduce], "python -m replication reproduce --no-renders")
     if book:  # what `make book` runs
-        commands = [[sys.executable, "-m", "replication.pipeline.cache", "guard-notebook-cache",
+        commands = [[sys.executable, "-m", "replication.pipeline.notebook_cache",
                      "book/_build/.jupyter_cache"],
                     [str(BIN / "jupyter-book"), "build", "--all", "-W", "-n", "--keep-going",
                      "book"]]

@@ -6,9 +6,9 @@ import argparse
 import math
 import sys
 
-from replication.huang.reproduce import RESULTS_DIR, reproduce
+from replication.huang.reproduce import reproduce
 from replication.huang.scenarios import GENERATION_SEEDS
-from replication.pipeline.output import check_data_option, check_out_option
+from replication.pipeline.output import RESULTS_DIR, check_data_option, check_out_option
 from replication.pipeline.parallel import check_scheduler_option
 from robot.demonstrations import load_manifest
 

@@ -66,7 +66,6 @@ from replication.huang.experiment import (
     train_models,
     trial_job,
 )
-from replication.huang.reproduce import RESULTS_DIR
 from replication.huang.robustness import VARIANTS, variant_job
 from replication.huang.scenarios import (
     GENERATION_SEEDS,
@@ -77,7 +76,7 @@ from replication.huang.scenarios import (
 )
 from replication.huang.thresholds import rejudged
 from replication.pipeline.cache import cached
-from replication.pipeline.output import check_out_dir, write_csv
+from replication.pipeline.output import RESULTS_DIR, check_out_dir, write_csv
 from replication.pipeline.output import write_results as write_set
 from robot.estimate import GraspEstimate, estimate_grasp
 from robot.grasp import TrialResult, TrialSettings, judge

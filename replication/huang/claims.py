@@ -9,13 +9,13 @@ import numpy as np
 from replication.huang.controls import (
     gate,
 )
+from replication.huang.effect_lines import CM, paper_effect_summary
 from replication.huang.experiment import (
     ScenarioResult,
     effects_by_mixture,
     fk_value,
 )
 from replication.huang.scenarios import TRIAL_SETTINGS
-from replication.huang.tables import CM, paper_effect_summary
 from replication.huang.thresholds import rejudged
 from robot.grasp import TESTS
 

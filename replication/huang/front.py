@@ -14,12 +14,12 @@ from pathlib import Path
 from replication.huang.controls import SCRIPTED_ABOVE
 from replication.huang.learning_figures import keyframes
 from replication.huang.scenarios import TRIAL_SETTINGS, get_scenario, scenario_scene
+from replication.pipeline.output import RESULTS_DIR
 from robot.estimate import estimate_grasp
 from robot.icub import load_icub
 from robot.render import key_times
 from robot.scripted import scripted_grasp
 
-RESULTS = Path(__file__).resolve().parents[2] / "data" / "results"
 #: The chapter that judges each Huang claim, and each Inamura claim by a word of its text.
 HUANG_CHAPTER = "08_results"
 INAMURA_CHAPTERS = (("recognised", "09_inamura_recognition"),
@@ -49,7 +49,7 @@ def short_verdict(verdict: str) -> str:
     return verdict.split(":")[0]
 
 
-def scorecard_rows(results=RESULTS) -> list[dict]:
+def scorecard_rows(results=RESULTS_DIR) -> list[dict]:
     """Every claim of both papers with our verdict and the chapter that judges it."""
     rows = [{"paper": "Huang 2013", "case": f"{r['scenario']}, {r['test']}",
              "claim": r["claim"], "verdict": short_verdict(r["verdict"]),

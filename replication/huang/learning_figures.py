@@ -5,6 +5,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
+from replication.huang.effect_lines import CM
 from replication.huang.experiment import (
     ScenarioResult,
     effects_by_mixture,
@@ -16,7 +17,6 @@ from replication.huang.experiment import (
 from replication.huang.paper import paper_effect, paper_table
 from replication.huang.scenarios import GENERATION_SEEDS, SCENARIOS, TRIAL_SETTINGS
 from replication.huang.scene_sensitivity import scene_sensitivity
-from replication.huang.tables import CM
 from replication.pipeline.cache import cached
 from robot.render import key_times, render_keyframes
 

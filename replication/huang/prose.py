@@ -11,16 +11,14 @@ from replication.huang.controls import (
     control_counts,
     first_passing,
 )
+from replication.huang.effect_lines import CM, effect_summary, paper_effect_summary
 from replication.huang.experiment import (
     ScenarioResult,
     fk_value,
 )
 from replication.huang.scenarios import TRIAL_SETTINGS
 from replication.huang.tables import (
-    CM,
     GAP_BOUNDS,
-    effect_summary,
-    paper_effect_summary,
     scene_attribution,
     sensitivity_counts,
     testing_rows,

@@ -27,6 +27,7 @@ from replication.huang.controls import (
     controls,
     gate_rows,
 )
+from replication.huang.effect_lines import effect_summary
 from replication.huang.experiment import (
     run_scenario,
     success_map,
@@ -38,7 +39,6 @@ from replication.huang.scene_sensitivity import scene_sensitivity
 from replication.huang.tables import (
     CSV_COLUMNS,
     arrival_rows,
-    effect_summary,
     map_rows,
     paper_self_check,
     robustness_counts,
@@ -51,9 +51,14 @@ from replication.huang.tables import (
     threshold_summary,
     training_rows,
 )
-from replication.pipeline.output import Writer, check_out_dir, csv_writer, write_results
+from replication.pipeline.output import (
+    RESULTS_DIR,
+    Writer,
+    check_out_dir,
+    csv_writer,
+    write_results,
+)
 
-RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results"
 
 def result_tables(seeds=GENERATION_SEEDS) -> dict[str, list[dict]]:
     """Every CSV of ``data/results/`` by file name, from the cached experiments."""

@@ -16,6 +16,7 @@ import numpy as np
 from replication.huang.controls import (
     CONTROL_COLUMNS,
 )
+from replication.huang.effect_lines import CM
 from replication.huang.experiment import (
     ScenarioResult,
     effects_by_mixture,
@@ -28,8 +29,6 @@ from replication.huang.thresholds import rejudged, threshold_variants
 from replication.pipeline.notebook import markdown_table
 from robot.palm_arrival import palm_arrival
 from robot.support import support
-
-CM = 100.0  #: centimetres per metre
 
 
 def _cm(value):
@@ -144,34 +143,6 @@ def testing_rows(result: ScenarioResult) -> list[dict]:
             "seeds_with_excursions": sum(bool(r.motion.violations) for r in runs),
         })
     return rows
-
-
-def effect_summary(result: ScenarioResult) -> dict:
-    """The learned line (Fig. 6 / 9) over every seed's points: effect = a + b c_second, in cm."""
-    return _line_summary(result.scenario.name, f"c_{result.scenario.primitives[1]}",
-                         result.effect, CM)
-
-
-def paper_effect_summary(scenario_name: str) -> dict:
-    """The same line fitted to the paper's Table I (or III), as :func:`effect_summary`."""
-    number = SCENARIOS[scenario_name].tables[0]
-    return _line_summary(scenario_name, f"c_{paper_table(number).labels[1]}",
-                         paper_effect(number), 1.0)
-
-
-def _line_summary(name, regressor, effect, to_cm):
-    if effect is None:
-        return {"scenario": name, "regressor": regressor, "points": 0, "intercept_cm": None,
-                "slope_cm": None, "r2": None, "loo_rmse_cm": None}
-    return {
-        "scenario": name,
-        "regressor": regressor,
-        "points": len(effect.loo_predictions_),
-        "intercept_cm": round(effect.intercept_ * to_cm, 2),
-        "slope_cm": round(effect.coef_ * to_cm, 2),
-        "r2": round(effect.r2_, 4),
-        "loo_rmse_cm": round(effect.loo_rmse_ * to_cm, 2),
-    }
 
 
 def paper_self_check(scenario_name: str) -> list[dict]:

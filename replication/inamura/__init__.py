@@ -5,8 +5,12 @@
   discrete proto-symbols and, for comparison, the continuous HMMs of the Huang chapters.
 * :mod:`~replication.inamura.nodes`: Sec. 5.4, the generation error E_theta against the
   number of nodes (Fig. 8) and the generated right shoulder yaw (Fig. 9).
+* :mod:`~replication.inamura.generation_study` (Sec. 3.3, the GA against the exact best
+  path), :mod:`~replication.inamura.development_study` and
+  :mod:`~replication.inamura.loop_sweep` (Sec. 4.2, the mimesis loop): each a command.
 * :mod:`~replication.inamura.results`: the rows of ``data/results/inamura/*.csv``;
-  ``python -m replication.inamura`` writes them.
+  ``python -m replication.inamura`` writes them; :mod:`~replication.inamura.command`: the
+  ``--out`` option every Inamura command shares.
 * :mod:`~replication.inamura.claims`: the paper's claims judged by rules fixed before
-  the runs, ``claims.csv``.
+  the runs, ``claims.csv``; :mod:`~replication.inamura.figures`: the chapters' figures.
 """

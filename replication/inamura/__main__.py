@@ -1,7 +1,8 @@
 """``python -m replication.inamura [--out DIR]``: write data/results/inamura/."""
 
 from replication.inamura import claims
-from replication.inamura.results import parse_out, write
+from replication.inamura.command import parse_out
+from replication.inamura.results import write
 
 
 def main(argv=None):

@@ -47,8 +47,9 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import spearmanr
 
+from replication.inamura.command import RESULTS_DIR
 from replication.inamura.nodes import nodes_rows
-from replication.inamura.results import RESULTS_DIR, all_folds
+from replication.inamura.results import all_folds
 from replication.pipeline.output import check_out_dir, csv_writer, write_results
 from robot.whole_body import KNOWN, UNKNOWN, load_all
 

@@ -38,9 +38,9 @@ from mimesis import recognize
 from mimesis.development import JointLimit, Judge, develop
 from mimesis.discrete import fit_proto_symbols, generation_error, mean_motion
 from mimesis.genetic import GeneticSettings, generate_by_ga
+from replication.inamura.command import parse_out
 from replication.inamura.generation_study import Learned, learn, load_split, motion_length
 from replication.inamura.recognition import N_NODES
-from replication.inamura.results import parse_out
 from replication.pipeline.cache import cached
 from replication.pipeline.output import csv_writer, write_results
 from robot.whole_body import DATA_DIR, STEP, WHOLE_BODY_JOINTS, joint_limits

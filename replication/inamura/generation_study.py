@@ -22,8 +22,8 @@ import numpy as np
 from mimesis.discrete import fit_proto_symbols, generate_by_averaging, generation_error, mean_motion
 from mimesis.elements import MotionElements
 from mimesis.genetic import GeneticSettings, best_path, generate_by_ga
+from replication.inamura.command import parse_out
 from replication.inamura.recognition import ELEMENT_PARAMS, N_NODES
-from replication.inamura.results import parse_out
 from replication.pipeline.cache import cached
 from replication.pipeline.output import csv_writer, write_results
 from replication.pipeline.parallel import parallel_map

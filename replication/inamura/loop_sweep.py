@@ -22,7 +22,7 @@ import numpy as np
 
 from mimesis import recognize
 from replication.inamura import development_study as study
-from replication.inamura.results import parse_out
+from replication.inamura.command import parse_out
 from replication.pipeline.output import csv_writer, write_results
 from replication.pipeline.parallel import parallel_map
 from robot.whole_body import STEP

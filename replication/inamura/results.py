@@ -19,44 +19,20 @@
 
 from __future__ import annotations
 
-import argparse
-from pathlib import Path
-
+from replication.inamura.command import RESULTS_DIR
 from replication.inamura.nodes import nodes_rows
 from replication.inamura.paper import paper_table1
 from replication.inamura.recognition import HEADLINE, leave_one_out
 from replication.pipeline.output import (
-    check_data_option,
     check_out_dir,
-    check_out_option,
     csv_writer,
     write_results,
 )
-from replication.pipeline.parallel import check_scheduler_option
-from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all, load_manifest
+from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all
 
-RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results" / "inamura"
 #: The variants of Table 1: (model, codebook).
 VARIANTS = (("discrete", "known"), ("discrete", "shared"), ("discrete", "observed"),
             ("continuous", "none"))
-
-
-def parse_out(argv, prog, description) -> Path:
-    """The checked ``--out DIR`` (default :data:`RESULTS_DIR`) of a command line ``argv``.
-
-    ``--help`` prints the usage; a folder results cannot be written to, or a
-    ``MIMESIS_SCHEDULER`` that is malformed, unreachable or not Dask, is a usage error
-    (exit 2) naming it, and missing or malformed whole-body data exit 1 naming the file
-    and the command that regenerates them, before any computing (:func:`check_out_option`,
-    :func:`~replication.pipeline.parallel.check_scheduler_option`).
-    """
-    parser = argparse.ArgumentParser(prog=prog, description=description)
-    parser.add_argument("--out", default=RESULTS_DIR, metavar="DIR",
-                        help=f"output directory (default {RESULTS_DIR})")
-    out = check_out_option(parser, parser.parse_args(argv).out)
-    check_scheduler_option(parser)
-    check_data_option(parser, load_manifest)
-    return out
 
 
 def fold_rows(fold, paper=None, floor=False, **extra):

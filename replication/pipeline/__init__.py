@@ -1,7 +1,7 @@
 """The machinery that serves both papers; it imports neither paper's folder.
 
-* :mod:`~replication.pipeline.keys`: the key of a cached result (sources, data, pins).
-* :mod:`~replication.pipeline.cache`: the results cache (``cached``), with its locks.
+* :mod:`~replication.pipeline.cache`: the results cache (``cached``): keys (sources, data,
+  pins) and locks.
 * :mod:`~replication.pipeline.parallel`: ``parallel_map`` over both cores or Dask.
 * :mod:`~replication.pipeline.output`: results files written whole or not at all.
 * :mod:`~replication.pipeline.execution`: the book's chapters executed two at a time.

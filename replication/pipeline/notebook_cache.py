@@ -10,7 +10,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from replication.pipeline.keys import ROOT, hash_file
+from replication.pipeline.cache import ROOT, hash_file
 
 #: What every notebook's outputs may depend on besides its own cells: the library, the
 #: data and the pinned environment (see :func:`guard_notebook_cache`).

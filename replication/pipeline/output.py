@@ -21,6 +21,8 @@ from pathlib import Path
 
 from robot.files import remove_litter, replace_all
 
+#: Where the commands write their results by default: the committed set (data/README.md).
+RESULTS_DIR = Path(__file__).resolve().parents[2] / "data" / "results"
 #: A results writer: writes one file at the path it is given.
 Writer = Callable[[Path], object]
 

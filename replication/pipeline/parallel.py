@@ -21,8 +21,14 @@ import warnings
 import joblib
 from tqdm import tqdm
 
-from replication.pipeline.cache import MISSING, bound_call, entry_of, quiet_joblib, read_entry
-from replication.pipeline.keys import code_key
+from replication.pipeline.cache import (
+    MISSING,
+    bound_call,
+    code_key,
+    entry_of,
+    quiet_joblib,
+    read_entry,
+)
 
 #: Processes of the default (loky) backend: the machine has two cores.
 N_JOBS = 2

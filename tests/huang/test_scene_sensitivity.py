@@ -6,13 +6,13 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from tests.test_palm_arrival import record
 
 from replication.huang import prose as pr
 from replication.huang import scene_sensitivity as ss
 from replication.huang import tables as tb
 from replication.huang.scenarios import SCENARIOS, STAND_FRACTION, WIDTH_RANGE, ScenarioScene
 from robot.grasp import failure
+from tests.robot.test_palm_arrival import record
 
 
 def outcome(reason):

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from replication.huang import claims as cl
+from replication.huang import effect_lines as el
 from replication.huang import prose as pr
 from replication.huang import tables as tb
 from replication.huang.controls import ControlTrial
@@ -131,12 +132,12 @@ def test_paper_line_is_the_least_squares_line_of_its_training_table():
     for name in SCENARIOS:
         table = paper_table(SCENARIOS[name].tables[0])
         slope, intercept = np.polyfit(table.coefficients[:, 1], table.values_cm, 1)
-        line = tb.paper_effect_summary(name)
+        line = el.paper_effect_summary(name)
         assert line["slope_cm"] == pytest.approx(slope, abs=0.005)
         assert line["intercept_cm"] == pytest.approx(intercept, abs=0.005)
         assert line["points"] == 5 and 0 < line["r2"] <= 1
     # Table I grows with the big box, Table III falls with the low box.
-    assert tb.paper_effect_summary("size")["slope_cm"] > 0 > tb.paper_effect_summary(
+    assert el.paper_effect_summary("size")["slope_cm"] > 0 > el.paper_effect_summary(
         "height")["slope_cm"]
 
 
@@ -168,8 +169,9 @@ def test_threshold_summary_rejudges_recorded_trials(monkeypatch):
     changes the success sets, the effects, the line and the test counts, with no simulation."""
     from replication.huang import experiment as ex
     from replication.huang import scenarios as sc
+    from replication.huang import thresholds as th
 
-    monkeypatch.setattr(ex, "judge", lambda record, settings: replace(
+    monkeypatch.setattr(th, "judge", lambda record, settings: replace(
         failure("not raised"), success=record.lift >= settings.min_lift,
         reason="lifted" if record.lift >= settings.min_lift else "not raised"))
 
@@ -219,7 +221,7 @@ def test_a_scenario_without_a_line_is_reported_not_crashed():
     rows = tb.testing_rows(result)
     assert [r["paper_target_cm"] for r in rows] == list(paper_table(2).values_cm)
     assert {r["outcomes"] for r in rows} == {"not tested: no line learned"}
-    assert tb.effect_summary(result)["slope_cm"] is None
+    assert el.effect_summary(result)["slope_cm"] is None
     assert "no line can be fitted" in pr.training_text(result)
     assert "knocked off 5" in pr.training_text(result)
     claims = cl.paper_claims(result, [], tests=(TRIAL_SETTINGS.test,))
@@ -271,9 +273,8 @@ def test_threshold_text_names_the_change_that_lifts_most():
 
 
 def test_support_rows_summarise_the_lifted_trials_and_skip_the_others():
-    from tests.test_support import record
-
     from robot.support import GRAVITY, support
+    from tests.robot.test_support import record
 
     def lifted(**kwargs):
         return replace(failure("lifted"), success=True, reason="lifted", record=record(**kwargs))

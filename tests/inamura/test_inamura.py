@@ -8,8 +8,9 @@ import pytest
 from mimesis.discrete import ProtoSymbol, generate_by_averaging, generation_error, mean_motion
 from replication.inamura import claims, nodes, recognition, results
 from replication.inamura.__main__ import main
+from replication.inamura.command import RESULTS_DIR
 from replication.inamura.paper import paper_table1
-from replication.inamura.results import RESULTS_DIR, fold_rows
+from replication.inamura.results import fold_rows
 from robot.whole_body import KNOWN, N_REPETITIONS, UNKNOWN, load_all
 
 

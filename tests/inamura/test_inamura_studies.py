@@ -1,11 +1,14 @@
+from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
+from replication.inamura import command, generation_study, loop_sweep
 from replication.inamura import development_study as study
-from replication.inamura import generation_study, loop_sweep, results
 from robot.whole_body import WHOLE_BODY_JOINTS
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_the_knee_limit_bounds_only_the_knees_in_radians():
@@ -92,6 +95,6 @@ def test_a_study_s_help_and_a_bad_out_stop_before_computing(name, tmp_path, monk
         assert stop.value.code == 2 and f"--out: results folder {out} " in error and cause in error
 
 
-def test_the_studies_write_to_the_results_folder_by_default(monkeypatch):
-    monkeypatch.setattr(results, "check_out_dir", lambda out: out)
-    assert results.parse_out([], "prog", "") == results.RESULTS_DIR
+def test_the_studies_write_to_the_results_folder_by_default():
+    expected = ROOT / "data" / "results" / "inamura"
+    assert command.parse_out([], "prog", "") == command.RESULTS_DIR == expected

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from replication.pipeline import cache as results_cache
-from replication.pipeline import cache_files, keys, notebook_cache, parallel
+from replication.pipeline import cache_files, notebook_cache, parallel
 from replication.pipeline.cache import cached
 from replication.pipeline.parallel import connect, parallel_map, use_scheduler
 
@@ -94,11 +94,11 @@ def test_a_hidden_temporary_file_beside_the_data_is_no_part_of_the_key(cache, tm
     data = tmp_path / "data"
     data.mkdir()
     (data / "walk_1.csv").write_text("time\n0\n")
-    key = keys.code_key(power, (), (data,))
+    key = results_cache.code_key(power, (), (data,))
     (data / ".walk_1.csv.12345.tmp").write_text("half a recording")
-    assert keys.code_key(power, (), (data,)) == key
+    assert results_cache.code_key(power, (), (data,)) == key
     (data / "walk_2.csv").write_text("time\n0\n")
-    assert keys.code_key(power, (), (data,)) != key
+    assert results_cache.code_key(power, (), (data,)) != key
 
 
 def test_unknown_dependency_is_named(cache):
@@ -260,16 +260,17 @@ def test_an_edit_of_grasp_py_invalidates_the_trials_and_not_the_training(monkeyp
     from robot.grasp import run_trial
 
     def both():
-        return (keys.code_key(run_trial, ("robot.grasp",)),
-                keys.code_key(train_models.uncached, train_models.depends, train_models.data))
+        return (results_cache.code_key(run_trial, ("robot.grasp",)),
+                results_cache.code_key(train_models.uncached, train_models.depends,
+                                       train_models.data))
 
     before = both()
-    real = keys.hash_file
+    real = results_cache.hash_file
 
     def edited(path):  # as if one line of robot/grasp.py had changed
         return real(path) + ("edited" if path.name == "grasp.py" else "")
 
-    monkeypatch.setattr(keys, "hash_file", edited)
+    monkeypatch.setattr(results_cache, "hash_file", edited)
     after = both()
     assert after[0] != before[0], "the MuJoCo trials must rerun"
     assert after[1] == before[1], "the trained models must be kept"
@@ -288,7 +289,7 @@ def test_a_result_computed_under_python_m_is_read_by_other_processes(tmp_path):
         "@cached()\ndef run(n):\n    print('computed')\n    return Result(n * n)\n\n\n"
         "if __name__ == '__main__':\n    print(run(7))\n")
     env = {**os.environ, "MIMESIS_CACHE": str(tmp_path / "cache"),
-           "PYTHONPATH": os.pathsep.join([str(folder), str(keys.ROOT)])}
+           "PYTHONPATH": os.pathsep.join([str(folder), str(results_cache.ROOT)])}
     first = subprocess.run([sys.executable, "-m", "study"], env=env, capture_output=True,
                            text=True, check=True, cwd=folder)
     assert first.stdout.splitlines() == ["computed", "Result(value=49)"]
@@ -355,11 +356,11 @@ def test_the_notebook_cache_guard_removes_only_a_notebook_cache(tmp_path, capsys
 
 
 def test_an_empty_mimesis_cache_means_the_default_one():
-    env = {**os.environ, "MIMESIS_CACHE": "", "PYTHONPATH": str(keys.ROOT)}
+    env = {**os.environ, "MIMESIS_CACHE": "", "PYTHONPATH": str(results_cache.ROOT)}
     run = subprocess.run([sys.executable, "-c", "from replication.pipeline import cache; "
                           "print(cache.CACHE_DIR)"], env=env, capture_output=True, text=True,
                          check=True)
-    assert run.stdout.strip() == str(keys.ROOT / ".cache")
+    assert run.stdout.strip() == str(results_cache.ROOT / ".cache")
 
 
 @pytest.mark.parametrize("where", ["file", "file/cache"])
@@ -402,18 +403,18 @@ def test_an_older_cache_s_tag_gets_an_id(cache):
     ("data", r"inside the repository's sources \(data/\)"),
 ])
 def test_a_cache_among_the_sources_or_relative_is_refused(monkeypatch, where, reason):
-    folder = Path(where) if where.startswith(("relative", "~")) else keys.ROOT / where
+    folder = Path(where) if where.startswith(("relative", "~")) else results_cache.ROOT / where
     monkeypatch.setattr(results_cache, "CACHE_DIR", folder)
     CALLS.clear()
     with pytest.raises(ValueError, match=rf"results cache .* {reason}"):
         cached()(power)(2)
-    assert CALLS == [] and not (keys.ROOT / "replication" / "cache").exists()
-    results_cache.check_cache_location(keys.ROOT / ".cache")  # the default: accepted
+    assert CALLS == [] and not (results_cache.ROOT / "replication" / "cache").exists()
+    results_cache.check_cache_location(results_cache.ROOT / ".cache")  # the default: accepted
 
 
 def test_a_cache_under_home_is_expanded(tmp_path):
     env = {**os.environ, "MIMESIS_CACHE": "~/x", "HOME": str(tmp_path),
-           "PYTHONPATH": str(keys.ROOT)}
+           "PYTHONPATH": str(results_cache.ROOT)}
     run = subprocess.run([sys.executable, "-c", "from replication.pipeline import cache; "
                           "print(cache.CACHE_DIR)"], env=env, capture_output=True, text=True,
                          check=True)
@@ -426,7 +427,8 @@ def _clean(folder, cache=None):
     env.pop("MIMESIS_CACHE", None)
     if cache is not None:
         env["MIMESIS_CACHE"] = str(cache)
-    return subprocess.run(["make", "-s", "-C", str(folder), "-f", str(keys.ROOT / "Makefile"),
+    return subprocess.run(["make", "-s", "-C", str(folder), "-f",
+                           str(results_cache.ROOT / "Makefile"),
                            f"PYTHON={sys.executable}", "clean"], env=env, capture_output=True,
                           text=True)
 
@@ -436,7 +438,7 @@ def test_make_clean_needs_nothing_but_the_standard_library():
             "print(sorted(m for m in sys.modules if m.split('.')[0] in "
             "('joblib', 'numpy', 'tqdm', 'distributed')))")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env={**os.environ, "PYTHONPATH": str(keys.ROOT)}, check=True)
+                         env={**os.environ, "PYTHONPATH": str(results_cache.ROOT)}, check=True)
     assert run.stdout.strip() == "[]"
 
 
@@ -540,10 +542,10 @@ def test_a_cache_on_a_file_system_without_locks_still_computes(cache, monkeypatc
 
 def test_the_machinery_is_part_of_no_key():
     # the cache and the runner decide where and how results are computed, not what they are.
-    sources = keys.project_sources(("replication.huang.experiment",))
-    names = {p.relative_to(keys.ROOT).as_posix() for p in sources}
+    sources = results_cache.project_sources(("replication.huang.experiment",))
+    names = {p.relative_to(results_cache.ROOT).as_posix() for p in sources}
     assert {"replication/huang/experiment.py", "robot/grasp.py", "mimesis/hmm.py"} <= names
-    assert not {f"{m.replace('.', '/')}.py" for m in keys.MACHINERY} & names
+    assert not {f"{m.replace('.', '/')}.py" for m in results_cache.MACHINERY} & names
 
 
 def test_a_module_run_as_a_command_shares_its_results_with_importers(tmp_path, modules,
@@ -562,7 +564,7 @@ def test_a_module_run_as_a_command_shares_its_results_with_importers(tmp_path, m
                       "    print(answer(sys.argv[1]))\n")
     log, cache_dir, folder = tmp_path / "log.txt", tmp_path / "cache", tmp_path / "modules"
     env = {**os.environ, "MIMESIS_CACHE": str(cache_dir),
-           "PYTHONPATH": os.pathsep.join([str(folder), str(keys.ROOT)])}
+           "PYTHONPATH": os.pathsep.join([str(folder), str(results_cache.ROOT)])}
     run = subprocess.run([sys.executable, "-m", "h9main", str(log)], env=env, cwd=folder,
                          capture_output=True, text=True, check=True)
     assert run.stdout.strip() == "42"
