@@ -69,9 +69,11 @@ test: $(READY) browser
 
 # Every results file without the book: Huang's Tables I-IV and figures with their companions,
 # the instruction sessions and four-way grids (data/results/), and the Inamura results
-# (data/results/inamura/). Each command writes its files whole or not at all.
+# (data/results/inamura/). Each command writes its files whole or not at all. Huang's
+# tables are written --ungated: even when the positive controls fail (chapter 1), with
+# data/results/gate.txt naming each failing control; the chapters then fold those tables away.
 reproduce: $(READY)
-	$(BIN)/python -m replication reproduce $(if $(SCHEDULER),--scheduler $(SCHEDULER))
+	$(BIN)/python -m replication reproduce --ungated $(if $(SCHEDULER),--scheduler $(SCHEDULER))
 	$(BIN)/python -m replication instruct --write
 	$(BIN)/python -m replication.inamura.generation_study
 	$(BIN)/python -m replication.inamura.development_study

@@ -1,5 +1,5 @@
 """Command line: ``python -m replication reproduce [--out DIR] [--no-renders] [--seeds N]
-[--scheduler URL]``; ``python -m replication instruct ...`` (see :func:`add_instruct`).
+[--ungated] [--scheduler URL]``; ``python -m replication instruct ...`` (see :func:`add_instruct`).
 """
 
 import argparse
@@ -7,6 +7,7 @@ import math
 import sys
 
 from replication.compute import check_scheduler_option
+from replication.controls import ControlsFailed
 from replication.experiments import GENERATION_SEEDS
 from replication.output import check_data_option, check_out_option
 from replication.reproduce import RESULTS_DIR, reproduce
@@ -21,6 +22,9 @@ def main(argv=None):
     run.add_argument("--no-renders", action="store_true", help="skip the MuJoCo renders")
     run.add_argument("--seeds", type=int, default=len(GENERATION_SEEDS),
                      help=f"generation seeds 0..N-1 (default {len(GENERATION_SEEDS)})")
+    run.add_argument("--ungated", action="store_true",
+                     help="compute the tables even if the positive controls fail in the tables' "
+                          "scene (gate.txt then says so); default: refuse, naming them")
     run.add_argument("--scheduler", metavar="URL",
                      help="run the sweeps on the Dask scheduler at URL (e.g. tcp://host:8786; "
                           "default: env MIMESIS_SCHEDULER, else both local cores)")
@@ -33,8 +37,12 @@ def main(argv=None):
     out = check_out_option(parser, args.out)  # all checked before any computing
     check_scheduler_option(parser, args.scheduler)
     check_data_option(parser, load_manifest)
-    for path in reproduce(out, renders=not args.no_renders, progress=sys.stderr.isatty(),
-                          seeds=tuple(range(args.seeds))):
+    try:
+        written = reproduce(out, renders=not args.no_renders, progress=sys.stderr.isatty(),
+                            seeds=tuple(range(args.seeds)), ungated=args.ungated)
+    except ControlsFailed as error:
+        raise SystemExit(f"error: {error}") from None
+    for path in written:
         print(path)
 
 

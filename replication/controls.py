@@ -269,6 +269,59 @@ def gate(trials, scene="tables", physics="nominal", test=TRIAL_SETTINGS.test) ->
             for (control, primitive), (lifted, n) in counts.items() if not passes(lifted, n)]
 
 
+class ControlsFailed(RuntimeError):
+    """The positive controls of a scenario fail the gate in the tables' scene: its tables
+    would measure the instrument, not the method. ``failures``: ``{scenario: [sentence
+    of :func:`gate`, ...]}``."""
+
+    def __init__(self, failures: dict[str, list[str]]):
+        self.failures = failures
+        super().__init__(
+            "the positive controls fail in the tables' scene, so no table is computed: "
+            + "; ".join(f"{name} scenario: " + ", ".join(failed)
+                        for name, failed in failures.items())
+            + " (chapter 1; --ungated computes the tables anyway, marked as measuring the "
+            "instrument)")
+
+
+def gate_failures(trials_by_scenario, test=TRIAL_SETTINGS.test) -> dict[str, list[str]]:
+    """``{scenario: failing controls}`` (:func:`gate`, the tables' scene, nominal physics,
+    ``test``) of every scenario of ``trials_by_scenario`` whose controls fail."""
+    failures = {name: gate(trials, "tables", "nominal", test)
+                for name, trials in trials_by_scenario.items()}
+    return {name: failed for name, failed in failures.items() if failed}
+
+
+def gate_report(trials_by_scenario, ungated, test=TRIAL_SETTINGS.test) -> str:
+    """``gate.txt`` of a results set: the gate's verdict per scenario, and whether the tables
+    beside it were computed although it failed (``ungated``)."""
+    failures = gate_failures(trials_by_scenario, test)
+    lines = [f"Positive controls in the tables' scene, nominal physics, {test} test "
+             f"(each control and primitive must lift {GATE:.0%}; chapter 1):"]
+    for name in trials_by_scenario:
+        lines.append(f"- {name}: " + ("fails: " + "; ".join(failures[name])
+                                      if name in failures else "passes"))
+    if failures:
+        lines.append("The tables of a failing scenario measure the instrument, not the method: "
+                     + ("they were computed anyway (--ungated)." if ungated else
+                        "they were not computed."))
+    return "\n".join(lines) + "\n"
+
+
+def gated(trials, what: str, markdown: str, test=TRIAL_SETTINGS.test) -> str:
+    """A chapter's ``markdown`` (a table of ``what``, e.g. "Table I") in the place the gate
+    gives it: as it is when the scenario's controls pass; otherwise folded away under a
+    title that says it measures the uncalibrated instrument, the failed controls shown in
+    its place (a MyST dropdown, closed)."""
+    failed = gate(trials, "tables", "nominal", test)
+    if not failed:
+        return markdown
+    return (f"The positive controls fail in this scene ({'; '.join(failed)}), so {what} "
+            "is not a result about the method.\n\n"
+            f"```{{dropdown}} {what}, computed anyway: what the uncalibrated instrument "
+            f"measures\n{markdown}\n```")
+
+
 def passes(lifted, n) -> bool:
     """The gate's rule for one control and primitive: at least :data:`GATE` of ``n`` lifted."""
     return lifted >= GATE * n
@@ -346,8 +399,9 @@ def gate_text(trials, test=TRIAL_SETTINGS.test) -> str:
                 f"the {test} test: the tables below test the method.")
     return (f"**The instrument is not calibrated.** In the tables' scene, under the {test} "
             f"test these tables use, the positive controls of the {name} scenario fail: "
-            + "; ".join(failed) + ". The tables below measure the instrument, not the method: "
-            "chapter 8 judges none of the paper's claims from them.")
+            + "; ".join(failed) + ". The tables below measure the instrument, not the method, so "
+            "each is folded away in its place (open it to see it); chapter 8 judges none of "
+            "the paper's claims from them.")
 
 
 def controls_text(trials_by_scenario) -> str:

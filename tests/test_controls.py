@@ -63,27 +63,79 @@ def test_the_replay_scene_follows_its_rule():
     assert literal.centre[1] == 0.0 and literal.stand_top[1] < literal.width
 
 
-def test_a_scene_broken_on_purpose_fails_its_controls(monkeypatch):
-    # The box 8 cm above where the replayed palms meet: the recordings close below it and
-    # the gate names them; the scripted grasp, which goes to wherever the box is, lifts.
+def broken_scene_trials(monkeypatch, rule_name="replay + squeeze, scaled box"):
+    """The size scenario's big_box recordings and 2 scripted grasps, simulated with the box
+    8 cm above where the replayed palms meet (the scene broken on purpose)."""
     scenario = SCENARIOS["size"]
-    rule = ctl.get_rule("replay + squeeze, scaled box")
+    rule = ctl.get_rule(rule_name)
     honest = ctl.scene_of
 
     def lowered(scenario, rule):
         scene = honest(scenario, rule)
         return replace(scene, centre=scene.centre + np.array([0.0, 0.0, 0.08]))
 
-    monkeypatch.setattr(ctl, "scene_of", lowered)
-    monkeypatch.setattr(ctl, "N_SCRIPTED", 2)
-    jobs = [j for j in ctl.control_jobs(scenario, rule, TRIAL_SETTINGS.physics)
-            if j[1] in ("big_box", "scripted")]
+    with monkeypatch.context() as patch:
+        patch.setattr(ctl, "scene_of", lowered)
+        patch.setattr(ctl, "N_SCRIPTED", 2)
+        jobs = [j for j in ctl.control_jobs(scenario, rule, TRIAL_SETTINGS.physics)
+                if j[1] in ("big_box", "scripted")]
     results = [trial(*job) for *_, job in jobs]
-    trials_ = [ctl.ControlTrial("size", rule.name, "nominal", control, primitive, value,
-                                {TEST: result})
-               for (control, primitive, value, _), result in zip(jobs, results, strict=True)]
-    failed = ctl.gate(trials_, rule.name, "nominal", TEST)
+    return [ctl.ControlTrial("size", rule.name, "nominal", control, primitive, value,
+                             {TEST: result})
+            for (control, primitive, value, _), result in zip(jobs, results, strict=True)]
+
+
+def test_a_scene_broken_on_purpose_fails_its_controls(monkeypatch):
+    # The box 8 cm above where the replayed palms meet: the recordings close below it and
+    # the gate names them; the scripted grasp, which goes to wherever the box is, lifts.
+    broken = broken_scene_trials(monkeypatch)
+    failed = ctl.gate(broken, broken[0].scene, "nominal", TEST)
     assert failed == ["the recordings of big_box: 0 of 5 lifted (needs 90%)"]
+
+
+def test_reproduce_refuses_the_tables_of_a_broken_scene_and_writes_nothing(monkeypatch,
+                                                                          tmp_path):
+    # The broken scene made the tables' scene: reproduce names the failing control before
+    # any table is computed (result_tables would fail the test if it were called).
+    from replication import reproduce as rp
+    from replication.__main__ import main
+
+    broken = [replace(t, scene="tables") for t in broken_scene_trials(monkeypatch)]
+    monkeypatch.setattr(rp, "controls", lambda name: broken if name == "size" else trials(5, 5))
+    monkeypatch.setattr(rp, "result_tables", lambda *a, **k: pytest.fail("tables computed"))
+    with pytest.raises(ctl.ControlsFailed, match=r"size scenario: the recordings of big_box: "
+                                                 r"0 of 5 lifted \(needs 90%\)") as refused:
+        rp.reproduce(tmp_path / "out", renders=False)
+    assert list(refused.value.failures) == ["size"]
+    with pytest.raises(SystemExit, match="error: the positive controls fail"):
+        main(["reproduce", "--out", str(tmp_path / "out"), "--no-renders"])
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def test_past_the_gate_reproduce_writes_the_tables_and_says_how(monkeypatch, tmp_path):
+    from replication import reproduce as rp
+
+    monkeypatch.setattr(rp, "result_tables", lambda seeds: {"table1.csv": [{"a": 1}]})
+    monkeypatch.setattr(rp, "result_figures", lambda seeds, renders: {})
+    monkeypatch.setattr(rp, "controls", lambda name: trials(5, 5))
+    written = rp.reproduce(tmp_path, renders=False)
+    assert sorted(p.name for p in written) == ["gate.txt", "table1.csv"]
+    assert "- size: passes" in (tmp_path / "gate.txt").read_text()
+    assert "computed anyway" not in (tmp_path / "gate.txt").read_text()
+    monkeypatch.setattr(rp, "controls", lambda name: trials(2, 5))
+    rp.reproduce(tmp_path, renders=False, ungated=True)
+    report = (tmp_path / "gate.txt").read_text()
+    assert "- size: fails: the recordings of small_box: 2 of 5 lifted" in report
+    assert "computed anyway (--ungated)" in report
+
+
+def test_a_failing_gate_folds_a_table_away_and_names_the_controls():
+    table = "| a |\n|---|\n| 1 |"
+    assert ctl.gated(trials(5, 5), "Table I", table) == table
+    folded = ctl.gated(trials(3, 5), "Table I", table)
+    assert folded.startswith("The positive controls fail in this scene (the recordings of "
+                             "small_box: 3 of 5 lifted (needs 90%))")
+    assert "```{dropdown} Table I, computed anyway" in folded and table in folded
 
 
 def test_a_scripted_control_out_of_reach_names_itself(monkeypatch):

@@ -20,13 +20,15 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_committed_tables_regenerate(tmp_path):
-    """Every CSV in data/results/: Tables I-IV and companions, and chapter 13's two files."""
+    """Every CSV in data/results/ (Tables I-IV and companions, chapter 13's two files) and
+    gate.txt."""
     from replication import instructions
 
-    written = [*reproduce(tmp_path, renders=False, progress=False),
+    written = [*reproduce(tmp_path, renders=False, progress=False, ungated=True),
                *instructions.write_results(tmp_path)]
-    tables = sorted(p.name for p in written if p.suffix == ".csv")
-    assert tables == sorted(p.name for p in RESULTS_DIR.glob("*.csv"))
+    tables = sorted(p.name for p in written if p.suffix in (".csv", ".txt"))
+    assert tables == sorted(p.name for p in (*RESULTS_DIR.glob("*.csv"),
+                                             *RESULTS_DIR.glob("*.txt")))
     for name in tables:
         assert filecmp.cmp(tmp_path / name, RESULTS_DIR / name, shallow=False), (
             f"data/results/{name} differs from a fresh run: rerun `make reproduce` and commit")
