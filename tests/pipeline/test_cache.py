@@ -1,7 +1,5 @@
-"""The results cache and the sweep runner (replication.pipeline.cache)."""
+"""The results cache (replication.pipeline.cache): keys, entries, locks, its folder, make clean."""
 
-import contextlib
-import importlib
 import os
 import re
 import shutil
@@ -11,42 +9,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cache_jobs import CALLS, power
 
 from replication.pipeline import cache as results_cache
-from replication.pipeline import cache_files, notebook_cache, parallel
+from replication.pipeline import cache_files, parallel
 from replication.pipeline.cache import cached
-from replication.pipeline.parallel import connect, parallel_map, use_scheduler
-
-CALLS = []
-
-
-@pytest.fixture
-def cache(tmp_path, monkeypatch):
-    """An empty cache of this test's own, and no scheduler."""
-    monkeypatch.setattr(results_cache, "CACHE_DIR", tmp_path / "cache")
-    CALLS.clear()
-    yield tmp_path / "cache"
-    use_scheduler(None)
-
-
-@pytest.fixture
-def modules(tmp_path, monkeypatch):
-    """Write importable modules into a folder on sys.path; returns write(name, source)."""
-    folder = tmp_path / "modules"
-    folder.mkdir()
-    monkeypatch.syspath_prepend(str(folder))
-
-    def write(name, source):
-        (folder / f"{name}.py").write_text(source)
-        importlib.invalidate_caches()
-        sys.modules.pop(name, None)
-
-    return write
-
-
-def power(base, exponent=2):
-    CALLS.append((base, exponent))
-    return {"value": base ** exponent, "array": np.full(3, float(base))}
+from replication.pipeline.parallel import parallel_map
 
 
 def test_module_edit_recomputes_only_what_depends_on_it(cache, modules):
@@ -106,38 +74,6 @@ def test_unknown_dependency_is_named(cache):
         cached(depends=("h9_no_such_module",))(power)(2)
 
 
-def test_parallel_map_is_the_same_on_every_backend(cache, monkeypatch):
-    from distributed import LocalCluster
-
-    jobs = [(b, e) for b in range(-3, 4) for e in (1, 2, 3)]
-    expected = [power(*job) for job in jobs]
-    CALLS.clear()
-    monkeypatch.setattr(parallel, "N_JOBS", 1)
-    serial = parallel_map(power, jobs, desc="serial")
-    monkeypatch.setattr(parallel, "N_JOBS", 2)
-    loky = parallel_map(power, jobs, desc="loky")
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                      dashboard_address=None) as cluster:
-        use_scheduler(cluster.scheduler_address)
-        dask = parallel_map(power, jobs, desc="dask")
-        use_scheduler(None)
-    for results in (serial, loky, dask):
-        assert [r["value"] for r in results] == [r["value"] for r in expected]
-        for got, want in zip(results, expected, strict=True):
-            np.testing.assert_array_equal(got["array"], want["array"])
-
-
-def test_parallel_map_caches_each_job_for_direct_calls(cache, capsys):
-    jobs = [(2, 3), (5, 1)]
-    assert [r["value"] for r in parallel_map(power, jobs, desc="sweep", cache_depends=())] == [8, 5]
-    assert CALLS == []  # computed in the worker processes
-    direct = cached()(power)
-    assert direct(2, 3)["value"] == 8 and direct(5, 1)["value"] == 5
-    assert CALLS == [], "the sweep's results must be the direct call's cache entries"
-    assert [r["value"] for r in parallel_map(direct, [(2, 3), (3, 2)], desc="sweep")] == [8, 9]
-    assert capsys.readouterr().err == "", "no progress bar when stderr is not a terminal"
-
-
 def _damage(cache, how):
     """Truncate or garble every stored result under ``cache``; returns how many."""
     outputs = sorted(cache.rglob("output.pkl"))
@@ -167,92 +103,6 @@ def test_a_damaged_entry_is_named_and_computed_again(cache, how, read, monkeypat
     CALLS.clear()
     assert [r["value"] for r in parallel_map(direct, jobs, desc="sweep")] == [8, 5]
     assert direct(2, 3)["value"] == 8 and CALLS == [], "the recomputed entries are stored"
-
-
-def test_bad_scheduler_address_is_a_clear_error(cache, monkeypatch):
-    monkeypatch.setattr(parallel, "CONNECT_TIMEOUT", 1)
-    use_scheduler("tcp://127.0.0.1:9")
-    with pytest.raises(ConnectionError, match=r"tcp://127\.0\.0\.1:9"):
-        parallel_map(power, [(1, 1), (2, 2)], desc="unreachable")
-    with pytest.raises(TypeError, match="8786"):
-        use_scheduler(8786)
-
-
-def _loopback_server(answer):
-    """A loopback TCP server answering every connection with ``answer`` (bytes; ``None``:
-    silence), on a daemon thread; returns its ``tcp://`` address."""
-    import socket
-    import threading
-
-    server = socket.create_server(("127.0.0.1", 0))
-    held = []
-
-    def serve():
-        while True:
-            connection, _ = server.accept()
-            held.append(connection)
-            if answer is not None:
-                with contextlib.suppress(OSError):
-                    connection.recv(4096)
-                    connection.sendall(answer)
-
-    threading.Thread(target=serve, daemon=True).start()
-    return f"tcp://127.0.0.1:{server.getsockname()[1]}"
-
-
-@pytest.mark.parametrize("answer, reason", [
-    (None, r"no Dask handshake within 1 s .*dashboard"),  # accepts, then says nothing
-    (b"HTTP/1.0 400 Bad request\r\n\r\n", r"no Dask handshake|is not a Dask scheduler"),
-    (bytes(range(256)) * 8, r"is not a Dask scheduler"),  # garbage ("3.07 EiB")
-])
-def test_a_server_that_is_not_dask_is_named_within_the_timeout(cache, monkeypatch, answer,
-                                                                reason):
-    import threading
-
-    import distributed
-
-    monkeypatch.setattr(parallel, "CONNECT_TIMEOUT", 1)
-    monkeypatch.setattr(distributed, "Client", lambda *a, **k: pytest.fail("a Client was made"))
-    address = _loopback_server(answer)
-    use_scheduler(address)
-    raised = []
-    asking = threading.Thread(target=lambda: raised.append(pytest.raises(ConnectionError,
-                                                                         connect)))
-    asking.start()
-    asking.join(60)  # a bound, not a timing: the handshake gives up after CONNECT_TIMEOUT
-    assert not asking.is_alive(), f"connecting to {address} hangs"
-    assert raised and re.search(reason, str(raised[0].value)), raised
-    assert repr(address) in str(raised[0].value)
-
-
-def test_a_real_scheduler_passes_the_handshake(cache):
-    from distributed import LocalCluster
-
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                      dashboard_address=None) as cluster:
-        parallel._handshake(cluster.scheduler_address, 5)
-
-
-@pytest.mark.parametrize("address, reason", [
-    ("http://127.0.0.1:8786", "unknown address scheme 'http'"),
-    ("127.0.0.1", "missing port number"),
-    ("tcp://127.0.0.1:port", "invalid literal"),
-    ("tcp://127.0.0.1:99999", "not in 1-65535"),
-])
-def test_a_malformed_scheduler_address_is_refused_before_any_client(cache, monkeypatch,
-                                                                    address, reason):
-    # A Client that fails on its address is closed at exit: 20 s and a TimeoutError later.
-    import distributed
-
-    def no_client(*args, **kwargs):
-        raise AssertionError("no Client for a malformed address")
-
-    monkeypatch.setattr(distributed, "Client", no_client)
-    use_scheduler(address)
-    with pytest.raises(ValueError, match=rf"{re.escape(repr(address))} is malformed: .*{reason}"):
-        connect()
-    for good in ("127.0.0.1:8786", "tls://[::1]:8786", "inproc://10.0.0.5/123/1"):
-        parallel._check_address(good)
 
 
 def test_an_edit_of_grasp_py_invalidates_the_trials_and_not_the_training(monkeypatch):
@@ -298,61 +148,6 @@ def test_a_result_computed_under_python_m_is_read_by_other_processes(tmp_path):
                             env=env, capture_output=True, text=True, cwd=tmp_path)
     assert second.returncode == 0, second.stderr
     assert second.stdout.splitlines() == ["study"]  # read, not computed again
-
-
-def test_a_partial_shares_the_entries_of_its_function(cache):
-    from functools import partial
-
-    cubed = partial(power, exponent=3)
-    assert [r["value"] for r in parallel_map(cubed, [(2,), (3,)], desc="partial",
-                                             cache_depends=())] == [8, 27]
-    assert cached()(power)(3, 3)["value"] == 27
-    assert CALLS == [], "power(3, exponent=3) must come from the sweep's entry"
-
-
-def test_the_notebook_cache_is_emptied_when_the_sources_change(tmp_path):
-    (tmp_path / "robot").mkdir()
-    (tmp_path / "robot" / "grasp.py").write_text("x = 1\n")
-    (tmp_path / "requirements.txt").write_text("numpy==2.4.6\n")
-    notebooks = tmp_path / "_build" / ".jupyter_cache"
-
-    def guard():
-        return notebook_cache.guard_notebook_cache(notebooks, root=tmp_path)
-
-    assert guard(), "no stamp yet: every notebook runs"
-    (notebooks / "executed").mkdir(parents=True)
-    (notebooks / "global.db").write_bytes(b"")
-    assert not guard(), "nothing changed: the executed notebooks are kept"
-    assert (notebooks / "executed").exists()
-    (tmp_path / "robot" / "grasp.py").write_text("x = 2  # edited\n")
-    assert guard() and not notebooks.exists()
-    notebooks.mkdir()
-    assert not guard()
-    (tmp_path / "robot" / "__pycache__").mkdir()
-    (tmp_path / "robot" / "__pycache__" / "grasp.pyc").write_bytes(b"\0")
-    assert not guard(), "byte-code is not a source"
-    (tmp_path / "requirements.txt").write_text("numpy==2.5.0\n")
-    assert guard()
-
-
-def test_the_notebook_cache_guard_removes_only_a_notebook_cache(tmp_path, capsys):
-    (tmp_path / "requirements.txt").write_text("numpy==2.4.6\n")
-    thesis = tmp_path / "work" / "sub" / "thesis.tex"
-    thesis.parent.mkdir(parents=True)
-    thesis.write_text("years of it")
-    with pytest.raises(ValueError, match=r"work is neither empty nor a jupyter-cache folder"):
-        notebook_cache.guard_notebook_cache(tmp_path / "work", root=tmp_path)
-    assert thesis.exists()
-    (tmp_path / "work" / "global.db").write_bytes(b"")
-    with pytest.raises(ValueError, match="not removed"):  # a database beside other things
-        notebook_cache.guard_notebook_cache(tmp_path / "work", root=tmp_path)
-    assert thesis.exists()
-    with pytest.raises(SystemExit, match=r"notebook_cache: .*thesis\.tex is neither"):
-        notebook_cache.main([str(thesis)])  # a file
-    assert thesis.read_text() == "years of it"
-    with pytest.raises(SystemExit, match="usage"):
-        notebook_cache.main([])
-    assert capsys.readouterr().out == ""
 
 
 def test_an_empty_mimesis_cache_means_the_default_one():
@@ -474,7 +269,7 @@ def test_make_clean_removes_what_the_cache_made_and_nothing_else(tmp_path, monke
     run = _clean(tmp_path, mixed)
     assert run.returncode == 0, run.stderr
     assert f"kept {mixed / 'src' / 'project' / 'main.c'}: not made by" in run.stdout
-    assert "CACHEDIR.TAG, locks" in run.stdout, "what it removes is listed"
+    assert "CACHEDIR.TAG, cache_jobs, locks" in run.stdout, "what it removes is listed"
     assert sorted(str(p.relative_to(mixed)) for p in mixed.rglob("*")) == [
         "src", "src/project", "src/project/main.c"]
     (tmp_path / "book" / "_build").mkdir(parents=True, exist_ok=True)
