@@ -15,3 +15,4 @@ chapters:
   - file: notebooks/11_generation_ga
   - file: notebooks/12_mimesis_loop
   - file: notebooks/13_beyond_the_paper
+  - file: notebooks/14_conclusion

@@ -49,15 +49,24 @@ def short_verdict(verdict: str) -> str:
     return verdict.split(":")[0]
 
 
-def scorecard_rows(results=RESULTS) -> list[dict]:
-    """Every claim of both papers with our verdict and the chapter that judges it."""
+def claim_rows(results=RESULTS) -> list[dict]:
+    """Every claim of both papers: its case, our numbers (``ours``), the full verdict with
+    its reasons, and the chapter that judges it."""
     rows = [{"paper": "Huang 2013", "case": f"{r['scenario']}, {r['test']}",
-             "claim": r["claim"], "verdict": short_verdict(r["verdict"]),
+             "claim": r["claim"], "ours": r["ours"], "verdict": r["verdict"],
              "chapter": HUANG_CHAPTER} for r in _read(results / "claims.csv")]
     rows += [{"paper": "Inamura", "case": r["scenario"], "claim": r["claim"],
-              "verdict": short_verdict(r["verdict"]), "chapter": inamura_chapter(r["claim"])}
+              "ours": r["ours"], "verdict": r["verdict"],
+              "chapter": inamura_chapter(r["claim"])}
              for r in _read(results / "inamura" / "claims.csv")]
     return rows
+
+
+def scorecard_rows(results=RESULTS) -> list[dict]:
+    """Every claim of both papers with our verdict and the chapter that judges it."""
+    return [{"paper": r["paper"], "case": r["case"], "claim": r["claim"],
+             "verdict": short_verdict(r["verdict"]), "chapter": r["chapter"]}
+            for r in claim_rows(results)]
 
 
 def scene_picture(width=640, height=400):
@@ -89,3 +98,56 @@ def scorecard_text(rows) -> str:
                          + ", ".join(f"{n} {VERBS[kind][n != 1]}"
                                      for kind, n in counts.items() if n) + ".")
     return " ".join(sentences)
+
+
+def verdict_kind(verdict: str) -> str:
+    """The kind of a verdict, one of :data:`VERBS`' keys ("holds partly" is "partly"); a
+    ValueError naming a verdict of no known kind."""
+    if verdict.startswith("holds partly"):
+        return "partly"
+    for kind in VERBS:
+        if verdict.startswith(kind):
+            return kind
+    raise ValueError(f"verdict {verdict!r} is none of {', '.join(VERBS)}")
+
+
+def _link(chapter: str) -> str:
+    """A MyST link to a chapter by its number: {doc}`8 <08_results>`."""
+    return f"{{doc}}`{chapter[:2].lstrip('0')} <{chapter}>`"
+
+
+def _count(verdict: str) -> str:
+    """The count a verdict carries, "6 of 9" for "does not hold (6 of 9)"; "" if none."""
+    head = verdict.split(":")[0]
+    return head[head.index("(") + 1:head.rindex(")")] if "(" in head else ""
+
+
+def closing_list(rows, kind: str) -> str:
+    """A Markdown list of the claims of one verdict ``kind``, each claim once per paper with
+    every case it was judged in and our numbers there; for "not testable", one item per
+    reason, naming the claims it stops. "" when no claim has that verdict."""
+    if kind not in VERBS:
+        raise ValueError(f"kind {kind!r} is none of {', '.join(VERBS)}")
+    chosen = [r for r in rows if verdict_kind(r["verdict"]) == kind]
+    items = []
+    if kind == "not testable":
+        reasons = {}
+        for r in chosen:
+            reasons.setdefault((r["paper"], r["verdict"].partition(":")[2].strip()), []).append(r)
+        for (paper, reason), group in reasons.items():
+            claims = "; ".join(dict.fromkeys(f"*{r['claim']}*" for r in group))
+            cases = ", ".join(dict.fromkeys(r["case"] for r in group))
+            items.append(f"- **{paper}** ({cases}; chapter {_link(group[0]['chapter'])}): "
+                         f"{reason}. It stops {len(group)} claim "
+                         f"row{'s' * (len(group) != 1)}: {claims}.")
+        return "\n".join(items)
+    claims = {}
+    for r in chosen:
+        claims.setdefault((r["paper"], r["claim"]), []).append(r)
+    for (paper, claim), group in claims.items():
+        cases = "; ".join(f"{r['case']}: {r['ours'] or 'no numbers'}"
+                          + (f" (counted: {_count(r['verdict'])})"
+                             if _count(r["verdict"]) else "") for r in group)
+        items.append(f"- **{paper}**, *{claim}* (chapter {_link(group[0]['chapter'])}). "
+                     f"{cases}.")
+    return "\n".join(items)
