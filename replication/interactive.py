@@ -1,0 +1,167 @@
+"""Figures the reader can turn (plotly), for a book that builds and reads offline.
+
+plotly's JavaScript is written once into the built book's ``_static`` by this module's
+Sphinx extension (:func:`setup`, named in ``book/_config.yml``), from the installed
+plotly: no CDN, not once per figure. :func:`figure_html` gives a figure's HTML with one
+``<script>`` tag that loads it and a fixed ``div`` id, so a notebook's stored output is
+the same on every run.
+
+- :func:`proto_symbol_space_figure`: the anchors of a 3-D proto-symbol space and, with
+  a slider over the mixing coefficient, where ``locate`` and ``embed`` put each
+  scenario's mixture (:func:`mixture_path`).
+- :func:`pose_figure`: a body's pose (its kinematic tree, palms) with the box and its
+  stand.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import plotly.graph_objects as go
+
+from mimesis import interpolate
+from robot.drawing import _skeleton
+
+#: The file plotly's JavaScript is written to, in the built book's ``_static``.
+PLOTLY_JS = "plotly.min.js"
+#: Matplotlib's first colours, so that the plotly figures match the book's others.
+COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728")
+#: Interaction options of every figure: no plotly logo; the figure follows the page width.
+CONFIG = {"displaylogo": False, "responsive": True}
+
+
+def write_plotly_js(folder) -> Path:
+    """Write the installed plotly's JavaScript to ``folder/plotly.min.js``; its path."""
+    from plotly.offline import get_plotlyjs
+
+    path = Path(folder) / PLOTLY_JS
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(get_plotlyjs(), encoding="utf-8")
+    return path
+
+
+def figure_html(fig: go.Figure, name: str, static: str = "../_static") -> str:
+    """``fig`` as HTML for a page one folder below the book's root (``static`` is the
+    ``_static`` folder relative to it), in a ``div`` with id ``plotly-<name>``."""
+    if not name or not name.replace("-", "").isalnum():
+        raise ValueError(f"figure name {name!r} must be letters, digits and '-'")
+    return (f'<script src="{static}/{PLOTLY_JS}"></script>'
+            + fig.to_html(include_plotlyjs=False, full_html=False, div_id=f"plotly-{name}",
+                          config=CONFIG))
+
+
+def mixture_path(space, models, pair, coefficients):
+    """Where ``space.locate`` and ``space.embed`` put the mixtures of the proto symbols
+    ``pair`` (two names of ``models``) at each first-model ``coefficients`` c (weights
+    c and 1 - c): ``(located (K, 3), embedded (K, 3))``."""
+    names = list(space.points_)
+    missing = [p for p in pair if p not in names]
+    if missing:
+        raise ValueError(f"proto symbols {missing} are not in the space ({names})")
+    located, embedded = [], []
+    for c in coefficients:
+        weights = np.zeros(len(names))
+        weights[[names.index(p) for p in pair]] = c, 1.0 - c
+        located.append(space.locate(weights))
+        embedded.append(space.embed(interpolate([models[p] for p in pair], [c, 1.0 - c])))
+    return np.array(located), np.array(embedded)
+
+
+def _label(name: str) -> str:
+    return name.replace("_", " ")
+
+
+def proto_symbol_space_figure(space, paths, coefficients) -> go.Figure:
+    """The anchors of a 3-D proto-symbol space (black), and per scenario of ``paths``
+    (name -> ``(pair, located (K, 3), embedded (K, 3))`` at ``coefficients`` (K,)) the
+    segment ``locate`` moves on, the curve ``embed`` traces, and a slider over c that
+    moves both points."""
+    coefficients = np.asarray(coefficients, dtype=float)
+    if space.coordinates_.shape[1] != 3:
+        raise ValueError(f"need a 3-D space, got {space.coordinates_.shape[1]} dimensions")
+    points = np.array(list(space.points_.values()))
+    fig = go.Figure(go.Scatter3d(
+        x=points[:, 0], y=points[:, 1], z=points[:, 2], mode="markers+text",
+        text=[_label(n) for n in space.points_], textposition="top center",
+        marker={"size": 5, "color": "black"}, name="proto symbols"))
+    moving = []
+    for k, (name, (pair, located, embedded)) in enumerate(paths.items()):
+        if len(located) != len(coefficients) or len(embedded) != len(coefficients):
+            raise ValueError(f"{name}: {len(located)} located and {len(embedded)} embedded "
+                             f"points for {len(coefficients)} coefficients")
+        colour = COLOURS[k % len(COLOURS)]
+        for kind, xyz, dash in (("locate", located, "solid"), ("embed", embedded, "dot")):
+            fig.add_trace(go.Scatter3d(x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2], mode="lines",
+                                       line={"color": colour, "dash": dash, "width": 3},
+                                       name=f"{name}: {kind}", legendgroup=name))
+        for kind, xyz, symbol in (("locate", located, "x"), ("embed", embedded, "circle")):
+            moving.append((len(fig.data), xyz))
+            fig.add_trace(go.Scatter3d(
+                x=xyz[:1, 0], y=xyz[:1, 1], z=xyz[:1, 2], mode="markers",
+                marker={"size": 6, "color": colour, "symbol": symbol}, legendgroup=name,
+                name=f"{name}: {kind} at c ({_label(pair[0])})", showlegend=True))
+    steps = [{"method": "restyle", "label": f"{c:g}",
+              "args": [{"x": [xyz[i:i + 1, 0] for _, xyz in moving],
+                        "y": [xyz[i:i + 1, 1] for _, xyz in moving],
+                        "z": [xyz[i:i + 1, 2] for _, xyz in moving]},
+                       [index for index, _ in moving]]}
+             for i, c in enumerate(coefficients)]
+    fig.update_layout(
+        scene={"xaxis_title": "y<sub>1</sub>", "yaxis_title": "y<sub>2</sub>",
+               "zaxis_title": "y<sub>3</sub>", "aspectmode": "data"},
+        sliders=[{"steps": steps, "currentvalue": {"prefix": "c of the first primitive: "},
+                  "pad": {"t": 10}}] if moving else [],
+        legend={"orientation": "h", "y": 1.0, "yanchor": "bottom", "font": {"size": 11}},
+        margin={"l": 0, "r": 0, "t": 90, "b": 0}, height=620, template="plotly_white")
+    return fig
+
+
+def _cuboid(centre, size, colour, name, opacity):
+    """A box ``size`` (3,) metres around ``centre`` (3,) as a plotly mesh."""
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    corners = np.asarray(centre, dtype=float) + corners * np.asarray(size, dtype=float) / 2
+    # Two triangles per face of the cube whose corners are numbered by (sx, sy, sz) bits.
+    faces = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+                      [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]])
+    return go.Mesh3d(x=-corners[:, 0], y=corners[:, 1], z=corners[:, 2], i=faces[:, 0],
+                     j=faces[:, 1], k=faces[:, 2], color=colour, opacity=opacity, name=name,
+                     showlegend=True, flatshading=True)
+
+
+def pose_figure(body, angles, box, centre, stand=None) -> go.Figure:
+    """``body`` in the posture of its recorded joint ``angles`` (rad; the body's own
+    columns), its kinematic tree (joint origins joined) and palms, with ``box`` (a
+    :class:`robot.grasp.Box`) at ``centre`` (3,) metres on ``stand`` (a
+    :class:`robot.grasp.Stand` or None). Forward (-x) points along the plot's x."""
+    segments, palms = _skeleton(body, body.configuration(np.asarray(angles, dtype=float)))
+    xyz = np.full((3 * len(segments), 3), np.nan)
+    xyz[0::3], xyz[1::3] = segments[:, 0], segments[:, 1]
+    fig = go.Figure(go.Scatter3d(x=-xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2], mode="lines",
+                                 line={"color": COLOURS[0], "width": 5}, name="iCub"))
+    fig.add_trace(go.Scatter3d(x=-palms[:, 0], y=palms[:, 1], z=palms[:, 2], mode="markers",
+                               marker={"size": 5, "color": COLOURS[3]}, name="palms"))
+    fig.add_trace(_cuboid(centre, box.size, COLOURS[1], "box", 0.6))
+    if stand is not None:
+        bottom = float(centre[2]) - box.size[2] / 2
+        fig.add_trace(_cuboid([*stand.position, bottom / 2], [*stand.top, bottom], "#999999",
+                              "stand", 0.5))
+    fig.update_layout(
+        scene={"xaxis_title": "forward (m)", "yaxis_title": "y, right (m)",
+               "zaxis_title": "z (m)", "aspectmode": "data",
+               "camera": {"eye": {"x": 2.0, "y": -2.6, "z": 1.0}}},
+        legend={"orientation": "h", "y": 1.0, "yanchor": "bottom"},
+        margin={"l": 0, "r": 0, "t": 30, "b": 0},
+        height=560, template="plotly_white")
+    return fig
+
+
+def _write_js(app, exception):
+    if exception is None and app.builder.format == "html":
+        write_plotly_js(Path(app.outdir) / "_static")
+
+
+def setup(app):
+    """The Sphinx extension: plotly's JavaScript into the built HTML's ``_static``."""
+    app.connect("build-finished", _write_js)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -1,0 +1,81 @@
+"""Figures the reader can turn (replication.interactive): offline HTML, the slider, poses."""
+
+import re
+
+import numpy as np
+import pytest
+
+from mimesis import LeftToRightHMM, ProtoSymbolSpace
+from replication import interactive
+from robot.grasp import Box, Stand
+from robot.icub import load_icub
+
+
+@pytest.fixture(scope="module")
+def space_and_models():
+    rng = np.random.default_rng(0)
+    models = {}
+    for k, name in enumerate(("a", "b", "c", "d")):
+        data = [np.cumsum(rng.normal(0.1 * k, 0.05, (40, 2)), axis=0) for _ in range(4)]
+        models[name] = LeftToRightHMM(3).fit(data)
+    space = ProtoSymbolSpace(n_components=3, random_state=0).fit(list(models.values()),
+                                                                 list(models))
+    return space, models
+
+
+def test_the_figure_html_loads_plotly_once_from_static_and_no_network(space_and_models):
+    space, models = space_and_models
+    html = interactive.figure_html(interactive.proto_symbol_space_figure(space, {}, []), "s")
+    assert html.count("<script src=") == 1
+    assert html.startswith('<script src="../_static/plotly.min.js"></script>')
+    assert 'id="plotly-s"' in html and "cdn" not in html.lower()
+    assert not re.search(r'src="(https?:)?//', html)
+    with pytest.raises(ValueError, match="figure name 'a b' must be letters"):
+        interactive.figure_html(interactive.proto_symbol_space_figure(space, {}, []), "a b")
+
+
+def test_the_slider_moves_located_points_along_the_anchors_segment(space_and_models):
+    space, models = space_and_models
+    c = np.array([0.0, 0.5, 1.0])
+    located, embedded = interactive.mixture_path(space, models, ("a", "b"), c)
+    np.testing.assert_allclose(located[0], space.points_["b"], atol=1e-9)
+    np.testing.assert_allclose(located[2], space.points_["a"], atol=1e-9)
+    np.testing.assert_allclose(located[1], (space.points_["a"] + space.points_["b"]) / 2)
+    # embed places a pure model where its own distances put it: at (or near) its anchor
+    assert np.linalg.norm(embedded[2] - space.points_["a"]) < 0.1 * np.linalg.norm(
+        space.points_["a"] - space.points_["b"])
+    fig = interactive.proto_symbol_space_figure(space, {"ab": (("a", "b"), located, embedded)}, c)
+    steps = fig.layout.sliders[0].steps
+    assert [s.label for s in steps] == ["0", "0.5", "1"]
+    moved = steps[1].args
+    index = moved[1][0]  # the located point's trace
+    assert fig.data[index].name == "ab: locate at c (a)"
+    np.testing.assert_allclose([moved[0][k][0][0] for k in "xyz"], located[1])
+
+
+def test_mismatched_paths_and_unknown_symbols_are_named(space_and_models):
+    space, models = space_and_models
+    with pytest.raises(ValueError, match=r"proto symbols \['z'\] are not in the space"):
+        interactive.mixture_path(space, models, ("a", "z"), [0.5])
+    with pytest.raises(ValueError, match="ab: 1 located and 1 embedded points for 2"):
+        interactive.proto_symbol_space_figure(
+            space, {"ab": (("a", "b"), np.zeros((1, 3)), np.zeros((1, 3)))}, [0.0, 1.0])
+
+
+def test_the_pose_shows_the_palms_between_the_box_faces():
+    body = load_icub()
+    box, centre = Box.of_width(0.16), np.array([-0.28, 0.0, 0.65])
+    fig = interactive.pose_figure(body, np.zeros(len(body.joint_names)), box, centre,
+                                  Stand(position=(-0.28, 0.0)))
+    assert [t.name for t in fig.data] == ["iCub", "palms", "box", "stand"]
+    mesh = fig.data[2]
+    assert np.allclose(sorted({*mesh.y}), [-0.08, 0.08])  # the box's width, centred
+    assert min(fig.data[3].z) == 0.0 and max(fig.data[3].z) == pytest.approx(0.65 - 0.05)
+    assert len(fig.data[0].x) % 3 == 0  # segments separated by gaps
+
+
+def test_plotly_js_is_written_once_from_the_installed_plotly(tmp_path):
+    path = interactive.write_plotly_js(tmp_path / "_static")
+    assert path.name == "plotly.min.js" and path.stat().st_size > 1_000_000
+    text = path.read_text()
+    assert text.startswith("/**\n* plotly.js v") and "newPlot" in text  # the bundle itself
