@@ -28,6 +28,7 @@ html:
 sphinx:
   extra_extensions:
     - sphinx-mathjax-offline  # MathJax bundled into _static: no CDN, math offline
+    - replication.interactive # plotly's JavaScript written once into _static: no CDN
   config:
     nb_execution_raise_on_error: true   # a failing cell fails the build
     nb_render_markdown_format: myst     # display(Markdown(...)) tables render as tables

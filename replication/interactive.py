@@ -10,7 +10,7 @@ the same on every run.
   a slider over the mixing coefficient, where ``locate`` and ``embed`` put each
   scenario's mixture (:func:`mixture_path`).
 - :func:`pose_figure`: a body's pose (its kinematic tree, palms) with the box and its
-  stand.
+  stand; :func:`grasp_pose_figure`: the iCub's at a motion's grasp instant.
 """
 
 from __future__ import annotations
@@ -22,6 +22,8 @@ import plotly.graph_objects as go
 
 from mimesis import interpolate
 from robot.drawing import _skeleton
+from robot.estimate import estimate_grasp
+from robot.icub import load_icub
 
 #: The file plotly's JavaScript is written to, in the built book's ``_static``.
 PLOTLY_JS = "plotly.min.js"
@@ -154,6 +156,19 @@ def pose_figure(body, angles, box, centre, stand=None) -> go.Figure:
         margin={"l": 0, "r": 0, "t": 30, "b": 0},
         height=560, template="plotly_white")
     return fig
+
+
+def grasp_pose_figure(scene, motion, value, body=None) -> go.Figure:
+    """:func:`pose_figure` of the iCub (``body``, default :func:`robot.icub.load_icub`) at
+    the forward-kinematics grasp instant of ``motion`` (:func:`robot.estimate.estimate_grasp`:
+    the commanded posture, not the simulated one), on the box and stand that ``scene`` (a
+    :class:`~replication.experiments.ScenarioScene`) gives the width or height ``value``
+    (metres)."""
+    body = body if body is not None else load_icub()
+    grasp = estimate_grasp(body, motion.trajectory, motion.times).grasp_time
+    k = min(int(np.searchsorted(motion.times, grasp)), len(motion.times) - 1)
+    box, centre = scene.placement(value)
+    return pose_figure(body, motion.trajectory[k], box, centre, scene.stand(centre))
 
 
 def _write_js(app, exception):

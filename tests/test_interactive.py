@@ -79,3 +79,22 @@ def test_plotly_js_is_written_once_from_the_installed_plotly(tmp_path):
     assert path.name == "plotly.min.js" and path.stat().st_size > 1_000_000
     text = path.read_text()
     assert text.startswith("/**\n* plotly.js v") and "newPlot" in text  # the bundle itself
+
+
+def test_the_grasp_pose_is_the_motions_posture_at_its_grasp_instant():
+    from types import SimpleNamespace
+
+    from robot.estimate import estimate_grasp
+    from robot.scripted import scripted_grasp
+
+    body = load_icub()
+    centre = np.array([-0.28, 0.0, 0.65])
+    q, t = scripted_grasp(body, 0.16, centre)
+    scene = SimpleNamespace(placement=lambda value: (Box.of_width(value), centre),
+                            stand=lambda c: Stand(position=tuple(c[:2])))
+    fig = interactive.grasp_pose_figure(scene, SimpleNamespace(trajectory=q, times=t), 0.16,
+                                        body)
+    k = int(np.searchsorted(t, estimate_grasp(body, q, t).grasp_time))
+    expected = interactive.pose_figure(body, q[k], Box.of_width(0.16), centre)
+    np.testing.assert_array_equal(fig.data[1].x, expected.data[1].x)  # the same palms
+    assert fig.data[2].name == "box" and fig.data[3].name == "stand"

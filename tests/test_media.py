@@ -1,4 +1,5 @@
-"""The book's videos (replication.media): which trials are shown, names, files and HTML."""
+"""The book's videos: which trials are shown (replication.videos), names, files and HTML
+(replication.media)."""
 
 from types import SimpleNamespace
 
@@ -6,7 +7,7 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from replication import media
+from replication import media, videos
 from robot.video import encode_mp4
 
 
@@ -23,48 +24,48 @@ def test_the_first_success_then_the_first_of_each_failure_in_reason_order():
                   run({0.20: "lifted", 0.40: "out of reach", 0.25: "tilted"}, seed=1)],
         testing=[SimpleNamespace(motion=run({}).motion, target=0.22,
                                  trial=SimpleNamespace(reason="dropped"))])
-    picks = media.trial_picks(result)
+    picks = videos.trial_picks(result)
     assert [p.reason for p in picks] == ["lifted", "no contact", "dropped", "slipped", "tilted"]
     assert [(p.row, p.value, p.motion.seed) for p in picks[:2]] == [("training", 0.20, 0),
                                                                     ("training", 0.10, 0)]
     assert picks[2].row == "testing" and picks[2].value == 0.22
-    assert "out of reach" in media.UNSHOWN  # no trial was simulated: nothing to render
+    assert "out of reach" in videos.UNSHOWN  # no trial was simulated: nothing to render
 
 
 def test_an_unknown_reason_is_named():
     result = SimpleNamespace(training=[run({0.2: "levitated"})], testing=[])
     with pytest.raises(ValueError, match=r"\['levitated'\] are none of robot.grasp.REASONS"):
-        media.trial_picks(result)
+        videos.trial_picks(result)
 
 
 def test_names_and_captions():
-    assert media.slug("not in the palms") == "not-in-the-palms"
-    assert media.value_text("size", 0.165) == "a 16.5 cm wide box"
-    assert media.value_text("height", 0.7451) == "a box centred 74.5 cm above the floor"
+    assert videos.slug("not in the palms") == "not-in-the-palms"
+    assert videos.value_text("size", 0.165) == "a 16.5 cm wide box"
+    assert videos.value_text("height", 0.7451) == "a box centred 74.5 cm above the floor"
     with pytest.raises(ValueError, match="quantity 'mass'"):
-        media.value_text("mass", 1.0)
+        videos.value_text("mass", 1.0)
 
 
 def test_side_by_side_holds_the_shorter_sequences_last_frame():
     left = np.zeros((3, 4, 6, 3), np.uint8)
     right = np.full((1, 4, 6, 3), 7, np.uint8)
-    both = media.side_by_side(left, right)
+    both = videos.side_by_side(left, right)
     assert both.shape == (3, 4, 12, 3)
     assert (both[:, :, 6:] == 7).all() and (both[:, :, :6] == 0).all()
     with pytest.raises(ValueError, match="differ in size"):
-        media.side_by_side(left, np.zeros((1, 4, 8, 3), np.uint8))
+        videos.side_by_side(left, np.zeros((1, 4, 8, 3), np.uint8))
 
 
 def test_clips_are_written_under_their_names_and_embedded_as_videos(tmp_path):
     frames = np.full((3, 60, 80, 3), 128, np.uint8)
-    clips = [media.Clip("size-lifted", "lifted: <a> 16 cm box", encode_mp4(frames, 5))]
-    html = media.publish(clips, width=320, folder=tmp_path)
+    clips = [videos.Clip("size-lifted", "lifted: <a> 16 cm box", encode_mp4(frames, 5))]
+    html = media.publish(clips, folder=tmp_path)
     assert iio.imread(tmp_path / "size-lifted.mp4", plugin="FFMPEG").shape == frames.shape
     assert '<video controls muted playsinline preload="metadata" ' \
            'src="../_static/videos/size-lifted.mp4"' in html
-    assert "max-width:320px" in html and "lifted: &lt;a&gt; 16 cm box" in html
+    assert "lifted: &lt;a&gt; 16 cm box" in html and html.count("<video") == 1
     for bad in ("a/b", "", "Size lifted"):
         with pytest.raises(ValueError, match="not a unique plain file name"):
-            media.write_clips([media.Clip(bad, "", b"")], tmp_path)
+            media.write_clips([videos.Clip(bad, "", b"")], tmp_path)
     with pytest.raises(ValueError, match="'x' is not a unique"):
-        media.write_clips([media.Clip("x", "", b""), media.Clip("x", "", b"")], tmp_path)
+        media.write_clips([videos.Clip("x", "", b""), videos.Clip("x", "", b"")], tmp_path)
