@@ -129,6 +129,20 @@ def _cell(value: object, decimals: int) -> str:
     return str(value)
 
 
+def span(values, fmt: str = ".1f", unit: str = "", start: str = "") -> str:
+    """The range of ``values`` for prose, each end formatted with ``fmt``, then ``unit``:
+    "3.2 to 15.1 cm", or "14.0 cm" when both ends print alike (never "14.0 to 14.0").
+    With ``start`` ("from"), "from 3.2 to 15.1 cm" and "at 14.0 cm only". A ValueError
+    for no values."""
+    values = [float(v) for v in values]
+    if not values:
+        raise ValueError("span of no values")
+    low, high = (f"{v + 0.0:{fmt}}" for v in (min(values), max(values)))
+    if low == high:
+        return f"at {low}{unit} only" if start else f"{low}{unit}"
+    return f"{start + ' ' if start else ''}{low} to {high}{unit}"
+
+
 def execute_in_place(path: str | Path, timeout: int = 1800) -> None:
     """Run a notebook top to bottom in its own directory and store it with its outputs.
 

@@ -38,7 +38,7 @@ from replication.experiments import (
     success_map,
     threshold_variants,
 )
-from replication.notebook import markdown_table
+from replication.notebook import markdown_table, span
 from replication.paper import paper_effect, paper_table
 from replication.scene_sensitivity import NOT_WIDER, scene_sensitivity
 from robot.grasp import TESTS
@@ -742,10 +742,6 @@ def _claim_counts(result: ScenarioResult, robust, paper_slope):
     return rows
 
 
-def _span(values, unit="cm"):
-    return f"{min(values):.1f} to {max(values):.1f} {unit}"
-
-
 def training_text(result: ScenarioResult) -> str:
     """The book's paragraph on a training table: counts and ranges, computed."""
     quantity = result.scenario.quantity
@@ -758,18 +754,21 @@ def training_text(result: ScenarioResult) -> str:
             f"box; {lifted_everywhere} of {len(rows)} mixtures did in every seed. ")
     medians = [r["effect_median_cm"] for r in rows if r["effect_median_cm"] is not None]
     if medians:
-        text += (f"The median {'sizes' if quantity == 'size' else 'heights'} run from "
-                 f"{_span(medians)} (the paper's from {_span(paper)}). ")
+        text += (f"The median {'sizes' if quantity == 'size' else 'heights'} run "
+                 f"{span(medians, unit=' cm', start='from')} (the paper's "
+                 f"{span(paper, unit=' cm', start='from')}). ")
         gap = [(r.effect - fk_value(quantity, r.estimate)) * CM for r in held]
-        text += f"The effect lies {min(gap):+.1f} to {max(gap):+.1f} cm from the FK estimate. "
+        text += f"The effect lies {span(gap, '+.1f', ' cm')} from the FK estimate. "
     else:
-        text += f"No mixture lifted a box in any seed (the paper's lifted {_span(paper)}). "
+        text += ("No mixture lifted a box in any seed (the paper's lifted "
+                 f"{span(paper, unit=' cm')}). ")
     if several:
         text += f"{several} motions lift more than one separate run of values. "
     if quantity == "height":
         separations = [r.estimate.box_size * CM for r in result.training]
         text += (f"At the FK grasp instant the motions have closed the palms to "
-                 f"{_span(separations)} apart, against a box {result.scene.width * CM:.1f} cm "
+                 f"{span(separations, unit=' cm')} apart, against a box "
+                 f"{result.scene.width * CM:.1f} cm "
                  "wide: the iCub's shorter arms, driven by the human's angles, close further "
                  "than the box. ")
     reasons = Counter(t.reason for r in result.training for t in r.results.values()
@@ -820,8 +819,8 @@ def map_text(cells) -> str:
             + ", ".join(f"{reason} {n}" for reason, n in reasons.most_common()) + ".")
     if lifted:
         coefficients = sorted({c for c, _ in lifted})
-        text += (f" Lifts occur for c_2 from {coefficients[0]:.1f} to {coefficients[-1]:.1f} "
-                 f"and values from {_span([v * CM for _, v in lifted])}.")
+        text += (f" Lifts occur for c_2 {span(coefficients, start='from')} and values "
+                 f"{span([v * CM for _, v in lifted], unit=' cm', start='from')}.")
     return text
 
 

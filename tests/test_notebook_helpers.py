@@ -96,3 +96,15 @@ def test_a_notebook_that_fails_is_named_and_left_as_it_was(tmp_path):
     with pytest.raises(SystemExit, match=r"(?s)fails.ipynb not executed: .*ZeroDivisionError"):
         main([str(path)])
     assert path.read_text() == stored
+
+
+def test_a_span_never_repeats_one_value_as_a_range():
+    from replication.notebook import span
+
+    assert span([15.1, 3.2, 7.0], unit=" cm") == "3.2 to 15.1 cm"
+    assert span([14.0, 14.04], unit=" cm") == "14.0 cm"  # both ends print alike
+    assert span([3.2, 15.1], unit=" cm", start="from") == "from 3.2 to 15.1 cm"
+    assert span([0.0, 0.0], start="from") == "at 0.0 only"
+    assert span([-0.0, 0.0], "+.1f") == "+0.0"
+    with pytest.raises(ValueError, match="span of no values"):
+        span([])
