@@ -11,6 +11,8 @@ the same on every run.
   scenario's mixture (:func:`mixture_path`).
 - :func:`pose_figure`: a body's pose (its kinematic tree, palms) with the box and its
   stand; :func:`grasp_pose_figure`: the iCub's at a motion's grasp instant.
+- :func:`labelled_space_figure`: chapter 13's labelled space with mixtures and instructed
+  moves; :func:`element_cloud_figure`: chapter 12's motion elements of one leg.
 """
 
 from __future__ import annotations
@@ -169,6 +171,75 @@ def grasp_pose_figure(scene, motion, value, body=None) -> go.Figure:
     k = min(int(np.searchsorted(motion.times, grasp)), len(motion.times) - 1)
     box, centre = scene.placement(value)
     return pose_figure(body, motion.trajectory[k], box, centre, scene.stand(centre))
+
+
+def _scatter(xyz, name, **style):
+    xyz = np.asarray(xyz, dtype=float).reshape(-1, 3)
+    return go.Scatter3d(x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2], name=name, **style)
+
+
+def labelled_space_figure(anchors, labels, groups=None, paths=None,
+                          title="MDS") -> go.Figure:
+    """A labelled 3-D space (chapter 13's): ``anchors`` (name -> (3,)) in black with their
+    ``labels`` (name -> text); ``groups`` (name -> ``(points (n, 3), symbol)``, plotly
+    marker symbols) as markers, one colour each; ``paths`` (name -> ``(K, 3)``) as lines
+    with a marker per step, from the first point to the last (an arrowhead-free quiver)."""
+    missing = sorted(set(anchors) - set(labels))
+    if missing:
+        raise ValueError(f"anchors {missing} have no label")
+    fig = go.Figure(_scatter(list(anchors.values()), "proto symbols", mode="markers+text",
+                             text=[labels[n] for n in anchors], textposition="top center",
+                             marker={"size": 6, "color": "black"}))
+    for k, (name, (points, symbol)) in enumerate((groups or {}).items()):
+        fig.add_trace(_scatter(points, name, mode="markers", marker={
+            "size": 5, "symbol": symbol, "color": COLOURS[k % len(COLOURS)]}))
+    for k, (name, path) in enumerate((paths or {}).items()):
+        colour = COLOURS[(len(groups or {}) + k) % len(COLOURS)]
+        fig.add_trace(_scatter(path, name, mode="lines+markers",
+                               line={"color": colour, "width": 4},
+                               marker={"size": 3, "color": colour}))
+    fig.update_layout(
+        scene={"xaxis_title": f"{title} 1", "yaxis_title": f"{title} 2",
+               "zaxis_title": f"{title} 3", "aspectmode": "data"},
+        legend={"orientation": "h", "y": 1.0, "yanchor": "bottom", "font": {"size": 11}},
+        margin={"l": 0, "r": 0, "t": 90, "b": 0}, height=620, template="plotly_white")
+    return fig
+
+
+def element_cloud_figure(elements, reference, side, selves=(), limit_deg=None,
+                         target=None) -> go.Figure:
+    """Inamura's Fig. 6/7 for one leg (``side`` "l" or "r"), to turn: the ``target``
+    behaviour's motion elements in (hip pitch, knee, ankle pitch) degrees, those of areas A
+    and B marked (:func:`replication.inamura.development_study.areas`), the human's mean
+    ``reference`` motion and the accepted self motions ``selves``. ``limit_deg`` and
+    ``target`` default to the study's knee limit and the stepping."""
+    from replication.inamura import development_study as study
+
+    limit_deg = study.KNEE_LIMIT_DEG if limit_deg is None else limit_deg
+    target = study.STEP if target is None else target
+    if side not in study.LEG_COLUMNS:
+        raise ValueError(f"side must be one of {sorted(study.LEG_COLUMNS)}; got {side!r}")
+    fig = go.Figure()
+    for k, motion in enumerate(selves):
+        fig.add_trace(_scatter(study.leg_points(motion, side), "self (accepted)",
+                               mode="lines", line={"color": COLOURS[1], "width": 1},
+                               opacity=0.4, legendgroup="self", showlegend=k == 0))
+    fig.add_trace(_scatter(study.leg_points(reference, side), "human (mean)", mode="lines",
+                           line={"color": "black", "width": 4}))
+    points = study.leg_points(study.target_elements(elements, target), side)
+    in_a, in_b = study.areas(elements, reference, side, limit_deg, target=target)
+    other = np.setdiff1d(np.arange(len(points)), np.union1d(in_a, in_b))
+    for name, index, colour, symbol in (("elements", other, COLOURS[0], "circle"),
+                                        (f"area A ({len(in_a)})", in_a, COLOURS[2], "diamond"),
+                                        (f"area B ({len(in_b)})", in_b, COLOURS[3], "square")):
+        fig.add_trace(_scatter(points[index], name, mode="markers",
+                               marker={"size": 4, "color": colour, "symbol": symbol}))
+    fig.update_layout(
+        scene={"xaxis_title": f"{side} hip pitch (deg)", "yaxis_title": f"{side} knee (deg)",
+               "zaxis_title": f"{side} ankle pitch (deg)"},
+        legend={"orientation": "h", "y": 1.0, "yanchor": "bottom"},
+        margin={"l": 0, "r": 0, "t": 40, "b": 0}, height=560, template="plotly_white")
+    return fig
 
 
 def _write_js(app, exception):

@@ -79,7 +79,15 @@ def unguarded_names(sources: Sequence[str]) -> list[tuple[int, list[str]]]:
 
 
 def set_style() -> None:
-    """Fix the figure size, resolution and fonts and numpy's print format for every chapter."""
+    """Fix the figure size, resolution and fonts and numpy's print format for every chapter;
+    in a notebook, figures are shown as PNG at twice their pixels (sharp on any screen, the
+    same size on the page)."""
+    from IPython import get_ipython
+
+    if get_ipython() is not None:
+        from matplotlib_inline.backend_inline import set_matplotlib_formats
+
+        set_matplotlib_formats("retina")
     mpl.rcParams.update(
         {
             "figure.figsize": (6.4, 4.0),

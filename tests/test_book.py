@@ -177,3 +177,178 @@ def test_the_book_shows_what_the_stored_notebook_shows(chapter):
     for k, (mine, book) in enumerate(zip(stored.cells, executed.cells, strict=True)):
         if mine.cell_type == "code":
             assert shown(book, rules) == shown(mine, rules), f"{chapter}, cell {k}"
+
+
+# --- The book in a live browser: layout at two widths, a video, a figure that turns ---------
+
+#: Window widths (CSS pixels) the book must fit: a phone and a desktop.
+WIDTHS = (400, 1400)
+#: Page weight limits (bytes): every page with what it loads, and the whole HTML.
+PAGE_LIMIT, BOOK_LIMIT = 8_000_000, 60_000_000
+RESOURCE = re.compile(r'<(?:img|video|script|source)\b[^>]*\bsrc="([^"#?]+)"|'
+                      r'<link\b[^>]*\bhref="([^"#?]+\.css)"')
+
+
+class Browser:
+    """Headless Chromium driven over the DevTools protocol (one page, one websocket)."""
+
+    def __init__(self, chromium, folder):
+        import json
+        import urllib.request
+
+        from websockets.sync.client import connect
+
+        self._json, self._id = json, 0
+        self.process = subprocess.Popen(
+            [chromium, *[f for f in FLAGS if not f.startswith(("--window-size",
+                                                                 "--virtual-time"))],
+             "--remote-debugging-port=0", f"--user-data-dir={folder}", "--mute-audio",
+             "--autoplay-policy=no-user-gesture-required", "about:blank"],
+            stderr=subprocess.PIPE, text=True)
+        for line in self.process.stderr:
+            if line.startswith("DevTools listening on "):
+                port = urlparse(line.split()[-1]).port
+                break
+        else:
+            pytest.fail("Chromium printed no DevTools address")
+        request = urllib.request.Request(f"http://127.0.0.1:{port}/json/new?about:blank",
+                                         method="PUT")
+        with urllib.request.urlopen(request, timeout=30) as response:
+            target = json.load(response)
+        self._connection = connect(target["webSocketDebuggerUrl"], max_size=2**26)
+        self.socket = self._connection.__enter__()
+
+    def send(self, method, **params):
+        self._id += 1
+        self.socket.send(self._json.dumps({"id": self._id, "method": method,
+                                           "params": params}))
+        while True:
+            message = self._json.loads(self.socket.recv(timeout=120))
+            if message.get("id") == self._id:
+                if "error" in message:
+                    raise RuntimeError(f"{method}: {message['error']}")
+                return message.get("result", {})
+
+    def evaluate(self, expression):
+        """The value of a JavaScript ``expression`` (a promise is awaited)."""
+        result = self.send("Runtime.evaluate", expression=expression, awaitPromise=True,
+                           returnByValue=True)
+        if "exceptionDetails" in result:
+            raise RuntimeError(f"{expression[:60]}...: {result['exceptionDetails']}")
+        return result["result"].get("value")
+
+    def open(self, chapter, width, height=900):
+        """Load ``chapter`` in a window ``width`` CSS pixels wide, its scripts run."""
+        self.send("Emulation.setDeviceMetricsOverride", width=width, height=height,
+                  deviceScaleFactor=1, mobile=width < 600)
+        self.send("Page.navigate", url=(HTML / f"{chapter}.html").as_uri())
+        self.evaluate("new Promise(done => { const ready = () => document.readyState === "
+                      "'complete' ? setTimeout(done, 1500) : setTimeout(ready, 100); "
+                      "ready(); })")
+
+    def close(self):
+        self._connection.__exit__(None, None, None)
+        self.process.terminate()
+        self.process.wait(timeout=30)
+
+
+@pytest.fixture(scope="module")
+def browser(tmp_path_factory):
+    chromium = find_chromium()
+    assert (HTML / f"{chapters()[0]}.html").is_file(), "the book is not built: `make book`"
+    driver = Browser(chromium, tmp_path_factory.mktemp("chromium"))
+    yield driver
+    driver.close()
+
+
+#: What sticks out of the page sideways: the page's own width beyond the window, and every
+#: element whose right edge passes the window's (elements inside a box that scrolls aside).
+OVERFLOW = """(() => {
+  const width = window.innerWidth, wide = [];
+  const scrolls = e => { for (let p = e.parentElement; p; p = p.parentElement) {
+    const o = getComputedStyle(p).overflowX;
+    if (o === 'auto' || o === 'scroll' || o === 'hidden') return true; } return false; };
+  for (const e of document.querySelectorAll('.bd-article *')) {
+    const r = e.getBoundingClientRect();
+    if (r.width > 0 && r.right > width + 1 && !scrolls(e))
+      wide.push(e.tagName + '.' + e.className + ' ' + Math.round(r.right));
+  }
+  return {page: document.documentElement.scrollWidth, width, wide: wide.slice(0, 5)};
+})()"""
+
+
+@pytest.mark.parametrize("width", WIDTHS)
+@pytest.mark.parametrize("chapter", chapters())
+def test_nothing_sticks_out_sideways(browser, chapter, width):
+    browser.open(chapter, width)
+    found = browser.evaluate(OVERFLOW)
+    assert found["page"] <= found["width"] and not found["wide"], (
+        f"{chapter} at {width} px: page {found['page']} px wide, wider elements "
+        f"{found['wide']}")
+
+
+def test_the_front_page_shows_the_verdicts_before_any_code(browser):
+    """At both widths the scorecard's table starts within the first two screens, and no
+    code is shown above it (hidden inputs are closed: their code has no box)."""
+    for width in WIDTHS:
+        browser.open(chapters()[0], width)
+        top = browser.evaluate(
+            "(() => { const t = document.querySelector('.bd-article table'); "
+            "const code = [...document.querySelectorAll('.bd-article .cell_input pre')]"
+            ".filter(c => !c.closest('details:not([open])') && c.checkVisibility());"
+            " return [t ? t.getBoundingClientRect().top + window.scrollY : null,"
+            " code.length ? code[0].getBoundingClientRect().top + window.scrollY : null,"
+            " window.innerHeight]; })()")
+        table, code, height = top
+        assert table is not None and table < 2 * height, f"{width} px: the table starts at {table}"
+        assert code is None or code > table, f"{width} px: code at {code} above the table"
+
+
+def test_a_video_plays(browser):
+    browser.open("notebooks/06_box_sizes", 1400)
+    state = browser.evaluate(
+        "(async () => { const v = document.querySelector('video'); if (!v) return null;"
+        " await v.play(); await new Promise(r => setTimeout(r, 1500));"
+        " return {time: v.currentTime, ready: v.readyState, width: v.videoWidth,"
+        " error: v.error && v.error.code}; })()")
+    assert state is not None, "chapter 6 shows no video"
+    assert state["error"] is None and state["ready"] >= 2 and state["time"] > 0, state
+    assert state["width"] > 0
+
+
+def test_a_3d_figure_renders_and_turns(browser):
+    """Chapter 3's proto-symbol space: plotly loaded from _static, a WebGL canvas of the
+    figure's size, and a camera move that the figure takes."""
+    browser.open("notebooks/03_abstraction", 1400)
+    state = browser.evaluate(
+        "(async () => { const gd = document.getElementById('plotly-proto-symbol-space');"
+        " if (!gd || typeof Plotly === 'undefined') return null;"
+        " const canvas = gd.querySelector('canvas'); const before ="
+        " JSON.stringify(gd._fullLayout.scene.camera.eye);"
+        " await Plotly.relayout(gd, {'scene.camera.eye': {x: 0.1, y: 2.4, z: 0.3}});"
+        " return {canvas: canvas ? [canvas.width, canvas.height] : null,"
+        " traces: gd.querySelectorAll('.slider-container, .sliders').length,"
+        " before, after: JSON.stringify(gd._fullLayout.scene.camera.eye)}; })()")
+    assert state is not None, "no plotly figure (or plotly.js did not load)"
+    assert state["canvas"] and min(state["canvas"]) > 100, state
+    assert state["before"] != state["after"]
+
+
+def page_weight(page: Path) -> int:
+    """Bytes of a built page and of every local file it loads (images, videos, scripts,
+    style sheets), each once."""
+    text = page.read_text(encoding="utf-8")
+    files = {page}
+    for match in RESOURCE.finditer(text):
+        src = unquote(match[1] or match[2])
+        if not src.startswith(("http:", "https:", "//", "data:")):
+            files.add((page.parent / src).resolve())
+    return sum(f.stat().st_size for f in files if f.is_file())
+
+
+def test_page_weight():
+    total = sum(f.stat().st_size for f in HTML.rglob("*") if f.is_file())
+    assert total < BOOK_LIMIT, f"the built HTML weighs {total / 1e6:.1f} MB"
+    heavy = {c: page_weight(HTML / f"{c}.html") for c in chapters()}
+    over = {c: f"{w / 1e6:.1f} MB" for c, w in heavy.items() if w > PAGE_LIMIT}
+    assert not over, f"pages over {PAGE_LIMIT / 1e6:.0f} MB: {over}"

@@ -1,6 +1,7 @@
 """Figures the reader can turn (replication.interactive): offline HTML, the slider, poses."""
 
 import re
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -82,8 +83,6 @@ def test_plotly_js_is_written_once_from_the_installed_plotly(tmp_path):
 
 
 def test_the_grasp_pose_is_the_motions_posture_at_its_grasp_instant():
-    from types import SimpleNamespace
-
     from robot.estimate import estimate_grasp
     from robot.scripted import scripted_grasp
 
@@ -98,3 +97,38 @@ def test_the_grasp_pose_is_the_motions_posture_at_its_grasp_instant():
     expected = interactive.pose_figure(body, q[k], Box.of_width(0.16), centre)
     np.testing.assert_array_equal(fig.data[1].x, expected.data[1].x)  # the same palms
     assert fig.data[2].name == "box" and fig.data[3].name == "stand"
+
+
+def test_the_element_cloud_marks_areas_a_and_b_as_the_study_counts_them():
+    from replication.inamura import development_study as study
+
+    columns = study.LEG_COLUMNS["l"]
+    reference = np.zeros((19, 20))
+    reference[:, columns[0]] = np.deg2rad(80.0)
+    reference[:, columns[1]] = np.deg2rad(np.linspace(0.0, -90.0, 19))
+    means = np.zeros((4, 20))
+    means[:, list(columns)] = np.deg2rad([[80, -85, 0], [80, -41, 0], [82, -38, 3],
+                                          [20, -60, 0]])
+    elements = SimpleNamespace(means_=means, tags_=[(study.STEP, k, 0) for k in range(4)])
+    fig = interactive.element_cloud_figure(elements, reference, "l", selves=[reference] * 2)
+    names = [t.name for t in fig.data]
+    assert names == ["self (accepted)"] * 2 + ["human (mean)", "elements", "area A (1)",
+                                               "area B (2)"]
+    assert [t.showlegend for t in fig.data[:2]] == [True, False]
+    np.testing.assert_allclose(fig.data[4].y, [-85.0])  # A: the deep knee
+    np.testing.assert_allclose(sorted(fig.data[5].y), [-41.0, -38.0])
+    with pytest.raises(ValueError, match="side must be one of"):
+        interactive.element_cloud_figure(elements, reference, "x")
+
+
+def test_the_labelled_space_draws_anchors_groups_and_paths():
+    anchors = {"a": np.zeros(3), "b": np.ones(3)}
+    fig = interactive.labelled_space_figure(
+        anchors, {"a": '"grasp a"', "b": '"grasp b"'},
+        groups={"training": (np.zeros((5, 3)), "circle")},
+        paths={"session": np.array([[0, 0, 0], [0.5, 0, 0], [1, 1, 1]])})
+    assert [t.name for t in fig.data] == ["proto symbols", "training", "session"]
+    assert list(fig.data[0].text) == ['"grasp a"', '"grasp b"']
+    assert len(fig.data[2].x) == 3 and fig.data[2].mode == "lines+markers"
+    with pytest.raises(ValueError, match=r"anchors \['b'\] have no label"):
+        interactive.labelled_space_figure(anchors, {"a": "a"})
