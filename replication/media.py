@@ -1,5 +1,6 @@
-"""The book's videos on its pages: written under fixed names into the book's ``_static``
-and embedded with ``<video controls>``.
+"""The book's media on its pages: videos and full tables, written under fixed names into
+the book's ``_static``; a video embedded with ``<video controls>``, a table linked for
+download beside the columns the page shows.
 
 The clips themselves (:class:`replication.videos.Clip`: a name, a caption and MP4 bytes)
 are rendered and cached by :mod:`replication.videos`; this module only writes and shows
@@ -12,9 +13,13 @@ import html
 import re
 from pathlib import Path
 
+from replication.output import write_csv
+
 #: Where the book's videos are written: its ``_static`` (copied into the built HTML).
 VIDEOS = Path(__file__).resolve().parents[1] / "book" / "_static" / "videos"
-#: A clip name: lower-case words of letters and digits joined by "-".
+#: Where the full tables are written.
+TABLES = VIDEOS.parent / "tables"
+#: A clip or table name: lower-case words of letters and digits joined by "-".
 PLAIN = re.compile(r"[a-z0-9]+(-[a-z0-9]+)*")
 
 
@@ -50,3 +55,16 @@ def publish(clips, folder=VIDEOS) -> str:
     return ('<div class="mimesis-videos">'
             + "".join(video_html(f"../_static/videos/{path.name}", clip.caption)
                       for path, clip in zip(paths, clips, strict=True)) + "</div>")
+
+
+def table_file(name: str, rows: list[dict], folder=TABLES) -> str:
+    """Write ``rows`` (dicts with the same keys) whole to ``folder/<name>.csv`` and return
+    the MyST line that offers it for download from a chapter page (a page one folder below
+    the book's root)."""
+    if not PLAIN.fullmatch(name):
+        raise ValueError(f"table name {name!r} is not a plain file name")
+    if not rows:
+        raise ValueError(f"table {name!r} has no rows to write")
+    path = write_csv(Path(folder) / f"{name}.csv", rows)
+    return (f"Every column, {len(rows)} rows: {{download}}`{path.name} "
+            f"<../_static/tables/{path.name}>`.")

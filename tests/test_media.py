@@ -69,3 +69,20 @@ def test_clips_are_written_under_their_names_and_embedded_as_videos(tmp_path):
             media.write_clips([videos.Clip(bad, "", b"")], tmp_path)
     with pytest.raises(ValueError, match="'x' is not a unique"):
         media.write_clips([videos.Clip("x", "", b""), videos.Clip("x", "", b"")], tmp_path)
+
+
+def test_a_full_table_is_written_whole_and_offered_for_download(tmp_path):
+    import csv
+
+    rows = [{"c": 0.2, "lift (cm)": 3.5, "seeds": 5}, {"c": 0.8, "lift (cm)": None, "seeds": 4}]
+    link = media.table_file("size-training", rows, folder=tmp_path)
+    assert link == ("Every column, 2 rows: {download}`size-training.csv "
+                    "<../_static/tables/size-training.csv>`.")
+    with (tmp_path / "size-training.csv").open(newline="") as handle:
+        back = list(csv.DictReader(handle))
+    assert [list(r) for r in back] == [["c", "lift (cm)", "seeds"]] * 2
+    assert back[0]["lift (cm)"] == "3.5" and back[1]["seeds"] == "4"
+    with pytest.raises(ValueError, match="table name 'a b' is not a plain"):
+        media.table_file("a b", rows, folder=tmp_path)
+    with pytest.raises(ValueError, match="table 'empty' has no rows"):
+        media.table_file("empty", [], folder=tmp_path)
