@@ -72,7 +72,7 @@ def state_durations(models, lengths):
         ax.plot([frames.mean()] * 2, [row - 0.3, row + 0.3], "k-", lw=1.5)
     ax.set_yticks(range(len(models)), [_label(n) for n in models])
     ax.invert_yaxis()
-    ax.set_xlabel("frames (one segment per state: its expected duration s_i)")
+    ax.set_xlabel(r"frames (one segment per state: its expected duration $s_i$)")
     ax.grid(axis="y", visible=False)
     fig.tight_layout()
     return fig
@@ -93,7 +93,7 @@ def selection_curves(selections, marked=None):
     candidates = next(iter(selections.values())).candidates
     total.errorbar(candidates, mean, yerr=sem, marker="o", ms=3, capsize=2, color="k")
     for a in (ax, total):
-        a.set_xlabel("number of states N")
+        a.set_xlabel(r"number of states $N$")
         if marked is not None:
             a.axvline(marked, color="0.5", ls=":", lw=1)
     ax.set_ylabel("held-out log-likelihood per frame (nats)")
@@ -116,7 +116,7 @@ def distance_heatmap(distances, labels):
         for j in ticks:
             ax.text(j, i, f"{distances[i, j]:.1f}", ha="center", va="center", fontsize=8,
                     color="w" if distances[i, j] < distances.max() / 2 else "k")
-    fig.colorbar(image, ax=ax, label="DB (Eq. 3)")
+    fig.colorbar(image, ax=ax, label=r"$DB$ (Eq. 3)")
     fig.tight_layout()
     return fig
 
@@ -140,7 +140,7 @@ def proto_symbol_space(space, mixtures=None):
         ax.plot(*np.asarray(located).T, "x-", color=color, lw=0.8, label=f"{name}: locate")
         ax.scatter(*np.asarray(embedded).T, color=color, s=18, depthshade=False,
                    label=f"{name}: embed")
-    ax.set(xlabel="1", ylabel="2", zlabel="3")
+    ax.set(xlabel=r"$y_1$", ylabel=r"$y_2$", zlabel=r"$y_3$")
     if mixtures:
         ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
@@ -161,18 +161,18 @@ def interpolation_panels(models, names, coefficients, joint, joint_name):
     fig, axes = plt.subplots(1, 3, figsize=(11.0, 3.4))
     for i in range(stays.shape[1]):
         axes[0].plot(fine, stays[:, i], color=plt.cm.viridis(i / (stays.shape[1] - 1)), lw=1)
-    axes[0].set(xlabel=f"c ({_label(names[0])})", ylabel="stay time s_i (frames)",
+    axes[0].set(xlabel=f"$c$ ({_label(names[0])})", ylabel=r"stay time $s_i$ (frames)",
                 title="Eq. 6: one line per state")
     for c in coefficients:
         mixed = interpolate(models, [c, 1.0 - c])
         axes[1].plot(np.arange(1, mixed.n_states + 1), np.rad2deg(mixed.means_[:, joint]),
-                     marker="o", ms=3, label=f"c = {c:g}")
-    axes[1].set(xlabel="state i", ylabel=f"mean of {joint_name} (deg)", title="Eq. 10")
+                     marker="o", ms=3, label=f"$c = {c:g}$")
+    axes[1].set(xlabel=r"state $i$", ylabel=f"mean of {joint_name} (deg)", title="Eq. 10")
     axes[1].legend(fontsize=7)
     ratio = [variance_ratio(models, (c, 1.0 - c)) for c in fine]
     axes[2].plot(fine, ratio, color="k")
-    axes[2].set(xlabel=f"c ({_label(names[0])})", ylim=(0, 1.05),
-                ylabel="mixed / linearly mixed variance", title="Eq. 11: c^2 rule")
+    axes[2].set(xlabel=f"$c$ ({_label(names[0])})", ylim=(0, 1.05),
+                ylabel="mixed / linearly mixed variance", title=r"Eq. 11: $c^2$ rule")
     fig.tight_layout()
     return fig
 
@@ -248,7 +248,7 @@ def length_spread(coefficients, lengths, expected, sample_rate_hz, name):
     ax.boxplot(seconds.T, positions=coefficients, widths=0.05, manage_ticks=False)
     ax.plot(coefficients, np.asarray(expected) / sample_rate_hz, "o--", color="C3", ms=4,
             label="sum of mixed stay times")
-    ax.set(xlabel=f"c ({_label(name)})", ylabel="generated duration (s)",
+    ax.set(xlabel=f"$c$ ({_label(name)})", ylabel="generated duration (s)",
            xlim=(coefficients.min() - 0.1, coefficients.max() + 0.1))
     ax.legend(fontsize=8)
     fig.tight_layout()

@@ -110,7 +110,7 @@ def test_length_spread_plots_one_box_per_coefficient_and_the_expected_line():
     fig = figures.length_spread([0.0, 1.0], lengths, [33, 63], 30.0, "small_box")
     (ax,) = fig.axes
     np.testing.assert_allclose(ax.lines[-1].get_ydata(), [1.1, 2.1])
-    assert ax.get_xlabel() == "c (small box)"
+    assert ax.get_xlabel() == "$c$ (small box)"
 
 
 def test_state_durations_draws_a_segment_per_state_and_the_mean_length():
