@@ -240,7 +240,7 @@ class Browser:
     def open(self, chapter, width, height=900):
         """Load ``chapter`` in a window ``width`` CSS pixels wide, its scripts run."""
         self.send("Emulation.setDeviceMetricsOverride", width=width, height=height,
-                  deviceScaleFactor=1, mobile=width < 600)
+                  deviceScaleFactor=1, mobile=False)
         self.send("Page.navigate", url=(HTML / f"{chapter}.html").as_uri())
         self.evaluate("new Promise(done => { const ready = () => document.readyState === "
                       "'complete' ? setTimeout(done, 1500) : setTimeout(ready, 100); "
@@ -263,8 +263,8 @@ def browser(tmp_path_factory):
 
 #: What sticks out of the page sideways: the page's own width beyond the window, and every
 #: element whose right edge passes the window's (elements inside a box that scrolls aside).
-OVERFLOW = """(() => {
-  const width = window.innerWidth, wide = [];
+OVERFLOW = """(width => {
+  const wide = [];
   const scrolls = e => { for (let p = e.parentElement; p; p = p.parentElement) {
     const o = getComputedStyle(p).overflowX;
     if (o === 'auto' || o === 'scroll' || o === 'hidden') return true; } return false; };
@@ -274,14 +274,14 @@ OVERFLOW = """(() => {
       wide.push(e.tagName + '.' + e.className + ' ' + Math.round(r.right));
   }
   return {page: document.documentElement.scrollWidth, width, wide: wide.slice(0, 5)};
-})()"""
+})"""
 
 
 @pytest.mark.parametrize("width", WIDTHS)
 @pytest.mark.parametrize("chapter", chapters())
 def test_nothing_sticks_out_sideways(browser, chapter, width):
     browser.open(chapter, width)
-    found = browser.evaluate(OVERFLOW)
+    found = browser.evaluate(f"{OVERFLOW}({width})")
     assert found["page"] <= found["width"] and not found["wide"], (
         f"{chapter} at {width} px: page {found['page']} px wide, wider elements "
         f"{found['wide']}")
