@@ -33,3 +33,5 @@ sphinx:
     nb_execution_raise_on_error: true   # a failing cell fails the build
     nb_render_markdown_format: myst     # display(Markdown(...)) tables render as tables
     html_show_copyright: false
+    html_copy_source: false             # no second copy of every notebook (the download
+                                        # button is off): the HTML stays well under 60 MB
