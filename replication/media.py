@@ -10,6 +10,7 @@ them, so editing it recomputes nothing.
 from __future__ import annotations
 
 import html
+import os
 import re
 from pathlib import Path
 
@@ -35,7 +36,9 @@ def write_clips(clips, folder=VIDEOS) -> list[Path]:
     paths = []
     for clip in clips:
         path = folder / f"{clip.name}.mp4"
-        path.write_bytes(clip.data)
+        partial = path.with_name(f".{path.name}.{os.getpid()}")
+        partial.write_bytes(clip.data)
+        partial.replace(path)  # whole or not at all, also when two chapters write one clip
         paths.append(path)
     return paths
 
