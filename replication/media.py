@@ -14,6 +14,7 @@ import os
 import re
 from pathlib import Path
 
+from replication.notebook import markdown_table
 from replication.output import write_csv
 
 #: Where the book's videos are written: its ``_static`` (copied into the built HTML).
@@ -71,3 +72,20 @@ def table_file(name: str, rows: list[dict], folder=TABLES) -> str:
     path = write_csv(Path(folder) / f"{name}.csv", rows)
     return (f"Every column, {len(rows)} rows: {{download}}`{path.name} "
             f"<../_static/tables/{path.name}>`.")
+
+
+def narrow_table(name: str, header, rows, keep, decimals=2, folder=TABLES) -> str:
+    """The Markdown table of the columns ``keep`` (names of ``header``) of ``rows``
+    (sequences, one cell per column; floats rounded to ``decimals``, one number or one per
+    column of ``header``), then the line offering every column for download
+    (:func:`table_file`). A ValueError names a kept column not in ``header``."""
+    header = list(header)
+    unknown = [k for k in keep if k not in header]
+    if unknown:
+        raise ValueError(f"columns {unknown} are not in the header {header}")
+    decimals = [decimals] * len(header) if isinstance(decimals, int) else list(decimals)
+    index = [header.index(k) for k in keep]
+    shown = markdown_table(list(keep), [[row[i] for i in index] for row in rows],
+                           decimals=[decimals[i] for i in index])
+    full = table_file(name, [dict(zip(header, row, strict=True)) for row in rows], folder)
+    return f"{shown}\n\n{full}"

@@ -86,3 +86,15 @@ def test_a_full_table_is_written_whole_and_offered_for_download(tmp_path):
         media.table_file("a b", rows, folder=tmp_path)
     with pytest.raises(ValueError, match="table 'empty' has no rows"):
         media.table_file("empty", [], folder=tmp_path)
+
+
+def test_a_narrow_table_shows_the_kept_columns_and_offers_them_all(tmp_path):
+    header = ["a", "b", "c"]
+    text = media.narrow_table("t", header, [(1, 2.345, "x"), (3, 4.0, "y")], ["c", "b"],
+                              decimals=[0, 1, 0], folder=tmp_path)
+    table, link = text.split("\n\n")
+    assert table.splitlines() == ["| c | b |", "|---|---|", "| x | 2.3 |", "| y | 4.0 |"]
+    assert link.startswith("Every column, 2 rows: {download}`t.csv")
+    assert (tmp_path / "t.csv").read_text().splitlines()[0] == "a,b,c"
+    with pytest.raises(ValueError, match=r"columns \['d'\] are not in the header"):
+        media.narrow_table("t", header, [(1, 2, 3)], ["d"], folder=tmp_path)
