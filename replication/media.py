@@ -21,6 +21,9 @@ from replication.output import write_csv
 VIDEOS = Path(__file__).resolve().parents[1] / "book" / "_static" / "videos"
 #: Where the full tables are written.
 TABLES = VIDEOS.parent / "tables"
+#: Decimals of a full table's floats: finer than any page shows, coarser than the last
+#: digits that differ between processors.
+CSV_DECIMALS = 4
 #: A clip or table name: lower-case words of letters and digits joined by "-".
 PLAIN = re.compile(r"[a-z0-9]+(-[a-z0-9]+)*")
 
@@ -62,13 +65,15 @@ def publish(clips, folder=VIDEOS) -> str:
 
 
 def table_file(name: str, rows: list[dict], folder=TABLES) -> str:
-    """Write ``rows`` (dicts with the same keys) whole to ``folder/<name>.csv`` and return
-    the MyST line that offers it for download from a chapter page (a page one folder below
-    the book's root)."""
+    """Write ``rows`` (dicts with the same keys; floats to :data:`CSV_DECIMALS`) whole to
+    ``folder/<name>.csv`` and return the MyST line that offers it for download from a
+    chapter page (a page one folder below the book's root)."""
     if not PLAIN.fullmatch(name):
         raise ValueError(f"table name {name!r} is not a plain file name")
     if not rows:
         raise ValueError(f"table {name!r} has no rows to write")
+    rows = [{k: round(v, CSV_DECIMALS) if isinstance(v, float) else v for k, v in r.items()}
+            for r in rows]
     path = write_csv(Path(folder) / f"{name}.csv", rows)
     return (f"Every column, {len(rows)} rows: {{download}}`{path.name} "
             f"<../_static/tables/{path.name}>`.")

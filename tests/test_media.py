@@ -98,3 +98,8 @@ def test_a_narrow_table_shows_the_kept_columns_and_offers_them_all(tmp_path):
     assert (tmp_path / "t.csv").read_text().splitlines()[0] == "a,b,c"
     with pytest.raises(ValueError, match=r"columns \['d'\] are not in the header"):
         media.narrow_table("t", header, [(1, 2, 3)], ["d"], folder=tmp_path)
+
+
+def test_full_tables_round_floats_to_a_fixed_number_of_decimals(tmp_path):
+    media.table_file("r", [{"x": 1 / 3, "n": 7}], folder=tmp_path)
+    assert (tmp_path / "r.csv").read_text().splitlines() == ["x,n", "0.3333,7"]
