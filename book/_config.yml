@@ -28,7 +28,10 @@ html:
 sphinx:
   extra_extensions:
     - sphinx-mathjax-offline  # MathJax bundled into _static: no CDN, math offline
+    - replication.book.interactive # plotly's JavaScript written once into _static: no CDN
   config:
     nb_execution_raise_on_error: true   # a failing cell fails the build
     nb_render_markdown_format: myst     # display(Markdown(...)) tables render as tables
     html_show_copyright: false
+    html_copy_source: false             # no second copy of every notebook (the download
+                                        # button is off): the HTML stays well under 60 MB

@@ -9,9 +9,11 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 FORBIDDEN = {"mimesis": {"robot", "replication"}, "robot": {"replication"}}
 #: Inside replication/: what each folder may not import. Beyond-the-paper work is built on
-#: Huang's experiments (it mixes his primitives in his scenes), so it may import huang/.
-FOLDERS = {"pipeline": {"huang", "inamura", "beyond"}, "huang": {"inamura", "beyond"},
-           "inamura": {"huang", "beyond"}, "beyond": {"inamura"}}
+#: Huang's experiments (it mixes his primitives in his scenes), so it may import huang/; the
+#: reader's book (front page, videos, figures to turn) shows both papers and may import all.
+FOLDERS = {"pipeline": {"huang", "inamura", "beyond", "book"},
+           "huang": {"inamura", "beyond", "book"}, "inamura": {"huang", "beyond", "book"},
+           "beyond": {"inamura", "book"}, "book": set()}
 
 
 def imported_packages(path):

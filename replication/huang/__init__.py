@@ -12,7 +12,6 @@
   (chapter 3's cross-validation).
 * :mod:`~replication.huang.tables` (rows), :mod:`~replication.huang.claims` (the paper's
   claims judged), :mod:`~replication.huang.prose` (the book's sentences).
-* :mod:`~replication.huang.figures`, :mod:`~replication.huang.learning_figures`,
-  :mod:`~replication.huang.front` (the book's front page).
+* :mod:`~replication.huang.figures`, :mod:`~replication.huang.learning_figures`.
 * :mod:`~replication.huang.reproduce`: ``python -m replication reproduce``.
 """

@@ -79,7 +79,15 @@ def unguarded_names(sources: Sequence[str]) -> list[tuple[int, list[str]]]:
 
 
 def set_style() -> None:
-    """Fix the figure size, resolution and fonts and numpy's print format for every chapter."""
+    """Fix the figure size, resolution and fonts and numpy's print format for every chapter;
+    in a notebook, figures are shown as PNG at twice their pixels (sharp on any screen, the
+    same size on the page)."""
+    from IPython import get_ipython
+
+    if get_ipython() is not None:
+        from matplotlib_inline.backend_inline import set_matplotlib_formats
+
+        set_matplotlib_formats("retina")
     mpl.rcParams.update(
         {
             "figure.figsize": (6.4, 4.0),
@@ -127,6 +135,20 @@ def _cell(value: object, decimals: int) -> str:
     if isinstance(value, Real):
         return f"{round(float(value), decimals) + 0.0:.{decimals}f}"  # + 0.0: no "-0.00"
     return str(value)
+
+
+def span(values, fmt: str = ".1f", unit: str = "", start: str = "") -> str:
+    """The range of ``values`` for prose, each end formatted with ``fmt``, then ``unit``:
+    "3.2 to 15.1 cm", or "14.0 cm" when both ends print alike (never "14.0 to 14.0").
+    With ``start`` ("from"), "from 3.2 to 15.1 cm" and "at 14.0 cm only". A ValueError
+    for no values."""
+    values = [float(v) for v in values]
+    if not values:
+        raise ValueError("span of no values")
+    low, high = (f"{v + 0.0:{fmt}}" for v in (min(values), max(values)))
+    if low == high:
+        return f"at {low}{unit} only" if start else f"{low}{unit}"
+    return f"{start + ' ' if start else ''}{low} to {high}{unit}"
 
 
 def execute_in_place(path: str | Path, timeout: int = 1800) -> None:
