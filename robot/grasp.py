@@ -329,8 +329,10 @@ def failure(reason, violations=()) -> TrialResult:
                        tuple(violations))
 
 
-def scene_for(physics: Physics | None = None, model_name: str = MODEL_NAME) -> GraspScene:
-    """The compiled scene for ``physics`` (default :class:`Physics`), configured for it.
+def scene_for(physics: Physics | None = None, model_name: str = MODEL_NAME,
+              collisions: str = "filtered") -> GraspScene:
+    """The compiled scene for ``physics`` (default :class:`Physics`), configured for it;
+    ``collisions`` as :class:`~robot.scene.GraspScene` takes it.
 
     One scene per process serves every physics with the same
     :meth:`~robot.scene.Physics.structural` part (e.g. all solver variants): each
@@ -340,14 +342,15 @@ def scene_for(physics: Physics | None = None, model_name: str = MODEL_NAME) -> G
     ``physics`` is a :class:`Physics` or None.
     """
     physics = check_physics(physics)
-    scene = _scene(physics.structural(), model_name)
+    scene = _scene(physics.structural(), model_name, collisions)
     scene.configure(physics)
     return scene
 
 
-@lru_cache(maxsize=4)  # the default structure, servo-held joints and compliant wrists
-def _scene(structure, model_name):
-    return GraspScene(model_name, structure)
+#: the default structure, servo-held joints and compliant wrists, filtered and unfiltered
+@lru_cache(maxsize=6)
+def _scene(structure, model_name, collisions):
+    return GraspScene(model_name, structure, collisions=collisions)
 
 
 @cache

@@ -18,6 +18,9 @@ velocity per block of steps and MuJoCo runs the block in C
 (``mj_step(..., nstep)``), which follows a trajectory linearly interpolated
 between the block ends exactly.
 
+Only the geom pairs that can touch are tested for contact (:func:`filter_collisions`;
+``collisions="all"`` builds the unfiltered scene, to compare).
+
 Compiling the robot's meshes costs about a second and about 50 MB, so a
 :class:`GraspScene` is compiled once: :meth:`GraspScene.place` changes the box
 and stand in the compiled model, and :meth:`GraspScene.configure` the solver
@@ -51,8 +54,18 @@ from robot.kinematics import ARM_JOINTS, PALM_FRAMES
 BOX_DEPTH = 0.12
 BOX_HEIGHT = 0.10
 
-#: Contact bit masks: robot geoms collide with the environment, not with each other.
+#: Contact bit masks of the unfiltered scene: robot geoms collide with the environment,
+#: not with each other.
 ROBOT_CONTYPE, ENVIRONMENT_CONTYPE = 2, 1
+#: How :func:`add_environment` filters collisions: "filtered" (:func:`filter_collisions`)
+#: or "all" (every robot geom against floor, stand and box).
+COLLISIONS = ("filtered", "all")
+#: Groups of the filtered scene, one ``contype`` bit each (:func:`filter_collisions`).
+BOX_GROUP, STAND_GROUP, FLOOR_GROUP, REACH_GROUP, ROBOT_GROUP, FOOT_GROUP = 1, 2, 4, 8, 16, 32
+#: Links whose subtrees (elbow link, forearm, wrist, hand) can touch the stand.
+FOREARM_LINKS = ("l_elbow_1", "r_elbow_1")
+#: Links whose geoms (foot mesh, sole) stand on the floor.
+FOOT_LINKS = ("l_ankle_2", "r_ankle_2")
 
 #: MuJoCo's integrators and friction cones, by the lower-case names Physics takes.
 INTEGRATORS = tuple(n[len("mjINT_"):].lower() for n in mujoco.mjtIntegrator.__members__)
@@ -284,15 +297,19 @@ def _set_options(option, physics):
     option.noslip_iterations = physics.noslip_iterations
 
 
-def add_environment(spec: mujoco.MjSpec, physics: Physics | None = None) -> mujoco.MjSpec:
-    """Add floor, stand, free box and a light to ``spec`` in place.
+def add_environment(spec: mujoco.MjSpec, physics: Physics | None = None,
+                    collisions: str = "filtered") -> mujoco.MjSpec:
+    """Add floor, stand, free box and a light to ``spec`` (a :func:`robot_spec`) in place.
 
     The box and stand get placeholder sizes; :meth:`GraspScene.place`
     sets the real ones. The stand is a rectangular pillar (a box geom). The
     box geom has contact priority, so its friction and ``condim`` govern all
-    its contacts.
+    its contacts. ``collisions="filtered"`` then applies :func:`filter_collisions`;
+    ``"all"`` keeps every robot geom colliding with floor, stand and box.
     """
     physics = check_physics(physics)
+    if collisions not in COLLISIONS:
+        raise ValueError(f"collisions must be one of {COLLISIONS}; got {collisions!r}")
     world = spec.worldbody
     env = {"contype": ENVIRONMENT_CONTYPE, "conaffinity": ENVIRONMENT_CONTYPE | ROBOT_CONTYPE}
     world.add_light(name="sun", pos=[0, 0, 3], dir=[0, 0, -1],
@@ -318,6 +335,40 @@ def add_environment(spec: mujoco.MjSpec, physics: Physics | None = None) -> mujo
     world.add_camera(name="side", pos=[-0.9, 1.3, 1.0], xyaxes=[-0.82, -0.57, 0, 0.14, -0.2, 1])
     world.add_camera(name="close", pos=[-0.85, 0.45, 1.05],
                      xyaxes=[-0.62, -0.785, 0, 0.356, -0.281, 0.891])
+    if collisions == "filtered":
+        filter_collisions(spec)
+    return spec
+
+
+def filter_collisions(spec: mujoco.MjSpec) -> mujoco.MjSpec:
+    """Keep only the geom pairs that can touch, in place, with MuJoCo's contype/conaffinity.
+
+    The rule: the box collides with the stand, the floor and every robot geom (hands,
+    forearms, upper arms, torso, legs, head); the stand with the box and the
+    :data:`FOREARM_LINKS` subtrees (elbow link, forearm, wrist, hand); the floor with the
+    box and the :data:`FOOT_LINKS` geoms. Dropped: every other robot geom against stand and
+    floor (the arms against the floor, the upper arms, torso, legs and head against the
+    stand, the legs against the floor). The reason: collision detection is about half of a
+    step, and those pairs never touch in the book's trials, whereas the box was measured
+    touching the torso and the arms, and the feet stand on the floor (they move only with
+    ``Physics(held_joints="servo")``). Robot geoms do not collide with each other, as in
+    the unfiltered scene. ``bench/collision_filter.py`` checks the rule: it simulates every
+    trial of the book in both scenes and compares every bit of the results (README).
+    """
+    def assign(geoms, contype, conaffinity):
+        for geom in geoms:
+            geom.contype, geom.conaffinity = contype, conaffinity
+
+    def subtrees(links):
+        return [g for link in links for g in spec.body(link).find_all(mujoco.mjtObj.mjOBJ_GEOM)]
+
+    assign(spec.worldbody.find_all(mujoco.mjtObj.mjOBJ_GEOM), ROBOT_GROUP, BOX_GROUP)
+    assign(subtrees(FOREARM_LINKS), REACH_GROUP, BOX_GROUP | STAND_GROUP)
+    assign(subtrees(FOOT_LINKS), ROBOT_GROUP | FOOT_GROUP, BOX_GROUP | FLOOR_GROUP)
+    assign([spec.geom("box")], BOX_GROUP,
+           STAND_GROUP | FLOOR_GROUP | REACH_GROUP | ROBOT_GROUP)
+    assign([spec.geom("stand")], STAND_GROUP, BOX_GROUP | REACH_GROUP)
+    assign([spec.geom("floor")], FLOOR_GROUP, BOX_GROUP | FOOT_GROUP)
     return spec
 
 
@@ -339,17 +390,21 @@ class GraspScene:
     category : ndarray (ngeom,)
         Index into :data:`CATEGORIES` of every geom: the hand links, the rest
         of each arm (upper arm and forearm), the rest of the robot, box, stand, floor.
+    collisions : str
+        One of :data:`COLLISIONS`: "filtered" (:func:`filter_collisions`, the default) or
+        "all" (the unfiltered scene, to check that the filter changes nothing).
     """
 
     def __init__(self, model_name: str = MODEL_NAME, physics: Physics | None = None,
-                 posture: dict | None = None):
+                 posture: dict | None = None, collisions: str = "filtered"):
         physics = check_physics(physics)
         self.posture = dict(POSTURE if posture is None else posture)
         structure = physics.structural()
         self.physics = structure
+        self.collisions = collisions
         # The spec is not kept: it holds a second copy of the meshes (about 100 MB).
         self.model = add_environment(robot_spec(model_name, structure, self.posture),
-                                     structure).compile()
+                                     structure, collisions).compile()
         self.data = mujoco.MjData(self.model)
         m = self.model
         name2id = mujoco.mj_name2id
