@@ -50,6 +50,8 @@ import replication.compute as compute
 HERE = Path(__file__).resolve().parent
 GRASP = (compute.ROOT / "robot" / "grasp.py").resolve()
 COLLISIONS = ("filtered", "all")
+#: Chunks of the comparison, each an even spread of the jobs, written as they finish.
+CHUNKS = 10
 
 
 # ------------------------------------------------------------------- comparing results
@@ -303,8 +305,17 @@ def main(argv=None):
     if args.limit:
         picked = np.unique(np.linspace(0, len(jobs) - 1, args.limit).round().astype(int))
     start = time.perf_counter()
-    rows = compute.parallel_map(compare_job, [(int(i), jobs[i]) for i in picked],
-                                desc="both scenes")
+    rows = []
+    picked = np.asarray(picked)
+    for k in range(CHUNKS):  # evenly spread chunks; each chunk's rows appended to .jsonl
+        chunk = picked[k::CHUNKS]
+        done = compute.parallel_map(compare_job, [(int(i), jobs[i]) for i in chunk],
+                                    desc=f"both scenes {k + 1}/{CHUNKS}")
+        rows += done
+        with open(args.out.with_suffix(".partial.jsonl"), "a" if k else "w") as handle:
+            for r in done:
+                handle.write(json.dumps({n: v for n, v in r.items() if n != "result"}) + "\n")
+    rows.sort(key=lambda r: r["index"])
     wall = time.perf_counter() - start
     if args.store and cached is None:
         store(rows, jobs)
