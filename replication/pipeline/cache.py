@@ -276,7 +276,23 @@ def entry_of(function):
     entry.__module__ = _module_name(function)
     entry.__name__ = function.__name__
     entry.__qualname__ = function.__qualname__
-    return joblib.Memory(_cache_dir(), verbose=0).cache(entry, ignore=["compute"])
+    return pinned(joblib.Memory(_cache_dir(), verbose=0).cache(entry, ignore=["compute"]))
+
+
+#: The code joblib records for every entry (its ``func_code.py``), the same in every version
+#: of this module: see :func:`pinned`.
+ENTRY_CODE = ("def entry(code, args, kwargs, compute):  # keyed by code_key\n", None, 1)
+
+
+def pinned(memorized):
+    """``memorized`` (a ``joblib.MemorizedFunc`` of an ``entry``) with joblib's own check of
+    the function's code turned off: joblib empties a function's whole folder when the source
+    it recorded differs from the caller's, and the caller's ``entry`` is this module's, so two
+    versions of this module (two work trees, or an edit) sharing one cache would empty each
+    other's folders. What decides a result is in its key (:func:`code_key`), so every version
+    records the same :data:`ENTRY_CODE` (a private attribute of the pinned joblib)."""
+    memorized._func_code_info = ENTRY_CODE
+    return memorized
 
 
 #: What :func:`read_entry` returns for a result that is not (or no longer) stored.

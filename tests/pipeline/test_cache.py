@@ -368,3 +368,37 @@ def test_a_module_run_as_a_command_shares_its_results_with_importers(tmp_path, m
     monkeypatch.setattr(results_cache, "CACHE_DIR", cache_dir)
     assert h9main.answer(str(log)) == 42
     assert log.read_text() == "computed\n"  # the import read what the command computed
+
+
+def _other_version_of_entry_of(pin):
+    """``entry_of`` as another version of the cache module would build it: the same entry
+    name, but its ``entry`` defined on another line, with other source text."""
+    import joblib
+
+    def entry_of(function):
+        def entry(code, args, kwargs, compute):  # another version's line and text
+            result = compute()
+            return result
+
+        entry.__module__ = results_cache._module_name(function)
+        entry.__name__, entry.__qualname__ = function.__name__, function.__qualname__
+        memorized = joblib.Memory(results_cache._cache_dir(), verbose=0).cache(
+            entry, ignore=["compute"])
+        return results_cache.pinned(memorized) if pin else memorized
+
+    return entry_of
+
+
+@pytest.mark.parametrize("pin", [True, False], ids=["pinned", "joblib's own check"])
+def test_two_versions_of_the_cache_module_keep_each_other_s_entries(cache, monkeypatch, pin):
+    # Two work trees (or an edit of this module) share one cache: joblib empties a function's
+    # folder when the entry's recorded source differs; pinned, the key alone decides.
+    direct = cached()(power)
+    direct(2, 3)
+    assert CALLS == [(2, 3)]
+    with monkeypatch.context() as patch:
+        patch.setattr(results_cache, "entry_of", _other_version_of_entry_of(pin))
+        direct(2, 3)
+    assert CALLS == ([(2, 3)] if pin else [(2, 3), (2, 3)])
+    direct(2, 3)  # and back: this version reads what the other left
+    assert CALLS == ([(2, 3)] if pin else [(2, 3), (2, 3), (2, 3)])
