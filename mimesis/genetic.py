@@ -75,7 +75,7 @@ def memoised_fitness(self_transition, emission, exit=True):
     children equal to a parent, converged individuals (about half of a search's
     chromosomes were seen before, chapter 11's models). Each row of the batched forward
     pass depends on that row alone, so a remembered value equals, bit for bit, what
-    evaluating the chromosome again would give (``tests/test_genetic.py``).
+    evaluating the chromosome again would give (``tests/mimesis/test_genetic.py``).
     """
     known = {}  # ``exit`` is that of population_log_likelihood
 

@@ -24,7 +24,7 @@ which finds everything at the resolution.
 
 Trials are run through ``run_many(jobs) -> results`` (default: in this
 process, one after another), so a caller can pass a parallel or cached map
-(e.g. ``replication.compute.parallel_map``); ``job_at(value)`` gives the
+(e.g. ``replication.pipeline.parallel.parallel_map``); ``job_at(value)`` gives the
 arguments of :func:`robot.grasp.trial` for a grid value. Which trials run does
 not depend on ``run_many``. :func:`success_sets` runs many searches round by
 round together, so that each call of ``run_many`` holds many trials.

@@ -214,7 +214,7 @@ class TrialSettings:
       is still above where it started. That argument alone would allow up to
       about 27 deg; 15 deg is a round value below it, not derived. It is close
       to what the scripted nominal grasp reaches (14.5 deg in the hold,
-      ``tests/test_grasp.py``): a limit 4 % lower fails that grasp, so verdicts
+      ``tests/robot/test_grasp.py``): a limit 4 % lower fails that grasp, so verdicts
       near the limit are fragile and the +-50 % threshold study matters most here.
     - ``max_turn`` = 15 deg (restated test): the same 15 deg, now of the box relative to
       the palms from lift-off. A box firmly held turns with the hands (the paper's does,

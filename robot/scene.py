@@ -25,7 +25,7 @@ Compiling the robot's meshes costs about a second and about 50 MB, so a
 :class:`GraspScene` is compiled once: :meth:`GraspScene.place` changes the box
 and stand in the compiled model, and :meth:`GraspScene.configure` the solver
 settings and arm damping (:data:`RUNTIME_FIELDS`) of a :class:`Physics`, so the
-robustness study's solver variants share one model; ``tests/test_scene.py``
+robustness study's solver variants share one model; ``tests/robot/test_scene.py``
 checks both against a fresh compile.
 """
 
@@ -76,7 +76,7 @@ HELD_JOINTS = ("weld", "servo", "compliant wrists")
 #: The compliant wrists' stiffness rule (:class:`Physics`): a reference squeeze, N (the
 #: nominal scripted grasp's mean squeeze in its hold, 7.8 N under rigid wrists when this
 #: was written, rounded), acting at the palm point, whose distance from the wrist pitch
-#: axis is WRIST_LEVER metres (the largest of the three wrist axes; ``tests/test_scene.py``
+#: axis is WRIST_LEVER metres (the largest of the three wrist axes; ``tests/robot/test_scene.py``
 #: measures it on the model), turns the wrist by WRIST_DEFLECTION radians.
 WRIST_SQUEEZE = 8.0
 WRIST_LEVER = 0.0866
@@ -88,7 +88,7 @@ WRIST_STIFFNESS = WRIST_SQUEEZE * WRIST_LEVER / WRIST_DEFLECTION
 WRIST_DAMPING = 1.0
 
 #: Fields of :class:`Physics` that :meth:`GraspScene.configure` sets on a compiled model:
-#: physics that differ only in these share one compiled scene (``tests/test_scene.py``
+#: physics that differ only in these share one compiled scene (``tests/robot/test_scene.py``
 #: checks the configured model against a fresh compile).
 RUNTIME_FIELDS = ("timestep", "integrator", "cone", "noslip_iterations", "arm_damping")
 
@@ -474,7 +474,7 @@ class GraspScene:
         kg, ``centre`` (3,) metres in the floor frame; the stand's top is
         ``stand_top`` (depth x, width y) metres, its axis at ``stand_position``
         (x, y) metres, and it reaches from the floor to the box's bottom face.
-        The model then equals a fresh compile of that scene (``tests/test_scene.py``)
+        The model then equals a fresh compile of that scene (``tests/robot/test_scene.py``)
         except in the layout of the world body's bounding-volume tree (its boxes
         are refitted) and in the statistics only the viewer uses (``meansize``,
         ``extent``, ``center``).

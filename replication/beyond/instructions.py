@@ -393,7 +393,7 @@ def write_results(out_dir=RESULTS_DIR) -> list[Path]:
     """Run both sessions and the four-way grids; write ``instructions.csv`` and ``four_way.csv``.
 
     ``out_dir`` is checked before any computing; both files are written whole or
-    not at all (:func:`replication.output.write_results`).
+    not at all (:func:`replication.pipeline.output.write_results`).
     """
     out_dir = check_out_dir(out_dir)
     sessions = run_sessions()

@@ -90,10 +90,10 @@ def paper_claims(result: ScenarioResult, robust, controls=None, tests=TESTS) -> 
     """The paper's claims about one scenario, under each success test, with our counts.
 
     ``robust`` is :func:`replication.huang.robustness.robustness` of the same scenario and
-    ``controls`` its :func:`replication.controls.controls` (None: not gated); ``tests`` the
+    ``controls`` its :func:`replication.huang.controls.controls` (None: not gated); ``tests`` the
     success tests to judge under (default both of :data:`~robot.grasp.TESTS`). A claim
     that needs MuJoCo is "not testable" under a test whose positive controls fail in the
-    tables' scene (:func:`replication.controls.gate`), naming them; otherwise
+    tables' scene (:func:`replication.huang.controls.gate`), naming them; otherwise
     :func:`verdict` decides. The tables' own test judges the trials as run; the other
     re-judges their records (:func:`~replication.huang.thresholds.rejudged`); the
     robustness re-runs keep no records, so their rows are under the tables' test only.

@@ -259,7 +259,7 @@ def lift_profiles(curves, title):
     """Palm-midpoint height and palm separation against time, grasp instants marked.
 
     ``curves`` maps a source to a list of ``(times (T,) s, height (T,) m,
-    separation (T,) m, grasp_index)`` (:func:`replication.lift.profiles`): the
+    separation (T,) m, grasp_index)`` (:func:`replication.huang.lift.profiles`): the
     ``"recordings"`` in grey, the other sources in colour, one dot where each stops
     closing. Two axes, in cm.
     """

@@ -89,7 +89,7 @@ def scene_verdict_text(scenario_name, cells, arrivals) -> str:
     top decides (the scene's failures), those no top rescues, and the primary run's failures
     that the one-palm push explains.
 
-    ``cells`` are :func:`~replication.scene_sensitivity.scene_sensitivity`'s, ``arrivals``
+    ``cells`` are :func:`~replication.huang.scene_sensitivity.scene_sensitivity`'s, ``arrivals``
     :func:`arrival_rows` of the scenario's primary run.
     """
     counts = sensitivity_counts(cells, scenario_name)
@@ -278,7 +278,7 @@ def _counts_text(trials, scene, physics, test) -> str:
 def factors_text(controls_by_scenario, lift_summary_rows) -> str:
     """Chapter 8's closing paragraph: how much each factor explains, from the positive
     controls (``{scenario: controls}``) and the generated lift
-    (:func:`replication.lift.lift_summary`), computed."""
+    (:func:`replication.huang.lift.lift_summary`), computed."""
     old, new = TRIAL_SETTINGS.test, "restated"
     text = ("**The success test.** Restating the test from the paper's words changes the "
             "controls in the tables' scene from "

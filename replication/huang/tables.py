@@ -1,10 +1,11 @@
 """Tables I-IV and their companions as rows: our values beside the paper's, for book and CSV.
 
 Each function turns what :mod:`replication.huang.experiment` computes into the rows
-of one table; the notebooks show those rows as Markdown and :func:`replication.output.write_csv`
-writes the same rows to ``data/results/``. Lengths are in centimetres, as in the
-paper. Over seeds, a training row gives the median and range of the effect, a
-testing row the number of seeds whose motion lifted the target box.
+of one table; the notebooks show those rows as Markdown and
+:func:`replication.pipeline.output.write_csv` writes the same rows to ``data/results/``.
+Lengths are in centimetres, as in the paper. Over seeds, a training row gives the median
+and range of the effect, a testing row the number of seeds whose motion lifted the target
+box.
 """
 
 from __future__ import annotations
@@ -148,7 +149,7 @@ def testing_rows(result: ScenarioResult) -> list[dict]:
 def paper_self_check(scenario_name: str) -> list[dict]:
     """The paper checked against itself: its testing table recomputed from its training table.
 
-    The paper's own line (:func:`~replication.paper.paper_effect`) inverted at its
+    The paper's own line (:func:`~replication.huang.paper.paper_effect`) inverted at its
     printed targets gives coefficients, beside the coefficients the paper printed.
     """
     scenario = SCENARIOS[scenario_name]
@@ -221,7 +222,7 @@ def map_rows(success_map, quantity) -> list[dict]:
 def sensitivity_rows(cells, scenario_name) -> list[dict]:
     """``scene_sensitivity.csv``: one row per stand top and map cell (cm), with the outcome.
 
-    ``cells`` are :func:`replication.scene_sensitivity.scene_sensitivity`'s tuples.
+    ``cells`` are :func:`replication.huang.scene_sensitivity.scene_sensitivity`'s tuples.
     """
     return [{"scenario": scenario_name, "stand_top_cm": round(top * CM, 2),
              "coefficient": round(float(c), 3), "value_cm": _cm(value),

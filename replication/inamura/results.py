@@ -84,7 +84,7 @@ def write(out_dir=RESULTS_DIR):
     """Compute every result and write it under ``out_dir``; returns the paths.
 
     The folder is checked before computing, and the files are written as one set
-    (:func:`replication.output.write_results`): a failure leaves the previous
+    (:func:`replication.pipeline.output.write_results`): a failure leaves the previous
     files as they were.
     """
     out_dir = check_out_dir(out_dir)

@@ -64,7 +64,7 @@ def test_key_times_give_four_panels_ending_after_the_hold(motion):
 
 
 def test_the_books_keyframes_come_from_the_results_cache(motion, tmp_path, monkeypatch):
-    """replication.learning_figures.keyframes renders once; later calls read the pictures."""
+    """replication.huang.learning_figures.keyframes renders once; later calls read the pictures."""
     import robot.render
     from replication.huang.learning_figures import keyframes
     from replication.pipeline import cache
