@@ -18,7 +18,7 @@ from replication.pipeline.notebook import markdown_table
 from replication.pipeline.output import write_csv
 
 #: Where the book's videos are written: its ``_static`` (copied into the built HTML).
-VIDEOS = Path(__file__).resolve().parents[1] / "book" / "_static" / "videos"
+VIDEOS = Path(__file__).resolve().parents[2] / "book" / "_static" / "videos"
 #: Where the full tables are written.
 TABLES = VIDEOS.parent / "tables"
 #: Decimals of a full table's floats: finer than any page shows, coarser than the last

@@ -1,6 +1,7 @@
 """The book's videos: which trials are shown (replication.book.videos), names, files and HTML
 (replication.book.media)."""
 
+from pathlib import Path
 from types import SimpleNamespace
 
 import imageio.v3 as iio
@@ -103,3 +104,10 @@ def test_a_narrow_table_shows_the_kept_columns_and_offers_them_all(tmp_path):
 def test_full_tables_round_floats_to_a_fixed_number_of_decimals(tmp_path):
     media.table_file("r", [{"x": 1 / 3, "n": 7}], folder=tmp_path)
     assert (tmp_path / "r.csv").read_text().splitlines() == ["x,n", "0.3333,7"]
+
+
+def test_the_clips_go_into_the_book_s_static_folder():
+    # The path the embedded HTML points at ("../_static/videos/..." from a chapter).
+    root = Path(__file__).resolve().parents[2]
+    assert media.VIDEOS == root / "book" / "_static" / "videos"
+    assert (root / "book" / "_config.yml").is_file()
