@@ -9,21 +9,22 @@ from robot.whole_body import SAMPLE_RATE_HZ, WHOLE_BODY_JOINTS
 
 
 def behaviour_joints(data, joints=("r_shoulder_yaw", "l_hip_pitch", "l_knee", "r_knee")):
-    """Every repetition of every behaviour for a few joints (deg against s): one panel each."""
-    fig, axes = plt.subplots(len(joints), len(data), figsize=(2.2 * len(data), 1.6 * len(joints)),
-                             sharex=True, sharey="row", squeeze=False)
-    for col, (behaviour, sequences) in enumerate(data.items()):
-        for row, joint in enumerate(joints):
+    """Every repetition of every behaviour for a few joints (deg against s): one row per
+    behaviour, one column per joint, so that a joint's use compares down its column."""
+    fig, axes = plt.subplots(len(data), len(joints), figsize=(9, 1.15 * len(data) + 0.6),
+                             sharex=True, sharey="col", squeeze=False)
+    for row, (behaviour, sequences) in enumerate(data.items()):
+        for col, joint in enumerate(joints):
             ax = axes[row, col]
             j = WHOLE_BODY_JOINTS.index(joint)
             for s in sequences:
-                ax.plot(np.arange(len(s)) / SAMPLE_RATE_HZ, np.rad2deg(s[:, j]), lw=0.7)
+                ax.plot(np.arange(len(s)) / SAMPLE_RATE_HZ, np.rad2deg(s[:, j]), lw=0.7,
+                        color=f"C{row}")
             if row == 0:
-                ax.set_title(behaviour, fontsize=9)
-            if col == 0:
-                ax.set_ylabel(f"{joint}\n(deg)", fontsize=8)
+                ax.set_title(f"{joint} (deg)", fontsize=10)
+        axes[row, 0].set_ylabel(behaviour, fontsize=10)
     for ax in axes[-1]:
-        ax.set_xlabel("time (s)", fontsize=8)
+        ax.set_xlabel("time (s)")
     fig.tight_layout()
     return fig
 
