@@ -158,10 +158,14 @@ def training_text(result: ScenarioResult) -> str:
     text = (f"{len(held)} of {len(result.training)} training runs (mixture x seed) lifted a "
             f"box; {lifted_everywhere} of {len(rows)} mixtures did in every seed. ")
     medians = [r["effect_median_cm"] for r in rows if r["effect_median_cm"] is not None]
+    noun = "size" if quantity == "size" else "height"
+    if len(medians) == 1:
+        text += (f"Only one mixture lifted a box; its median {noun} is {medians[0]:.1f} cm "
+                 f"(the paper's {noun}s run {span(paper, unit=' cm', start='from')}). ")
+    elif medians:
+        text += (f"The median {noun}s run {span(medians, unit=' cm', start='from')} (the "
+                 f"paper's {span(paper, unit=' cm', start='from')}). ")
     if medians:
-        text += (f"The median {'sizes' if quantity == 'size' else 'heights'} run "
-                 f"{span(medians, unit=' cm', start='from')} (the paper's "
-                 f"{span(paper, unit=' cm', start='from')}). ")
         gap = [(r.effect - fk_value(quantity, r.estimate)) * CM for r in held]
         text += f"The effect lies {span(gap, '+.1f', ' cm')} from the FK estimate. "
     else:

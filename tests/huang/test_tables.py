@@ -309,3 +309,16 @@ def test_support_rows_summarise_the_lifted_trials_and_skip_the_others():
     none = tb.support_rows(SimpleNamespace(scenario=SCENARIOS["size"], training=(),
                                            testing=()))
     assert pr.support_text(none) == "No trial lifted a box."
+
+
+def test_one_lifting_mixture_is_said_as_one_value_not_as_a_range():
+    training = tuple(make_training_run(c2, 0, 0.15 if c2 == 1.0 else None, 0.1)
+                     for c2 in (1.0, 0.8, 0.5, 0.2, 0.0))
+    for run in training:
+        run.results = {0.1: outcome("lifted" if run.effect else "knocked off")}
+    result = SimpleNamespace(scenario=SCENARIOS["size"], seeds=(0,), training=training,
+                             testing=(), effect=None)
+    text = pr.training_text(result)
+    assert "Only one mixture lifted a box; its median size is 15.0 cm (the paper's sizes " \
+           "run from 25.0 to 43.0 cm)." in text
+    assert " to 15.0" not in text and "only (" not in text
