@@ -106,6 +106,13 @@ def key_times(estimate: GraspEstimate, times, settings: TrialSettings | None = N
     return [t0, (t0 + grasp) / 2, grasp, float(times[-1]) + settings.hold_time]
 
 
+def frame_times(times, fps: float, settings: TrialSettings | None = None) -> np.ndarray:
+    """Instants (seconds) every ``1 / fps`` from ``times[0]`` to the end of the final hold."""
+    settings = settings or TrialSettings()
+    times = np.asarray(times, dtype=float)
+    return times[0] + np.arange(0.0, times[-1] - times[0] + settings.hold_time, 1.0 / fps)
+
+
 def render_keyframes(trajectory, times, box: Box, centre, at_times, width=640, height=480,
                      camera="front", settings: TrialSettings | None = None,
                      stand: Stand | None = None) -> list[np.ndarray]:
@@ -122,9 +129,7 @@ def render_keyframes(trajectory, times, box: Box, centre, at_times, width=640, h
 def write_animation(path, trajectory, times, box: Box, centre, fps=10, width=320, height=240,
                     camera="front", settings: TrialSettings | None = None):
     """Write a GIF of a trial at ``fps`` frames per second; returns the trial's result."""
-    settings = settings or TrialSettings()
-    end = float(times[-1] - times[0]) + settings.hold_time
-    at = times[0] + np.arange(0.0, end, 1.0 / fps)
-    frames, result = _record(trajectory, times, box, centre, at, camera, width, height, settings)
+    frames, result = _record(trajectory, times, box, centre, frame_times(times, fps, settings),
+                             camera, width, height, settings)
     iio.imwrite(path, np.stack(frames), duration=1000.0 / fps, loop=0)
     return result

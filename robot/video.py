@@ -16,7 +16,7 @@ import imageio.v3 as iio
 import numpy as np
 
 from robot.grasp import Box, Stand, TrialSettings
-from robot.render import render_keyframes
+from robot.render import frame_times, render_keyframes
 
 #: x264's constant rate factor: 23 is its default; higher is smaller and blurrier.
 CRF = 28
@@ -49,13 +49,6 @@ def encode_mp4(frames, fps: float) -> bytes:
                     pixelformat="yuv420p", macro_block_size=1, ffmpeg_log_level="error",
                     ffmpeg_params=["-crf", str(CRF), *EXACT])
         return path.read_bytes()
-
-
-def frame_times(times, fps: float, settings: TrialSettings | None = None) -> np.ndarray:
-    """Instants (seconds) every ``1 / fps`` from ``times[0]`` to the end of the final hold."""
-    settings = settings or TrialSettings()
-    times = np.asarray(times, dtype=float)
-    return times[0] + np.arange(0.0, times[-1] - times[0] + settings.hold_time, 1.0 / fps)
 
 
 def trial_frames(trajectory, times, box: Box, centre, *, stand: Stand | None = None,

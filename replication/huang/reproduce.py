@@ -115,8 +115,9 @@ def results_set(renders=True, seeds=GENERATION_SEEDS, ungated=False) -> dict[str
     a scenario's fail and not ``ungated``, before any table is computed.
     """
     checked = {name: controls(name) for name in SCENARIOS}
-    if gate_failures(checked) and not ungated:
-        raise ControlsFailed(gate_failures(checked))
+    failures = gate_failures(checked)
+    if failures and not ungated:
+        raise ControlsFailed(failures)
     matplotlib.use("Agg")
     report = gate_report(checked, ungated)
     writers = {"gate.txt": lambda path: path.write_text(report)}

@@ -6,8 +6,9 @@ import pytest
 
 from robot.grasp import Box, TrialSettings
 from robot.icub import load_icub
+from robot.render import frame_times
 from robot.scripted import scripted_grasp
-from robot.video import encode_mp4, frame_times, trial_frames
+from robot.video import encode_mp4, trial_frames
 
 CENTRE = np.array([-0.28, 0.0, 0.65])
 
