@@ -10,7 +10,11 @@ returns a :class:`TrialRecord` of samples (box pose, palm positions, contact
 forces between the hands, arms, body, box, stand and floor); :func:`judge`
 decides the outcome from the record and the thresholds of
 :class:`TrialSettings`, so a threshold can be moved and every recorded trial
-re-judged without simulating again. :func:`run_trial` does both.
+re-judged without simulating again. :func:`run_trial` does both, and keeps with
+its result the record's :class:`TrialFeatures` (:func:`features`): the per-sample
+series that the tests, :mod:`robot.palm_arrival` and :mod:`robot.support` read, a
+fifth of the record's size (the palm frames, palm points and box frames are
+reduced to the slip, turn and tilt they give).
 
 Execution: the arms start at rest in the trajectory's first posture; their
 servos follow the trajectory linearly interpolated; after its last frame the
@@ -291,6 +295,38 @@ class TrialRecord:
 
 
 @dataclass(frozen=True)
+class TrialFeatures:
+    """What :func:`judge` reads of a :class:`TrialRecord`, ``n`` samples (:func:`features`).
+
+    Every series is computed sample by sample as :func:`judge` computed it from the
+    record, so a test judged on the features gives the record's verdict and measures bit
+    for bit. The grip and lift-off depend on contacts only, not on a threshold, so the
+    palm travel and the box's turn are kept from those samples on.
+    """
+
+    box: Box
+    trajectory_end: float  #: s from the first frame: the hold starts here
+    planned_end: float  #: s, trajectory_end + hold_time
+    stopped: str | None  #: as :attr:`TrialRecord.stopped`
+    penetrates: bool  #: the robot overlapped the box in the first posture
+    violations: tuple[LimitViolation, ...]  #: joint-limit excursions of the trajectory
+    grip: int | None  #: :func:`grip_index`
+    liftoff: int | None  #: first sample from the grip on without box-stand contact
+    times: np.ndarray = field(repr=False)  #: (n,) s from the first frame
+    rise: np.ndarray = field(repr=False)  #: (n,) m, box centre height above its start
+    shift: np.ndarray = field(repr=False)  #: (n,) m, box centre's horizontal move from its start
+    tilt: np.ndarray = field(repr=False)  #: (n,) rad, the box's axis from the world vertical
+    force: np.ndarray = field(repr=False)  #: (n, len(FORCE_PAIRS)) N, normal forces
+    grip_travel: np.ndarray = field(repr=False)  #: (n - grip,) m, palm travel from the grip
+    travel: np.ndarray = field(repr=False)  #: (n - liftoff,) m, palm travel from lift-off
+    turned: np.ndarray = field(repr=False)  #: (n - liftoff,) rad, box turn in the palms
+
+    def pair(self, a, b) -> np.ndarray:
+        """The ``(n,)`` normal force (N) between categories ``a`` and ``b``."""
+        return self.force[:, _COLUMN[(a, b)] if (a, b) in _COLUMN else _COLUMN[(b, a)]]
+
+
+@dataclass(frozen=True)
 class TrialResult:
     """The outcome of one trial, as :func:`judge` decided it from ``record``.
 
@@ -312,7 +348,7 @@ class TrialResult:
     hand_stand: bool  #: a hand link touched the stand
     arm_stand: bool  #: a forearm or upper arm touched the stand
     violations: tuple[LimitViolation, ...] = ()  #: joint-limit excursions (when clipped)
-    record: TrialRecord | None = field(default=None, repr=False)
+    record: TrialFeatures | None = field(default=None, repr=False)  #: what was judged
 
 
 def _settings(settings) -> TrialSettings:
@@ -573,9 +609,45 @@ def _first(exceeds: np.ndarray) -> float:
     return float(hits[0]) if len(hits) else np.inf
 
 
-def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialResult:
+def features(record: TrialRecord) -> TrialFeatures:
+    """The :class:`TrialFeatures` of ``record``: what every test reads of it."""
+    check_type("record", record, TrialRecord)
+    on_stand = record.pair("box", "stand") > 0
+    grip = grip_index(record)
+    liftoff = None
+    empty = np.zeros(0)
+    grip_travel = travel = turned = empty
+    if grip is not None:
+        grip_travel = _palm_travel(record, grip)
+        off = np.flatnonzero(~on_stand[grip:])
+        if len(off):
+            liftoff = grip + int(off[0])
+            travel, turned = _palm_travel(record, liftoff), _turn(record, liftoff)
+    return TrialFeatures(
+        box=record.box, trajectory_end=record.trajectory_end, planned_end=record.planned_end,
+        stopped=record.stopped, penetrates=record.penetrates, violations=record.violations,
+        grip=grip, liftoff=liftoff, times=record.times,
+        rise=record.box_position[:, 2] - record.start[2],
+        shift=np.linalg.norm(record.box_position[:, :2] - record.start[:2], axis=1),
+        tilt=np.arccos(np.clip(record.box_rotation[:, 2, 2], -1, 1)),
+        force=record.force, grip_travel=grip_travel, travel=travel, turned=turned)
+
+
+def as_features(record) -> TrialFeatures:
+    """``record``'s :class:`TrialFeatures` (a :class:`TrialRecord` is reduced by
+    :func:`features`); ``TypeError`` naming anything else."""
+    if isinstance(record, TrialRecord):
+        return features(record)
+    if not isinstance(record, TrialFeatures):
+        raise TypeError(f"record must be a robot.grasp.TrialRecord or TrialFeatures; got "
+                        f"{type(record).__name__} {record!r:.80}")
+    return record
+
+
+def judge(record, settings: TrialSettings | None = None) -> TrialResult:
     """Decide a recorded trial's outcome with ``settings``' test and thresholds (module
-    docstring).
+    docstring), from a :class:`TrialRecord` or its :class:`TrialFeatures`; the result
+    keeps the features.
 
     ``test``, ``min_lift``, ``max_slip``, ``max_turn``, ``max_tilt``, ``min_hold`` and
     ``knock_distance`` can be re-judged from the same record, for any value, except
@@ -583,10 +655,10 @@ def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialRe
     early fails for every value: a box on the floor cannot be raised above its start, and
     an unstable one has no physics to judge. ``physics``, ``hold_time``,
     ``max_box_speed``, ``record_every`` and ``clip`` act in :func:`simulate` and are
-    ignored here. Raises ``TypeError`` unless ``record`` is a :class:`TrialRecord` and
-    ``settings`` a :class:`TrialSettings` or None.
+    ignored here. Raises ``TypeError`` unless ``record`` is a :class:`TrialRecord` or
+    :class:`TrialFeatures` and ``settings`` a :class:`TrialSettings` or None.
     """
-    check_type("record", record, TrialRecord)
+    record = as_features(record)
     s = _settings(settings)
     hold_length = record.planned_end - record.trajectory_end
     if s.min_hold > hold_length + 1e-9:
@@ -598,7 +670,7 @@ def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialRe
         return TrialResult(False, reason, nan, nan, nan, nan, nan, 0.0, 0.0, False, False,
                            record.violations, record)
     f = record.pair
-    rise = record.box_position[:, 2] - record.start[2]
+    rise = record.rise
     in_palms = (f("box", "left hand") > 0) & (f("box", "right hand") > 0)
     touched = sum(f("box", c) for c in _ROBOT) > 0
     on_stand = f("box", "stand") > 0
@@ -613,17 +685,13 @@ def judge(record: TrialRecord, settings: TrialSettings | None = None) -> TrialRe
     lift = float(rise[final].min()) if final.any() else nan
     kept = bool(final.any() and held_raised[final].all())
 
-    grip = grip_index(record)
+    grip, liftoff = record.grip, record.liftoff
+    travel, turned = record.travel, record.turned
     grip_slip = tilt = slip = turn = nan
-    liftoff = None
-    travel = turned = None
     if grip is not None:
-        grip_slip = float(_palm_travel(record, grip).max())
-        tilt = float(np.arccos(np.clip(record.box_rotation[grip:, 2, 2], -1, 1)).max())
-        off = np.flatnonzero(~on_stand[grip:])
-        if len(off):
-            liftoff = grip + int(off[0])
-            travel, turned = _palm_travel(record, liftoff), _turn(record, liftoff)
+        grip_slip = float(record.grip_travel.max())
+        tilt = float(record.tilt[grip:].max())
+        if liftoff is not None:
             slip, turn = float(travel.max()), float(turned.max())
 
     if s.test == "restated":

@@ -1,6 +1,7 @@
 """When each palm first reaches the box, and how far the box moved before the second did.
 
-A per-trial diagnostic of a recorded grasp trial (:class:`robot.grasp.TrialRecord`):
+A per-trial diagnostic of a recorded grasp trial (:class:`robot.grasp.TrialRecord`, or the
+:class:`~robot.grasp.TrialFeatures` a trial's result keeps):
 a box pushed by one palm before the other arrives can be shoved off a narrow stand
 before it is ever squeezed. :func:`palm_arrival` measures that from the samples the
 record keeps (no new simulation); it judges nothing.
@@ -13,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robot.checks import check_number
-from robot.grasp import TrialRecord
+from robot.grasp import TrialFeatures, TrialRecord, as_features
 
 
 @dataclass(frozen=True)
@@ -46,8 +47,9 @@ def _first(times, touching) -> float:
     return float(times[hits[0]]) if len(hits) else float("nan")
 
 
-def palm_arrival(record: TrialRecord, knock_distance: float) -> PalmArrival:
+def palm_arrival(record: TrialRecord | TrialFeatures, knock_distance: float) -> PalmArrival:
     """The :class:`PalmArrival` of ``record``; ``knock_distance`` metres decides ``pushed``."""
+    record = as_features(record)
     check_number("knock_distance", knock_distance, above=0, scalar_arrays=True,
                  expected="a positive number of metres")
     times = record.times
@@ -57,7 +59,6 @@ def palm_arrival(record: TrialRecord, knock_distance: float) -> PalmArrival:
         return PalmArrival(left, right, float("nan"), float("nan"), False)
     second = max(left, right)  # nan if one palm never arrived
     before = times < second if np.isfinite(second) else np.ones(len(times), dtype=bool)
-    horizontal = np.linalg.norm(record.box_position[:, :2] - record.start[:2], axis=1)
-    moved = float(horizontal[before].max()) if before.any() else 0.0
+    moved = float(record.shift[before].max()) if before.any() else 0.0
     return PalmArrival(left, right, float(abs(left - right)), moved,
                        bool(moved > knock_distance))

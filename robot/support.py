@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from robot.checks import check_number
-from robot.grasp import TrialRecord, final_hold
+from robot.grasp import TrialFeatures, TrialRecord, as_features, final_hold
 
 #: m / s^2: MuJoCo's default gravity, which :mod:`robot.scene` keeps.
 GRAVITY = 9.81
@@ -43,12 +43,13 @@ class Support:
     samples: int
 
 
-def support(record: TrialRecord, min_hold: float) -> Support:
+def support(record: TrialRecord | TrialFeatures, min_hold: float) -> Support:
     """The :class:`Support` of ``record`` over its final ``min_hold`` seconds.
 
     The hold is :func:`robot.grasp.final_hold`, the samples the success test judges the
     lift on; none if the trial stopped early. ``min_hold`` seconds must be positive.
     """
+    record = as_features(record)
     check_number("min_hold", min_hold, above=0, scalar_arrays=True)
     final = final_hold(record, min_hold)
     if not final.any():

@@ -37,8 +37,9 @@ chapters' test (both stopped without a lift; chapter 13 labels the additions):
   mixture has whether or not it lifted a box: where too few mixtures lift for a
   confirmed line, only the FK model can size a step.
 - the success tests a session is judged by (:data:`SUCCESS_TESTS`): the chapters'
-  (:data:`replication.huang.scenarios.TRIAL_SETTINGS`), and the same with the tilt limit
-  times 1.5, the threshold study's value of the limit that binds (chapter 8); the
+  (:data:`replication.huang.scenarios.TRIAL_SETTINGS`), and the absolute-tilt test (the
+  chapters' test when the sessions were added) with its tilt limit times 1.5, the threshold
+  study's value of the limit that bound then (chapter 8); the
   training effects, the box and every attempt are then judged by it from the same
   recorded trials.
 """
@@ -109,7 +110,8 @@ class NoEffectModelError(ValueError):
 #: The success tests a session is judged by (module docstring).
 SUCCESS_TESTS = {
     "nominal": TRIAL_SETTINGS,
-    "tilt x1.5": replace(TRIAL_SETTINGS, max_tilt=TRIAL_SETTINGS.max_tilt * 1.5),
+    "tilt x1.5": replace(TRIAL_SETTINGS, test="absolute tilt",
+                         max_tilt=TRIAL_SETTINGS.max_tilt * 1.5),
 }
 
 

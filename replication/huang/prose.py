@@ -116,8 +116,10 @@ def scene_verdict_text(scenario_name, cells, arrivals) -> str:
 
 
 def _threshold_value(threshold, value) -> str:
-    """A success threshold's value in the book's units: degrees for the tilt, else cm."""
-    return f"{np.rad2deg(value):.1f} deg" if threshold == "max_tilt" else f"{value * CM:g} cm"
+    """A success threshold's value in the book's units: degrees for an angle, else cm."""
+    if threshold in ("max_tilt", "max_turn"):
+        return f"{np.rad2deg(value):.1f} deg"
+    return f"{value * CM:g} cm"
 
 
 def threshold_text(rows: list[dict]) -> str:
@@ -283,7 +285,7 @@ def factors_text(controls_by_scenario, lift_summary_rows) -> str:
     """Chapter 8's closing paragraph: how much each factor explains, from the positive
     controls (``{scenario: controls}``) and the generated lift
     (:func:`replication.huang.lift.lift_summary`), computed."""
-    old, new = TRIAL_SETTINGS.test, "restated"
+    old, new = "absolute tilt", "restated"
     text = ("**The success test.** Restating the test from the paper's words changes the "
             "controls in the tables' scene from "
             + "; ".join(f"{name} {_counts_text(t, 'tables', 'nominal', old)}"

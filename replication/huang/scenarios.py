@@ -44,11 +44,11 @@ MAP_COEFFICIENTS = tuple(round(0.1 * k, 1) for k in range(11))
 #: (the paper warns of it for extrapolation); the robot's position control cannot
 #: go there, so the set-points are clipped, and each motion's and each trial's
 #: ``violations`` report where and by how much. The tables are judged with the
-#: success test they were first computed with (``"absolute tilt"``); the restated test of
-#: :mod:`robot.grasp` re-judges the same records
-#: (:func:`~replication.huang.thresholds.rejudged`) and the positive controls
+#: success test restated from the paper's words (:mod:`robot.grasp`); the absolute-tilt
+#: test the project used before re-judges the same records
+#: (:func:`~replication.huang.thresholds.rejudged`), and the positive controls
 #: (:mod:`replication.huang.controls`) calibrate both.
-TRIAL_SETTINGS = TrialSettings(clip=True, test="absolute tilt")
+TRIAL_SETTINGS = TrialSettings(clip=True)
 #: Fine resolution of every success set, metres (the issue's 5 mm).
 RESOLUTION = 0.005
 #: Fine steps between the points of the coarse scan that starts every success set

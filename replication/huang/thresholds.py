@@ -11,14 +11,18 @@ from robot.grasp import TrialSettings, judge
 #: Threshold factors of the sensitivity study: each success threshold moved by -50 %
 #: and +50 %, one at a time, on the recorded trials.
 THRESHOLD_FACTORS = (0.5, 1.5)
-#: The success thresholds of :class:`~robot.grasp.TrialSettings` the study moves.
-THRESHOLDS = ("min_lift", "max_slip", "max_tilt")
+#: The success thresholds of :class:`~robot.grasp.TrialSettings` the study moves, by the
+#: success test that reads them: the restated test limits the box's turn in the palms,
+#: the absolute-tilt test its tilt from the vertical.
+THRESHOLDS = {"restated": ("min_lift", "max_slip", "max_turn"),
+              "absolute tilt": ("min_lift", "max_slip", "max_tilt")}
 
 
 def threshold_variants(settings: TrialSettings = TRIAL_SETTINGS):
-    """``(threshold, factor, settings)`` for each of :data:`THRESHOLDS` moved by each factor."""
+    """``(threshold, factor, settings)`` for each threshold of ``settings``' test
+    (:data:`THRESHOLDS`) moved by each factor."""
     return [(name, factor, replace(settings, **{name: getattr(settings, name) * factor}))
-            for name in THRESHOLDS for factor in THRESHOLD_FACTORS]
+            for name in THRESHOLDS[settings.test] for factor in THRESHOLD_FACTORS]
 
 
 def _rejudge(result, settings):

@@ -58,48 +58,56 @@ def placed(scene):
                  m.geom_size[scene.box_geom], m.body_pos[scene.box_body]]
 
 
+def recorded(*args, settings=None, **kwargs):
+    """``(result, record)``: :func:`run_trial`'s result and the full record it was judged
+    from (the result keeps only the record's features)."""
+    record = simulate(*args, settings=settings, **kwargs)
+    return judge(record, settings), record
+
+
 @pytest.fixture(scope="module")
 def lifted(motion):
-    result = run_trial(*motion, Box.of_width(0.16), CENTRE, stand=STAND)
-    return result, placed(scene_for())
+    result, record = recorded(*motion, Box.of_width(0.16), CENTRE, stand=STAND)
+    return result, placed(scene_for()), record
 
 
 @pytest.fixture(scope="module")
 def tilted(body):
     """A lift of 10 cm: the 4-DOF arms turn the hands, and the firmly held box, as they rise."""
-    result = run_trial(*scripted_grasp(body, 0.16, CENTRE, lift=0.10), Box.of_width(0.16),
-                       CENTRE, stand=STAND)
-    return result, placed(scene_for())
+    result, record = recorded(*scripted_grasp(body, 0.16, CENTRE, lift=0.10),
+                              Box.of_width(0.16), CENTRE, stand=STAND)
+    return result, placed(scene_for()), record
 
 
-def rise(result):
-    return result.record.box_position[:, 2] - result.record.start[2]
+def rise(record):
+    return record.box_position[:, 2] - record.start[2]
 
 
-def palm_rise(result):
+def palm_rise(record):
     """How far the palm midpoint rose from the grip to the end, metres."""
-    palms = result.record.palms[:, :, 2].mean(axis=1)
-    return palms[-1] - palms[grip_index(result.record)]
+    palms = record.palms[:, :, 2].mean(axis=1)
+    return palms[-1] - palms[grip_index(record)]
 
 
 def test_scripted_grasp_is_lifted(lifted):
-    result, _ = lifted
+    result, _, record = lifted
     s = SETTINGS
     assert result.success and result.reason == "lifted"
     assert result.lift >= s.min_lift and result.slip <= s.max_slip and result.tilt <= s.max_tilt
     assert result.mean_force > 0 and result.max_force >= result.mean_force
     assert not result.hand_stand and not result.arm_stand
-    record = result.record
     assert record.stopped is None and record.times[-1] >= record.planned_end - 0.01
     # Held by both palms, off the stand, at the end; the box rose with the palms.
     assert record.pair("box", "left hand")[-1] > 0 and record.pair("box", "right hand")[-1] > 0
     assert record.pair("box", "stand")[-1] == 0 and record.pair("box", "stand")[0] > 0
-    assert rise(result)[-1] >= result.lift
-    assert palm_rise(result) > 0.05
+    assert rise(record)[-1] >= result.lift
+    assert palm_rise(record) > 0.05
+    # The result keeps the record's features: judged again from them, the same verdict.
+    assert replace(judge(result.record), record=None) == replace(result, record=None)
 
 
 def test_judge_re_decides_without_simulating(lifted):
-    result, _ = lifted
+    result, _, _ = lifted
     again = judge(result.record, SETTINGS)
     assert (again.reason, again.lift, again.slip, again.tilt) == (
         result.reason, result.lift, result.slip, result.tilt)
@@ -124,7 +132,7 @@ def test_box_turning_with_the_hands_passes_the_restated_test_only(tilted):
     # The 10 cm lift turns the hands, and the box with them, beyond 15 deg from vertical:
     # the paper's own box "may rotate some angle after lifting" (restated test: lifted);
     # the absolute-tilt test rejects the same record.
-    result, _ = tilted
+    result, _, _ = tilted
     assert result.success and result.tilt > SETTINGS.max_tilt and result.turn < np.deg2rad(3)
     old = judge(result.record, OLD)
     assert old.reason == "tilted" and not old.success and old.tilt == result.tilt
@@ -134,24 +142,22 @@ def test_box_turning_with_the_hands_passes_the_restated_test_only(tilted):
 
 def test_box_sliding_down_the_palms_is_rejected(body):
     # A light squeeze on a slippery, heavier box: the box rises, but less than the palms.
-    result = run_trial(*scripted_grasp(body, 0.16, CENTRE, squeeze=0.004),
-                       Box.of_width(0.16, friction=0.4, mass=0.3), CENTRE, stand=STAND)
+    result, record = recorded(*scripted_grasp(body, 0.16, CENTRE, squeeze=0.004),
+                              Box.of_width(0.16, friction=0.4, mass=0.3), CENTRE, stand=STAND)
     # Restated test: never raised min_lift, so "not raised" comes first; the old test
     # measured the slip from the grip and called it slipped.
     assert result.reason == "not raised" and not result.success
     old = judge(result.record, OLD)
     assert old.reason == "slipped" and old.grip_slip > SETTINGS.max_slip
-    record = result.record
     assert (record.pair("box", "left hand")[-1] > 0) and (record.pair("box", "right hand")[-1] > 0)
-    assert 0.002 < rise(result)[-1] < palm_rise(result) - SETTINGS.max_slip / 2
+    assert 0.002 < rise(record)[-1] < palm_rise(record) - SETTINGS.max_slip / 2
 
 
 def test_box_turning_between_the_palms_is_slipping(lifted):
     # The lifted record with the palms sliding 2 cm apart along x after the grip, one
     # forward and one back (the box turns about its vertical axis between them): their
     # midpoint stays where it was on the box, each palm slides over its face.
-    result, _ = lifted
-    record = result.record
+    result, _, record = lifted
     grip = grip_index(record)
     liftoff = grip + int(np.flatnonzero(record.pair("box", "stand")[grip:] == 0)[0])
     ramp = np.clip((np.arange(len(record.times)) - liftoff) / 20, 0, 1) * 0.02
@@ -168,11 +174,10 @@ def test_box_held_between_the_forearms_is_rejected(body):
     # A box behind the hands, between the forearms: lifted, but never touched by a palm.
     motion = scripted_grasp(body, 0.16, CENTRE, lift=0.10)
     centre = np.array([-0.15, 0.0, 0.625])
-    result = run_trial(*motion, Box((0.06, 0.15, 0.10)), centre,
-                       stand=Stand((-0.15, 0.0), top=(0.04, 0.04)))
+    result, record = recorded(*motion, Box((0.06, 0.15, 0.10)), centre,
+                              stand=Stand((-0.15, 0.0), top=(0.04, 0.04)))
     assert result.reason == "not in the palms" and not result.success
-    record = result.record
-    assert rise(result)[-1] > SETTINGS.min_lift  # raised and held: the old test called it lifted
+    assert rise(record)[-1] > SETTINGS.min_lift  # raised and held: the old test called it lifted
     assert record.pair("box", "left arm")[-1] > 0 and record.pair("box", "right arm")[-1] > 0
     assert record.pair("box", "left hand").max() == 0 == record.pair("box", "right hand").max()
 
@@ -191,15 +196,15 @@ def test_compliant_wrists_give_under_the_squeeze_and_still_lift(motion, lifted):
     assert result.mean_force <= WRIST_SQUEEZE
     turned = np.abs(deflections).max(axis=0)  # rad, per wrist joint
     assert (turned > np.deg2rad(0.2)).all() and turned.max() < WRIST_DEFLECTION
-    rigid, _ = lifted
+    rigid, _, _ = lifted
     assert result.mean_force < rigid.mean_force
 
 
 def test_scene_does_not_depend_on_the_motion(lifted, tilted):
-    (first, first_scene), (second, second_scene) = lifted, tilted
+    (_, first_scene, first), (_, second_scene, second) = lifted, tilted
     np.testing.assert_array_equal(first_scene, second_scene)
-    assert first.record.stand == second.record.stand == STAND
-    np.testing.assert_array_equal(first.record.start, second.record.start)
+    assert first.stand == second.stand == STAND
+    np.testing.assert_array_equal(first.start, second.start)
     # The stand reaches from the floor to the box's bottom face, under the given position.
     stand_half, stand_pos = first_scene[:3], first_scene[3:6]
     np.testing.assert_allclose(stand_half, [0.03, 0.02, (CENTRE[2] - 0.05) / 2])
@@ -218,19 +223,20 @@ def test_much_wider_box_is_knocked_off_and_the_trial_stops(motion, estimate):
 
 @pytest.fixture(scope="module")
 def untouched(motion, estimate):
-    return run_trial(*motion, Box.of_width(estimate.box_size - 0.06), estimate.box_centre)
+    return recorded(*motion, Box.of_width(estimate.box_size - 0.06), estimate.box_centre)
 
 
 def test_much_narrower_box_is_never_touched(untouched):
-    assert not untouched.success and untouched.reason == "no contact"
-    assert untouched.max_force == 0 and abs(rise(untouched)).max() < 1e-3
-    assert not untouched.hand_stand and not untouched.arm_stand
+    result, record = untouched
+    assert not result.success and result.reason == "no contact"
+    assert result.max_force == 0 and abs(rise(record)).max() < 1e-3
+    assert not result.hand_stand and not result.arm_stand
 
 
 @pytest.mark.parametrize("part, flag", [("left hand", "hand_stand"), ("right arm", "arm_stand")])
 def test_a_robot_touching_the_stand_under_the_box_is_named(untouched, part, flag):
     # The same record with the robot pressing on the stand for one sample while the box rests.
-    record = untouched.record
+    _, record = untouched
     force = record.force.copy()
     force[len(force) // 2, FORCE_PAIRS.index(("stand", part))] = 3.0
     result = judge(replace(record, force=force))
@@ -243,12 +249,12 @@ def test_a_robot_touching_the_stand_under_the_box_is_named(untouched, part, flag
 
 
 def test_same_trial_twice_gives_the_same_result(motion, lifted):
-    again = run_trial(*motion, Box.of_width(0.16), CENTRE, stand=STAND)
-    first = lifted[0]
+    again, record = recorded(*motion, Box.of_width(0.16), CENTRE, stand=STAND)
+    first, _, first_record = lifted
     for name in ("success", "reason", "lift", "slip", "tilt", "max_force", "mean_force"):
         assert getattr(again, name) == getattr(first, name), name
-    np.testing.assert_array_equal(again.record.box_position, first.record.box_position)
-    np.testing.assert_array_equal(again.record.force, first.record.force)
+    np.testing.assert_array_equal(record.box_position, first_record.box_position)
+    np.testing.assert_array_equal(record.force, first_record.force)
 
 
 def test_every_reason_is_defined():
@@ -391,8 +397,10 @@ def test_max_steps_leaves_a_wide_margin_over_the_longest_motion(motion):
                                         "got Physics"),
     (lambda rec: judge(rec, "x"), "settings must be a robot.grasp.TrialSettings; got str 'x'"),
     (lambda rec: judge(rec, {}), r"settings must be a robot.grasp.TrialSettings; got dict \{\}"),
-    (lambda rec: judge(None), "record must be a robot.grasp.TrialRecord; got NoneType None"),
-    (lambda rec: judge(rec.times), "record must be a robot.grasp.TrialRecord; got ndarray"),
+    (lambda rec: judge(None), "record must be a robot.grasp.TrialRecord or TrialFeatures; "
+                              "got NoneType None"),
+    (lambda rec: judge(rec.times), "record must be a robot.grasp.TrialRecord or "
+                                   "TrialFeatures; got ndarray"),
     (lambda rec: scene_for("x"), "physics must be a robot.scene.Physics; got str 'x'"),
 ])
 def test_judge_and_scene_for_name_a_wrong_type(lifted, call, message):

@@ -7,7 +7,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from robot.grasp import Box, Stand, TrialSettings, run_trial, scene_for
+from robot.grasp import Box, Stand, TrialSettings, judge, run_trial, scene_for, simulate
 from robot.icub import ROOT_HEIGHT, WRIST_JOINTS, _model, load_icub
 from robot.kinematics import ARM_JOINTS, Body
 from robot.scene import (
@@ -288,7 +288,7 @@ def test_a_trial_is_the_same_on_a_fresh_scene_and_after_other_trials(body, scene
     motion = scripted_grasp(body, 0.16, centre)
     # On the cached scene, after trials that leave other state behind: one stopped early
     # (box on the floor, mid-fall), one heavier box elsewhere on another stand.
-    first = run_trial(*motion, Box.of_width(0.16), centre, stand=stand, scene=scene)
+    first = simulate(*motion, Box.of_width(0.16), centre, stand=stand, scene=scene)
     wide = run_trial(*motion, Box.of_width(0.26), centre, stand=stand, scene=scene)
     assert wide.record.stopped == "box on the floor"
     run_trial(*motion, Box.of_width(0.14, mass=0.5, friction=0.3), [-0.25, 0.01, 0.70],
@@ -297,13 +297,14 @@ def test_a_trial_is_the_same_on_a_fresh_scene_and_after_other_trials(body, scene
     other = TrialSettings(physics=Physics(timestep=0.001, cone="pyramidal", arm_damping=5.0))
     run_trial(*motion, Box.of_width(0.16), centre, stand=stand, scene=scene, settings=other)
     assert scene.model.opt.timestep == 0.001
-    again = run_trial(*motion, Box.of_width(0.16), centre, stand=stand, scene=scene)
-    fresh = run_trial(*motion, Box.of_width(0.16), centre, stand=stand, scene=GraspScene())
-    assert first.success
+    again = simulate(*motion, Box.of_width(0.16), centre, stand=stand, scene=scene)
+    fresh = simulate(*motion, Box.of_width(0.16), centre, stand=stand, scene=GraspScene())
+    assert judge(first).success
     for other in (again, fresh):
-        for name in ("times", "box_position", "box_rotation", "palms", "force"):
-            np.testing.assert_array_equal(getattr(other.record, name),
-                                          getattr(first.record, name), err_msg=name)
+        for name in ("times", "box_position", "box_rotation", "palms", "palm_rotation",
+                     "force"):
+            np.testing.assert_array_equal(getattr(other, name), getattr(first, name),
+                                          err_msg=name)
 
 
 COMPLIANT = Physics(held_joints="compliant wrists")
