@@ -1,9 +1,13 @@
 # Two entry points, each doing all the set-up on a fresh machine with Python 3.11:
 #   make book   build the book (HTML in book/_build/html); needs no browser
 #   make test   the whole test suite (ruff, the book, pytest with the browser check, nbval
-#               strict over the stored notebooks); installs Chromium first if it is missing
-# Both read and fill the results cache (.cache/, or $MIMESIS_CACHE if not empty); `make clean`
+#               strict over the stored notebooks, the results store's check and a sample of
+#               it recomputed); installs Chromium first if it is missing
+# Both read the committed results store (data/store/, replication.pipeline.store) first, then
+# the results cache (.cache/, or $MIMESIS_CACHE if not empty), which they fill; `make clean`
 # removes what the cache made in it.
+#   make store  refresh the results store (what the book, reproduce and the tests ask for)
+#   make verify recompute every stored result from scratch and compare (CI runs it)
 # SCHEDULER=tcp://host:8786 runs the sweeps on that Dask scheduler instead of the local cores.
 PYTHON ?= python3.11
 VENV   := .venv
@@ -15,7 +19,7 @@ ifneq ($(SCHEDULER),)
 export MIMESIS_SCHEDULER := $(SCHEDULER)
 endif
 
-.PHONY: book test browser bench reproduce clean
+.PHONY: book test browser bench reproduce clean store verify
 
 $(READY): requirements.txt requirements-book.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -60,12 +64,37 @@ browser:
 
 # pytest on both cores: a test file stays on one worker (module fixtures, screenshots);
 # nbval keeps each notebook's cells together on one worker (--dist loadscope).
+# The tests and the notebooks record the results they ask for (MIMESIS_RECORD); the store
+# must hold every one, current (else the check names them and `make store`); then a sample
+# of stored entries (MuJoCo trials, a trained model, a GA run) is recomputed and compared.
+RECORD := $(CURDIR)/.store-record
+STORE_TASKS := $(BIN)/python -m replication.pipeline.store_tasks
+PYTEST_ALL := $(BIN)/python -m pytest -n $(JOBS) --dist loadfile
+NBVAL_ALL  := $(BIN)/python -m pytest -n $(JOBS) --dist loadscope --nbval --nbval-current-env \
+	--nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
 test: $(READY) browser
 	$(BIN)/ruff check .
 	$(MAKE) --no-print-directory book
-	$(BIN)/python -m pytest -n $(JOBS) --dist loadfile
-	$(BIN)/python -m pytest -n $(JOBS) --dist loadscope --nbval --nbval-current-env \
-		--nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
+	rm -rf $(RECORD)/test
+	MIMESIS_RECORD=$(RECORD)/test $(PYTEST_ALL)
+	MIMESIS_RECORD=$(RECORD)/test $(NBVAL_ALL)
+	$(STORE_TASKS) check $(RECORD)/test
+	$(STORE_TASKS) sample
+
+# The results store rewritten from what make reproduce, the tests and the notebooks ask for
+# (each entry kept if current and intact, else read from the results cache or computed);
+# whole or not at all, an entry no one asks for any more pruned.
+store: $(READY)
+	rm -rf $(RECORD)/store && mkdir -p $(RECORD)/store
+	MIMESIS_RECORD=$(RECORD)/store $(MAKE) --no-print-directory reproduce
+	MIMESIS_RECORD=$(RECORD)/store $(PYTEST_ALL)
+	MIMESIS_RECORD=$(RECORD)/store $(NBVAL_ALL)
+	$(STORE_TASKS) write $(RECORD)/store
+
+# Every stored entry recomputed from scratch (the store off, an empty temporary results
+# cache), compared exactly; names each that differs. SCHEDULER= runs its sweeps on Dask.
+verify: $(READY)
+	$(STORE_TASKS) verify
 
 # Every results file without the book: Huang's Tables I-IV and figures with their companions,
 # the instruction sessions and four-way grids (data/results/), and the Inamura results

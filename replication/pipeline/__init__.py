@@ -8,4 +8,7 @@
 * :mod:`~replication.pipeline.notebook_cache`: the book's notebook cache guard.
 * :mod:`~replication.pipeline.notebook`: helpers the chapters share (style, tables).
 * :mod:`~replication.pipeline.cache_files`: the cache's tag and ``make clean``.
+* :mod:`~replication.pipeline.store`: the committed results store, read before the cache.
+* :mod:`~replication.pipeline.serialize`: its portable encoding (JSON and ``.npy``, no pickles).
+* :mod:`~replication.pipeline.store_tasks`: ``make store``, ``make verify``, the tests' check.
 """

@@ -20,6 +20,10 @@ process can write), and tagged as a results cache (``CACHEDIR.TAG`` with an id) 
 is new: ``make clean`` (:func:`replication.pipeline.cache_files.clean_cache`) removes
 only a tagged cache, and in it only the files the cache made. A stored result that
 cannot be read back is removed and computed again, with a warning.
+
+A result that the committed results store holds (:mod:`replication.pipeline.store`) is
+read from it before this cache, and the outermost calls are recorded for it when
+``MIMESIS_RECORD`` is set.
 """
 
 
@@ -42,6 +46,7 @@ from pathlib import Path
 
 import joblib
 
+from replication.pipeline import store as results_store
 from replication.pipeline.cache_files import OLD_CACHE_TAG, cache_tag
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -51,8 +56,10 @@ ROOT = Path(__file__).resolve().parents[2]
 #: (:data:`replication.pipeline.notebook_cache.BOOK_SOURCES`).
 ENVIRONMENT_FILES = (ROOT / "requirements.txt",)
 #: The modules that decide where results are kept and on which processes they are
-#: computed (serial, loky and Dask give the same results, ``tests/pipeline/``): in no key.
-MACHINERY = ("replication.pipeline.cache", "replication.pipeline.parallel")
+#: computed (serial, loky and Dask give the same results, ``tests/pipeline/``), and the
+#: results store read before the cache: in no key.
+MACHINERY = ("replication.pipeline.cache", "replication.pipeline.parallel",
+             "replication.pipeline.store", "replication.pipeline.serialize")
 
 #: Where results are kept; ``make clean`` removes it. Override with ``MIMESIS_CACHE``
 #: (empty counts as unset; a leading ``~`` is expanded). Checked on first use
@@ -250,6 +257,11 @@ def _module_name(function) -> str:
     return function.__module__
 
 
+def function_name(function) -> str:
+    """``"module:qualname"`` of ``function``, its module named as :func:`_module_name` does."""
+    return f"{_module_name(function)}:{function.__qualname__}"
+
+
 def _by_name(function):
     """``function``, or, when its module runs as ``python -m name`` (``__main__``), the same
     function of the module imported by that name. Its result then holds that module's
@@ -390,10 +402,18 @@ def cached(*, depends: tuple[str, ...] = (), data=(), data_args: tuple[str, ...]
             key = code_key(function, depends, (*data, *extra))
             with quiet_joblib(), _computing(function, key, args, kwargs):
                 store = entry_of(function)
-                result = read_entry(store, key, args, kwargs)
-                if result is MISSING:
-                    compute = _by_name(function)
-                    result = store(key, args, kwargs, lambda: compute(*args, **kwargs))
+                # the results store first; an outermost call that returns is recorded for it
+                name = results_store.entry_name(store, key, args, kwargs)
+                result = results_store.lookup(name, key)
+                if result is results_store.MISSING:
+                    with results_store.nested():
+                        result = read_entry(store, key, args, kwargs)
+                        if result is MISSING:
+                            compute = _by_name(function)
+                            result = store(key, args, kwargs, lambda: compute(*args, **kwargs))
+                if not extra:  # a call reading data passed by path is not recorded
+                    results_store.record(name, function_name(function), depends, data, key,
+                                         args, kwargs)
                 return result
 
         wrapper.uncached = function

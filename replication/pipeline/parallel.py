@@ -4,7 +4,8 @@
 processes), or on a Dask cluster when a scheduler address is set
 (:func:`use_scheduler`, the environment variable ``MIMESIS_SCHEDULER``, the
 command line's ``--scheduler``). The cache (:mod:`replication.pipeline.cache`) is
-read and written by the calling process only, so workers need no shared disk;
+read and written by the calling process only (the results store,
+:mod:`replication.pipeline.store`, read first), so workers need no shared disk;
 results come back in job order and are the same whatever the backend. One progress
 bar per sweep goes to the terminal (stderr); none appears when stderr is not a
 terminal (notebooks, CI logs).
@@ -21,11 +22,13 @@ import warnings
 import joblib
 from tqdm import tqdm
 
+from replication.pipeline import store as results_store
 from replication.pipeline.cache import (
     MISSING,
     bound_call,
     code_key,
     entry_of,
+    function_name,
     quiet_joblib,
     read_entry,
 )
@@ -236,8 +239,11 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
         results = [None] * len(jobs)
         missing = []
         with quiet_joblib():
+            names = [results_store.entry_name(store, key, *call) for call in calls]
             for i, (args, kwargs) in enumerate(calls):
-                results[i] = read_entry(store, key, args, kwargs)
+                results[i] = results_store.lookup(names[i], key)  # the results store first
+                if results[i] is results_store.MISSING:
+                    results[i] = read_entry(store, key, args, kwargs)
                 if results[i] is MISSING:
                     missing.append(i)
                 else:
@@ -247,6 +253,9 @@ def parallel_map(function, jobs, *, desc: str, cache_depends=None, cache_data=()
             for i, result in zip(missing, computed, strict=True):
                 args, kwargs = calls[i]
                 results[i] = store(key, args, kwargs, lambda result=result: result)
+        for name, (args, kwargs) in zip(names, calls, strict=True):  # for the results store
+            results_store.record(name, function_name(base), cache_depends, cache_data, key,
+                                 args, kwargs)
         return results
     finally:
         bar.close()
