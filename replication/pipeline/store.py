@@ -9,15 +9,18 @@ a new name and an entry of other code is never read. Its file, ``<name>.<sha256[
 holds two parts as JSON (:mod:`replication.pipeline.serialize`, no pickles): ``call`` (the
 function ``module:qualname``, its ``depends`` and ``data``, the code key, the arguments)
 and ``result``. Their arrays are kept once for the whole store, content-addressed: an
-array is named by the SHA-256 of its ``.npy`` bytes and lies in the pack
-``arrays/<first two hex digits>.<sha256[:16]>.npz`` (one member per array), so the motion
-data that many entries take as arguments, or that many results hold, is stored once.
-``MANIFEST.json`` lists every entry and every pack with the SHA-256 of its file's bytes:
+array is named by the SHA-256 of its ``.npy`` bytes and lies in one pack, an ``.npz`` of
+one member per array: the pack of the first function (by ``module:qualname``) whose
+entries refer to it, ``arrays/<module path>/<function>.<sha256[:16]>.npz``. So the motion
+data that many entries take as arguments, or that many results hold, is stored once, and
+a refresh that changes one function's results rewrites that function's pack, not the
+others'. ``MANIFEST.json`` lists every entry (with the packs its arrays lie in) and every
+pack, each with the SHA-256 of its file's bytes:
 
     {"format": 2,
-     "entries": {"<name>": {"file": ..., "sha256": ..., "bytes": ...,
+     "entries": {"<name>": {"file": ..., "sha256": ..., "bytes": ..., "packs": [...],
                             "function": "module:qualname", "code": ...}},
-     "arrays": {"<two hex digits>": {"file": ..., "sha256": ..., "bytes": ...}}}
+     "arrays": {"module:qualname": {"file": ..., "sha256": ..., "bytes": ...}}}
 
 The cache asks :func:`lookup` before its own folder; a hit returns the decoded result, so
 a fresh clone computes nothing that is stored. An entry whose file or packs are missing,
@@ -51,8 +54,6 @@ STORE_DIR = ROOT / "data" / "store"
 MANIFEST = "MANIFEST.json"
 #: The manifest's format; a manifest of another format is ignored whole, with a warning.
 FORMAT = 2
-#: Hex digits of an array's SHA-256 that name its pack (256 packs).
-PACK_PREFIX = 2
 #: ``MIMESIS_STORE=off``: the store is not read.
 ENV_STORE = "MIMESIS_STORE"
 #: ``MIMESIS_RECORD=<folder>``: the outermost cached calls are recorded there.
@@ -108,6 +109,13 @@ def read_manifest(folder=None) -> dict:
     return _manifests[stamp]
 
 
+def pack_stem(function: str) -> str:
+    """Where the array pack of ``function`` (``module:qualname``) lies in the store, without
+    its hash: ``arrays/<module path>/<qualname>``."""
+    module, _, qualname = function.partition(":")
+    return f"arrays/{module.replace('.', '/')}/{qualname}"
+
+
 def manifest(folder=None) -> dict:
     """The entries of the store in ``folder`` by name (:func:`read_manifest`)."""
     return read_manifest(folder)["entries"]
@@ -156,17 +164,16 @@ def load_entry(name, folder=None) -> Entry:
         raise StoreError(f"store entry {name} cannot be decoded ({error}); "
                          f"run {REFRESH}") from None
     arrays = {}
-    for prefix in sorted({ref[:PACK_PREFIX] for ref in refs}):
-        pack = listed["arrays"].get(prefix)
+    for function in listed["entries"][name].get("packs", ()):
+        pack = listed["arrays"].get(function)
         if pack is None:
-            raise StoreError(f"store entry {name}: its arrays {prefix}... have no pack in the "
+            raise StoreError(f"store entry {name}: its array pack {function} is not in the "
                              f"manifest; run {REFRESH}")
-        members = unpack(_checked(folder, pack, f"store entry {name}'s array pack {prefix}"))
-        for ref in (r for r in refs if r.startswith(prefix)):
-            if ref not in members:
-                raise StoreError(f"store entry {name}: array {ref[:12]}... is not in its pack "
-                                 f"{pack['file']}; run {REFRESH}")
-            arrays[ref] = members[ref]
+        members = unpack(_checked(folder, pack, f"store entry {name}'s array pack {function}"))
+        arrays.update((ref, members[ref]) for ref in refs & members.keys())
+    if missing := refs - arrays.keys():
+        raise StoreError(f"store entry {name}: {len(missing)} of its arrays (e.g. "
+                         f"{min(missing)[:12]}...) are in none of its packs; run {REFRESH}")
     try:
         return Entry(data, arrays, loads(data, arrays))
     except (TypeError, ValueError) as error:

@@ -9,26 +9,29 @@
 outermost cached call). ``write`` makes the store hold exactly the recorded calls: an
 entry of the old store that is still asked for and intact is kept as it is; any other
 is computed (through the results cache) and encoded; the array packs are made anew
-from the arrays the entries refer to. The new files are written beside the old ones
-(a file's name holds its hash, so none is overwritten), then the manifest is replaced
-in one ``os.replace``, and only then are the files no entry lists removed: an
-interrupted ``write`` leaves the previous store as it was.
+from the arrays the entries refer to (a pack whose arrays did not change is the same
+file). The new files are written beside the old ones (a file's name holds its hash, so
+none is overwritten), then the manifest is replaced in one ``os.replace``, and only then
+are the files no entry lists removed: an interrupted ``write`` leaves the previous store
+as it was.
 
-``check`` fails, naming each entry and ``make store``, when a recorded call has no
-entry (missing), when an entry's file fails its hash or cannot be decoded (damaged),
-when an entry's code key is not what the code gives now (stale: written by other
-code); entries the recording does not ask for are listed, not failed (``make store``
-prunes them). ``sample`` recomputes, from scratch, :data:`SAMPLE_TRIALS` MuJoCo trials
-drawn from the stored scenarios, one stored trained model and one stored GA run,
-drawn afresh each run (the seed is printed), and compares each exactly (the functions
-are named by strings, :data:`SAMPLED`: this module imports neither paper). ``verify``
-recomputes every entry with the store off and an empty temporary results cache, with
-a progress bar, and names every entry that differs.
+``check`` fails, naming each entry and ``make store``, when there is no store, when a
+recorded call has no entry (missing), when an entry's file or packs fail their hash or
+cannot be decoded (damaged), when an entry's decoded parts do not encode to its bytes
+(inexact), when an entry's code key is not what the code gives now (stale: written by
+other code), and when the store is over :data:`SIZE_LIMIT`; entries the recording does
+not ask for are listed, not failed (``make store`` prunes them). ``sample`` recomputes
+:data:`SAMPLE_TRIALS` MuJoCo trials drawn from the stored scenarios, one stored trained
+model and one stored GA run, drawn afresh each run (the seed is printed), from scratch
+(:func:`from_scratch`), and compares each exactly; the functions are named by strings
+(:data:`SAMPLED`), so this module imports neither paper. ``verify`` recomputes every
+entry from scratch, with a progress bar, and names every entry that differs.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import functools
 import hashlib
 import importlib
@@ -140,7 +143,7 @@ def write(folders, folder=None, log=print) -> dict:
     except store.StoreError as error:
         log(f"the old manifest is unusable ({error}): every entry is computed")
         old = {}
-    entries, arrays, failed = {}, {}, []
+    entries, arrays, refs, failed = {}, {}, {}, []
     calls = recorded_calls(folders)
     for number, (name, call) in enumerate(sorted(calls.items()), 1):
         if current_key(call) != call["code"]:
@@ -151,8 +154,7 @@ def write(folders, folder=None, log=print) -> dict:
         if name in old:
             try:
                 stored = store.load_entry(name, folder)
-                data = stored.data
-                arrays.update(stored.arrays)
+                data, found = stored.data, stored.arrays
             except store.StoreError as error:
                 log(f"{error}: computed again")
         if data is None:
@@ -165,18 +167,27 @@ def write(folders, folder=None, log=print) -> dict:
                     failed.append(f"{name} ({call['function']}): {type(error).__name__}: "
                                   f"{error}")
                     continue
-            data = dumps({"call": call, "result": result}, arrays)
+            found = {}
+            data = dumps({"call": call, "result": result}, found)
+        arrays.update(found)
+        refs[name] = set(found)
         entries[name] = {**_listed(folder, name, data), "function": call["function"],
                          "code": call["code"]}
     if failed:
         raise store.StoreError(f"{len(failed)} recorded call(s) failed; the store is left as it "
                                "was:\n  " + "\n  ".join(failed))
+    owner = {}  # each array in the pack of the first function whose entries refer to it
+    for name in sorted(entries, key=lambda n: (entries[n]["function"], n)):
+        for ref in refs[name]:
+            owner.setdefault(ref, entries[name]["function"])
     packs = {}
-    for ref in arrays:
-        packs.setdefault(ref[:store.PACK_PREFIX], {})[ref] = arrays[ref]
+    for ref, function in owner.items():
+        packs.setdefault(function, {})[ref] = arrays[ref]
+    for name, entry in entries.items():
+        entry["packs"] = sorted({owner[ref] for ref in refs[name]})
     listed = {"format": store.FORMAT, "entries": entries,
-              "arrays": {prefix: _listed(folder, f"arrays/{prefix}", pack(members))
-                         for prefix, members in sorted(packs.items())}}
+              "arrays": {function: _listed(folder, store.pack_stem(function), pack(members))
+                         for function, members in sorted(packs.items())}}
     temporary = folder / f".{store.MANIFEST}.{os.getpid()}.tmp"
     temporary.write_text(json.dumps(listed, indent=1, sort_keys=True) + "\n")
     os.replace(temporary, folder / store.MANIFEST)
@@ -292,36 +303,31 @@ def sample(seed=None, folder=None, log=print) -> list[str]:
     seed = random.SystemRandom().randrange(2**32) if seed is None else seed
     log(f"store sample: seed {seed}")
     differ = []
-    for what, stored, recompute in samples(random.Random(seed), folder):
-        started = time.perf_counter()
-        difference = identical(stored, recompute())
-        log(f"  {'same' if difference is None else 'DIFFERS'} ({time.perf_counter() - started:.1f}"
-            f" s): {what}")
-        if difference is not None:
-            differ.append(f"{what}: {difference}")
+    drawn = list(samples(random.Random(seed), folder))
+    with from_scratch():
+        for what, stored, recompute in drawn:
+            started = time.perf_counter()
+            difference = identical(stored, recompute())
+            log(f"  {'same' if difference is None else 'DIFFERS'} "
+                f"({time.perf_counter() - started:.1f} s): {what}")
+            if difference is not None:
+                differ.append(f"{what}: {difference}")
     return differ
 
 
-def verify(folder=None, log=print) -> list[str]:
-    """Recompute every entry of the store in ``folder`` from scratch (store off, an empty
-    temporary results cache, also for the sweeps' workers) and return those that differ."""
-    listed = store.manifest(folder)
-    differ = []
+@contextlib.contextmanager
+def from_scratch():
+    """Within: the store off and an empty temporary results cache (also for the sweeps'
+    workers, through ``MIMESIS_STORE`` and ``MIMESIS_CACHE``), so that what is computed
+    is computed, not read; both are restored after."""
     saved = {name: os.environ.get(name) for name in (store.ENV_STORE, "MIMESIS_CACHE")}
     saved_cache = cache.CACHE_DIR
-    with tempfile.TemporaryDirectory(prefix="mimesis-verify-") as scratch:
+    with tempfile.TemporaryDirectory(prefix="mimesis-scratch-") as scratch:
         os.environ[store.ENV_STORE] = "off"
         os.environ["MIMESIS_CACHE"] = scratch
         cache.CACHE_DIR = Path(scratch)
         try:
-            for name in tqdm(sorted(listed), desc="make verify", file=sys.stderr):
-                parts = store.read_entry(name, folder)
-                started = time.perf_counter()
-                difference = identical(parts["result"], compute_call(parts["call"]))
-                log(f"{'same' if difference is None else 'DIFFERS'} "
-                    f"({time.perf_counter() - started:.0f} s): {name}")
-                if difference is not None:
-                    differ.append(f"{name}: {difference}")
+            yield
         finally:
             cache.CACHE_DIR = saved_cache
             for name, value in saved.items():
@@ -329,6 +335,22 @@ def verify(folder=None, log=print) -> list[str]:
                     os.environ.pop(name, None)
                 else:
                     os.environ[name] = value
+
+
+def verify(folder=None, log=print) -> list[str]:
+    """Recompute every entry of the store in ``folder`` from scratch (store off, an empty
+    temporary results cache, also for the sweeps' workers) and return those that differ."""
+    listed = store.manifest(folder)
+    differ = []
+    with from_scratch():
+        for name in tqdm(sorted(listed), desc="make verify", file=sys.stderr):
+            parts = store.read_entry(name, folder)
+            started = time.perf_counter()
+            difference = identical(parts["result"], compute_call(parts["call"]))
+            log(f"{'same' if difference is None else 'DIFFERS'} "
+                f"({time.perf_counter() - started:.0f} s): {name}")
+            if difference is not None:
+                differ.append(f"{name}: {difference}")
     return differ
 
 

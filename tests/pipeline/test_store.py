@@ -174,13 +174,17 @@ def test_a_damaged_entry_is_named_never_used_and_computed_instead(toy, monkeypat
 @pytest.mark.parametrize("damage", ["corrupted", "truncated", "deleted"])
 def test_a_damaged_array_pack_is_named_and_its_entries_computed_instead(toy, monkeypatch,
                                                                          damage):
-    module = build(toy, monkeypatch)
-    name, other = entry_of(toy, 4), entry_of(toy, 3)
-    prefixes = {n: {r[:store.PACK_PREFIX] for r in store.load_entry(n, toy.store).arrays}
-                for n in (name, other)}
-    assert prefixes[name].isdisjoint(prefixes[other]), "the two entries' arrays in two packs"
-    (prefix,) = prefixes[name]
-    path = toy.store / store.read_manifest(toy.store)["arrays"][prefix]["file"]
+    module = toy()
+    module.square(4)
+    module.scaled(np.arange(5.0), 2.0)
+    store_tasks.write([toy.record], log=lambda *_: None)
+    fresh_cache(toy, monkeypatch)
+    module.CALLS.clear()
+    listed = store.read_manifest(toy.store)
+    assert sorted(listed["arrays"]) == ["toystore:scaled", "toystore:square"], "one per function"
+    name = next(n for n, e in listed["entries"].items() if e["function"] == "toystore:square")
+    path = toy.store / listed["arrays"]["toystore:square"]["file"]
+    assert path.relative_to(toy.store).as_posix().startswith("arrays/toystore/square.")
     if damage == "deleted":
         path.unlink()
     else:
@@ -188,14 +192,14 @@ def test_a_damaged_array_pack_is_named_and_its_entries_computed_instead(toy, mon
         if damage == "corrupted":
             data[len(data) // 2] ^= 0xFF
         path.write_bytes(bytes(data if damage == "corrupted" else data[: len(data) // 2]))
-    with pytest.warns(RuntimeWarning, match=rf"store entry {name}'s array pack {prefix}.*"
-                                            "run make store"):
+    with pytest.warns(RuntimeWarning, match=rf"store entry {name}'s array pack toystore:square"
+                                            ".*run make store"):
         got = module.square(4)
     assert module.CALLS == [("square", 4)], "computed, not read"
     assert np.array_equal(got["squares"], np.arange(4) ** 2)
     failures, _ = store_tasks.problems([toy.record])
     assert len(failures) == 1 and failures[0].startswith("damaged:") and name in failures[0]
-    module.square(3)
+    module.scaled(np.arange(5.0), 2.0)
     assert module.CALLS == [("square", 4)], "the entry whose pack is intact is still read"
     store_tasks.write([toy.record], log=lambda *_: None)
     assert store_tasks.problems([toy.record]) == ([], []), "make store repairs it"
