@@ -81,12 +81,13 @@ test: $(READY) browser
 	$(STORE_TASKS) check $(RECORD)/test
 	$(STORE_TASKS) sample
 
-# The results store rewritten from what make reproduce, the tests and the notebooks ask for
-# (each entry kept if current and intact, else read from the results cache or computed);
-# whole or not at all, an entry no one asks for any more pruned.
-store: $(READY)
+# The results store rewritten from what make reproduce, the book, the tests and the notebooks
+# ask for (each entry kept if current and intact, else read from the results cache or
+# computed); whole or not at all, an entry no one asks for any more pruned.
+store: $(READY) browser
 	rm -rf $(RECORD)/store && mkdir -p $(RECORD)/store
 	MIMESIS_RECORD=$(RECORD)/store $(MAKE) --no-print-directory reproduce
+	MIMESIS_RECORD=$(RECORD)/store $(MAKE) --no-print-directory book
 	MIMESIS_RECORD=$(RECORD)/store $(PYTEST_ALL)
 	MIMESIS_RECORD=$(RECORD)/store $(NBVAL_ALL)
 	$(STORE_TASKS) write $(RECORD)/store

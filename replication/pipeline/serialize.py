@@ -275,12 +275,13 @@ def pack(members: dict[str, np.ndarray]) -> bytes:
     return buffer.getvalue()
 
 
-def unpack(data: bytes) -> dict[str, np.ndarray]:
-    """The members of ``.npz`` bytes (read with ``allow_pickle=False``); a ``ValueError``
-    if ``data`` is not such a file."""
+def unpack(data: bytes, names=None) -> dict[str, np.ndarray]:
+    """The members of ``.npz`` bytes (read with ``allow_pickle=False``), or those of them
+    named in ``names`` (only those are decompressed); a ``ValueError`` if ``data`` is not
+    such a file."""
     try:
         with np.load(io.BytesIO(data), allow_pickle=False) as npz:
-            return {name: npz[name] for name in npz.files}
+            return {name: npz[name] for name in npz.files if names is None or name in names}
     except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
         raise ValueError(f"not an encoded .npz file: {type(error).__name__}: {error}") from None
 

@@ -169,8 +169,8 @@ def load_entry(name, folder=None) -> Entry:
         if pack is None:
             raise StoreError(f"store entry {name}: its array pack {function} is not in the "
                              f"manifest; run {REFRESH}")
-        members = unpack(_checked(folder, pack, f"store entry {name}'s array pack {function}"))
-        arrays.update((ref, members[ref]) for ref in refs & members.keys())
+        arrays.update(unpack(_checked(folder, pack, f"store entry {name}'s array pack "
+                                                    f"{function}"), refs - arrays.keys()))
     if missing := refs - arrays.keys():
         raise StoreError(f"store entry {name}: {len(missing)} of its arrays (e.g. "
                          f"{min(missing)[:12]}...) are in none of its packs; run {REFRESH}")

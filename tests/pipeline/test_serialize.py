@@ -113,6 +113,7 @@ def test_a_pack_holds_its_members_by_name_and_gives_the_same_bytes():
     back = unpack(data)
     assert list(back) == ["a", "b"] and identical(back, {"a": members["a"], "b": members["b"]}) \
         is None
+    assert list(unpack(data, {"b", "c"})) == ["b"], "only the members asked for"
     with pytest.raises(ValueError, match="not an encoded .npz"):
         unpack(data[: len(data) // 2])
 
