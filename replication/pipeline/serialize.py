@@ -1,10 +1,11 @@
 """A portable, exact encoding of the project's results: JSON for the structure, ``.npy`` for arrays.
 
 :func:`encode` turns a value into a JSON tree and its arrays, each named by the SHA-256
-of its ``.npy`` bytes (content-addressed: equal arrays are one, wherever they occur);
+of its ``.npy`` bytes (:func:`array_name`; content-addressed: equal arrays are one,
+wherever they occur);
 :func:`decode` reverses it exactly (:func:`identical` holds). :func:`dumps` packs named
 parts into the bytes of an ``.npz`` file, one member ``PART.json`` (UTF-8 JSON as
-``uint8``) per part and the arrays as members ``array.<sha256>``, or, given a dict
+``uint8``) per part and the arrays as members ``array.<name>``, or, given a dict
 ``arrays``, puts the arrays there instead (the results store keeps them once for all its
 entries, :func:`pack`). Every file is readable with ``numpy.load(...,
 allow_pickle=False)``; the same value always gives the same bytes (members in a fixed
@@ -48,6 +49,10 @@ import numpy as np
 PACKAGES = ("mimesis", "robot", "replication", "sklearn", "hmmlearn")
 #: numpy dtype kinds stored as arrays: booleans, integers, floats, complex, strings.
 ARRAY_KINDS = "biufcSU"
+#: Hex digits of an array's SHA-256 that name it (80 bits: a collision among a store's
+#: arrays is as good as impossible, and :func:`merge` would refuse one): short names keep
+#: the store's many small arrays small.
+NAME_DIGITS = 20
 #: Zip members' time stamp (the earliest a zip can hold): the bytes do not depend on when.
 _STAMP = (1980, 1, 1, 0, 0, 0)
 
@@ -82,10 +87,9 @@ def _find_class(name: str):
 
 def encode(value) -> tuple[object, dict[str, np.ndarray]]:
     """``(tree, arrays)``: ``value`` as a JSON-serialisable tree whose arrays are referred to
-    by the names of ``arrays``, the SHA-256 (hex) of each array's ``.npy`` bytes
-    (:func:`npy`): arrays of equal dtype, layout and bytes are stored once (and decode to
-    one array). An :class:`EncodingError` names the first value of another type and its
-    place (e.g. ``value.training[3].motion``)."""
+    by the names of ``arrays`` (:func:`array_name`): arrays of equal dtype, layout and bytes
+    are stored once (and decode to one array). An :class:`EncodingError` names the first
+    value of another type and its place (e.g. ``value.training[3].motion``)."""
     arrays: dict[str, np.ndarray] = {}
     counts, labels = _shared(value), {}
 
@@ -93,8 +97,8 @@ def encode(value) -> tuple[object, dict[str, np.ndarray]]:
         if a.dtype.kind not in ARRAY_KINDS:
             raise EncodingError(f"{where}: a numpy array of dtype {a.dtype} is not encoded "
                                 f"(only kinds {ARRAY_KINDS!r}, no objects)")
-        ref = hashlib.sha256(npy(a)).hexdigest()
-        arrays.setdefault(ref, a)
+        ref = array_name(a)
+        merge(arrays, {ref: a})
         return ref
 
     def walk(x, where):
@@ -256,6 +260,22 @@ def decode(tree, arrays):
     return walk(tree)
 
 
+def array_name(array: np.ndarray) -> str:
+    """The name of ``array`` in an encoding: the first :data:`NAME_DIGITS` hex digits of the
+    SHA-256 of its ``.npy`` bytes (:func:`npy`)."""
+    return hashlib.sha256(npy(array)).hexdigest()[:NAME_DIGITS]
+
+
+def merge(arrays: dict, found: dict) -> None:
+    """Add the named arrays ``found`` to ``arrays``; an :class:`EncodingError` if a name is
+    already there for other bytes (two arrays whose names collide: never silently one)."""
+    for ref, a in found.items():
+        held = arrays.setdefault(ref, a)
+        if held is not a and npy(held) != npy(a):
+            raise EncodingError(f"two different arrays have the name {ref} (the first "
+                                f"{NAME_DIGITS} hex digits of their SHA-256)")
+
+
 def npy(array: np.ndarray) -> bytes:
     """The ``.npy`` bytes of ``array`` (no pickles): what its name in :func:`encode` hashes."""
     buffer = io.BytesIO()
@@ -286,7 +306,7 @@ def unpack(data: bytes, names=None) -> dict[str, np.ndarray]:
         raise ValueError(f"not an encoded .npz file: {type(error).__name__}: {error}") from None
 
 
-#: The prefix of an array's member in a file of :func:`dumps`: ``array.<sha256>``.
+#: The prefix of an array's member in a file of :func:`dumps`: ``array.<name>``.
 ARRAY_MEMBER = "array."
 
 
@@ -298,7 +318,7 @@ def dumps(parts: dict[str, object], arrays: dict[str, np.ndarray] | None = None)
         tree, found = encode(value)
         text = json.dumps(tree, separators=(",", ":"), allow_nan=False).encode()
         members[f"{name}.json"] = np.frombuffer(text, dtype=np.uint8)
-        inline.update(found)
+        merge(inline, found)
     if arrays is None:
         members.update({f"{ARRAY_MEMBER}{ref}": a for ref, a in inline.items()})
     return pack(members)

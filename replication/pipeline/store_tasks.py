@@ -47,7 +47,7 @@ from tqdm import tqdm
 
 from replication.pipeline import cache, store
 from replication.pipeline.parallel import parallel_map
-from replication.pipeline.serialize import dumps, identical, loads, pack
+from replication.pipeline.serialize import dumps, identical, loads, merge, pack
 
 #: MuJoCo trials recomputed by ``sample`` (the issue asks for at least 20).
 SAMPLE_TRIALS = 20
@@ -169,7 +169,7 @@ def write(folders, folder=None, log=print) -> dict:
                     continue
             found = {}
             data = dumps({"call": call, "result": result}, found)
-        arrays.update(found)
+        merge(arrays, found)
         refs[name] = set(found)
         entries[name] = {**_listed(folder, name, data), "function": call["function"],
                          "code": call["code"]}

@@ -11,7 +11,9 @@ import pytest
 
 from mimesis import EffectModel, LeftToRightHMM
 from replication.pipeline.serialize import (
+    NAME_DIGITS,
     EncodingError,
+    array_name,
     decode,
     dumps,
     encode,
@@ -83,7 +85,7 @@ def test_the_projects_dataclasses_and_models_round_trip_exactly():
 def test_a_file_is_a_plain_npz_without_pickles():
     a = np.arange(3)
     data = dumps({"result": {"a": a, "b": (1.5, "x")}})
-    ref = hashlib.sha256(npy(a)).hexdigest()
+    ref = hashlib.sha256(npy(a)).hexdigest()[:NAME_DIGITS]
     with np.load(io.BytesIO(data), allow_pickle=False) as npz:
         assert sorted(npz.files) == [f"array.{ref}", "result.json"]
         assert npz[f"array.{ref}"].tolist() == [0, 1, 2]
@@ -96,7 +98,7 @@ def test_arrays_given_a_dict_are_kept_there_once_by_content_not_in_the_file():
     shared, arrays = np.linspace(0, 1, 500), {}
     first = dumps({"call": {"x": shared, "k": 1}}, arrays)
     second = dumps({"call": {"x": shared.copy(), "k": 2}}, arrays)
-    assert list(arrays) == [hashlib.sha256(npy(shared)).hexdigest()]
+    assert list(arrays) == [array_name(shared)] == [hashlib.sha256(npy(shared)).hexdigest()[:20]]
     assert references(first) == references(second) == set(arrays)
     with np.load(io.BytesIO(first), allow_pickle=False) as npz:
         assert npz.files == ["call.json"], "no array in the file"
@@ -171,3 +173,16 @@ def test_shared_objects_stay_shared_so_the_cache_hash_is_kept():
     assert joblib.hash(back) == joblib.hash(value)
     with pytest.raises(ValueError, match="unknown object 3"):
         decode({"$": "ref", "id": 3}, {})
+
+
+def test_two_arrays_whose_names_collide_are_refused_not_merged(monkeypatch):
+    from replication.pipeline import serialize
+
+    monkeypatch.setattr(serialize, "NAME_DIGITS", 1)  # 16 names: collisions are certain
+    values = [np.array([float(k)]) for k in range(17)]
+    with pytest.raises(EncodingError, match=r"two different arrays have the name [0-9a-f]"):
+        encode(values)
+    arrays = {}
+    with pytest.raises(EncodingError, match="two different arrays"):
+        for v in values:
+            dumps({"v": v}, arrays)
