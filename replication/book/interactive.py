@@ -12,7 +12,8 @@ the same on every run.
 - :func:`pose_figure`: a body's pose (its kinematic tree, palms) with the box and its
   stand; :func:`grasp_pose_figure`: the iCub's at a motion's grasp instant.
 - :func:`labelled_space_figure`: chapter 13's labelled space with mixtures and instructed
-  moves; :func:`element_cloud_figure`: chapter 12's motion elements of one leg.
+  moves; :func:`element_cloud_figure`: chapter 12's motion elements of a leg, before and
+  after the loop (a menu picks the panel).
 """
 
 from __future__ import annotations
@@ -206,25 +207,20 @@ def labelled_space_figure(anchors, labels, groups=None, paths=None,
     return fig
 
 
-def element_cloud_figure(elements, reference, side, selves=(), limit_deg=None,
-                         target=None) -> go.Figure:
-    """Inamura's Fig. 6/7 for one leg (``side`` "l" or "r"), to turn: the ``target``
-    behaviour's motion elements in (hip pitch, knee, ankle pitch) degrees, those of areas A
-    and B marked (:func:`replication.inamura.development_study.areas`), the human's mean
-    ``reference`` motion and the accepted self motions ``selves``. ``limit_deg`` and
-    ``target`` default to the study's knee limit and the stepping."""
+def _cloud_traces(elements, reference, side, selves, limit_deg, target):
+    """The traces of one leg's element cloud (see :func:`element_cloud_figure`): the self
+    motions as one line broken between motions, the human's mean, the elements by area."""
     from replication.inamura import development_study as study
 
-    limit_deg = study.KNEE_LIMIT_DEG if limit_deg is None else limit_deg
-    target = study.STEP if target is None else target
     if side not in study.LEG_COLUMNS:
         raise ValueError(f"side must be one of {sorted(study.LEG_COLUMNS)}; got {side!r}")
-    fig = go.Figure()
-    for k, motion in enumerate(selves):
-        fig.add_trace(_scatter(study.leg_points(motion, side), "self (accepted)",
-                               mode="lines", line={"color": COLOURS[1], "width": 1},
-                               opacity=0.4, legendgroup="self", showlegend=k == 0))
-    fig.add_trace(_scatter(study.leg_points(reference, side), "human (mean)", mode="lines",
+    traces = []
+    if len(selves):
+        gap = np.full((1, 3), np.nan)
+        lines = np.vstack([np.vstack([study.leg_points(m, side), gap]) for m in selves])
+        traces.append(_scatter(lines, f"self (accepted, {len(selves)})", mode="lines",
+                               line={"color": COLOURS[1], "width": 1}, opacity=0.5))
+    traces.append(_scatter(study.leg_points(reference, side), "human (mean)", mode="lines",
                            line={"color": "black", "width": 4}))
     points = study.leg_points(study.target_elements(elements, target), side)
     in_a, in_b = study.areas(elements, reference, side, limit_deg, target=target)
@@ -232,13 +228,44 @@ def element_cloud_figure(elements, reference, side, selves=(), limit_deg=None,
     for name, index, colour, symbol in (("elements", other, COLOURS[0], "circle"),
                                         (f"area A ({len(in_a)})", in_a, COLOURS[2], "diamond"),
                                         (f"area B ({len(in_b)})", in_b, COLOURS[3], "square")):
-        fig.add_trace(_scatter(points[index], name, mode="markers",
+        traces.append(_scatter(points[index], name, mode="markers",
                                marker={"size": 4, "color": colour, "symbol": symbol}))
+    return traces
+
+
+def element_cloud_figure(panels, reference, limit_deg=None, target=None) -> go.Figure:
+    """Inamura's Fig. 6/7, to turn, one panel at a time (a menu picks it; the first is
+    shown first). ``panels``: title -> ``(elements, side, selves)``: the ``target``
+    behaviour's motion elements of one leg (``side`` "l" or "r") in (hip pitch, knee,
+    ankle pitch) degrees, those of areas A and B marked
+    (:func:`replication.inamura.development_study.areas`), with the human's mean
+    ``reference`` motion and the accepted self motions ``selves``. ``limit_deg`` and
+    ``target`` default to the study's knee limit and the stepping."""
+    from replication.inamura import development_study as study
+
+    if not panels:
+        raise ValueError("no panels to show")
+    limit_deg = study.KNEE_LIMIT_DEG if limit_deg is None else limit_deg
+    target = study.STEP if target is None else target
+    fig, owner, axes = go.Figure(), [], {}
+    for k, (title, (elements, side, selves)) in enumerate(panels.items()):
+        for trace in _cloud_traces(elements, reference, side, selves, limit_deg, target):
+            trace.visible = k == 0
+            fig.add_trace(trace)
+            owner.append(k)
+        joints = zip("xyz", ("hip pitch", "knee", "ankle pitch"), strict=True)
+        axes[title] = {f"scene.{axis}axis.title.text": f"{side} {joint} (deg)"
+                       for axis, joint in joints}
+    buttons = [{"method": "update", "label": title,
+                "args": [{"visible": [o == k for o in owner]}, axes[title]]}
+               for k, title in enumerate(panels)]
+    fig.update_layout(axes[next(iter(panels))])
     fig.update_layout(
-        scene={"xaxis_title": f"{side} hip pitch (deg)", "yaxis_title": f"{side} knee (deg)",
-               "zaxis_title": f"{side} ankle pitch (deg)"},
-        legend={"orientation": "h", "y": 1.0, "yanchor": "bottom"},
-        margin={"l": 0, "r": 0, "t": 40, "b": 0}, height=560, template="plotly_white")
+        updatemenus=[{"buttons": buttons, "direction": "down", "x": 0, "xanchor": "left",
+                      "y": 1.0, "yanchor": "bottom", "showactive": True}]
+        if len(panels) > 1 else [],
+        legend={"orientation": "h", "y": 0.0, "yanchor": "top", "font": {"size": 11}},
+        margin={"l": 0, "r": 0, "t": 40, "b": 0}, height=600, template="plotly_white")
     return fig
 
 

@@ -110,15 +110,26 @@ def test_the_element_cloud_marks_areas_a_and_b_as_the_study_counts_them():
     means[:, list(columns)] = np.deg2rad([[80, -85, 0], [80, -41, 0], [82, -38, 3],
                                           [20, -60, 0]])
     elements = SimpleNamespace(means_=means, tags_=[(study.STEP, k, 0) for k in range(4)])
-    fig = interactive.element_cloud_figure(elements, reference, "l", selves=[reference] * 2)
+    fig = interactive.element_cloud_figure(
+        {"no loop": (elements, "l", []), "after": (elements, "r", [reference] * 2)}, reference)
     names = [t.name for t in fig.data]
-    assert names == ["self (accepted)"] * 2 + ["human (mean)", "elements", "area A (1)",
-                                               "area B (2)"]
-    assert [t.showlegend for t in fig.data[:2]] == [True, False]
-    np.testing.assert_allclose(fig.data[4].y, [-85.0])  # A: the deep knee
-    np.testing.assert_allclose(sorted(fig.data[5].y), [-41.0, -38.0])
+    assert names == ["human (mean)", "elements", "area A (1)", "area B (2)",
+                     "self (accepted, 2)", "human (mean)", "elements", "area A (0)",
+                     "area B (0)"]
+    np.testing.assert_allclose(fig.data[2].y, [-85.0])  # A: the deep knee
+    np.testing.assert_allclose(sorted(fig.data[3].y), [-41.0, -38.0])
+    # the self motions: one line, broken (NaN) between the two motions
+    assert len(fig.data[4].x) == 2 * (19 + 1) and np.isnan(fig.data[4].x[19])
+    # the first panel shows first; the menu shows each panel's traces and names its leg
+    assert [t.visible for t in fig.data] == [True] * 4 + [False] * 5
+    first, second = fig.layout.updatemenus[0].buttons
+    assert second.args[0]["visible"] == [False] * 4 + [True] * 5
+    assert second.args[1]["scene.yaxis.title.text"] == "r knee (deg)"
+    assert fig.layout.scene.yaxis.title.text == "l knee (deg)"
     with pytest.raises(ValueError, match="side must be one of"):
-        interactive.element_cloud_figure(elements, reference, "x")
+        interactive.element_cloud_figure({"x": (elements, "x", [])}, reference)
+    with pytest.raises(ValueError, match="no panels"):
+        interactive.element_cloud_figure({}, reference)
 
 
 def test_the_labelled_space_draws_anchors_groups_and_paths():
