@@ -2,6 +2,9 @@
 the book's ``_static``; a video embedded with ``<video controls>``, a table linked for
 download beside the columns the page shows.
 
+Pictures of MuJoCo renders go to the page as JPEG (:func:`photo`): as PNG, a figure of
+renders large enough to read weighs several times as much.
+
 The clips themselves (:class:`replication.book.videos.Clip`: a name, a caption and MP4 bytes)
 are rendered and cached by :mod:`replication.book.videos`; this module only writes and shows
 them, so editing it recomputes nothing.
@@ -10,9 +13,12 @@ them, so editing it recomputes nothing.
 from __future__ import annotations
 
 import html
+import io
 import os
 import re
 from pathlib import Path
+
+import matplotlib.pyplot as plt
 
 from replication.pipeline.notebook import markdown_table
 from replication.pipeline.output import write_csv
@@ -24,6 +30,8 @@ TABLES = VIDEOS.parent / "tables"
 #: Decimals of a full table's floats: finer than any page shows, coarser than the last
 #: digits that differ between processors.
 CSV_DECIMALS = 4
+#: JPEG quality of :func:`photo` (1-95): renders show no artefacts at this quality.
+JPEG_QUALITY = 85
 #: A clip or table name: lower-case words of letters and digits joined by "-".
 PLAIN = re.compile(r"[a-z0-9]+(-[a-z0-9]+)*")
 
@@ -83,8 +91,12 @@ def narrow_table(name: str, header, rows, keep, decimals=2, folder=TABLES) -> st
     """The Markdown table of the columns ``keep`` (names of ``header``) of ``rows``
     (sequences, one cell per column; floats rounded to ``decimals``, one number or one per
     column of ``header``), then the line offering every column for download
-    (:func:`table_file`). A ValueError names a kept column not in ``header``."""
+    (:func:`table_file`). A ValueError names a kept column not in ``header`` and a column
+    ``header`` names twice (the file would keep one of them)."""
     header = list(header)
+    repeated = sorted({k for k in header if header.count(k) > 1})
+    if repeated:
+        raise ValueError(f"columns {repeated} appear more than once in the header {header}")
     unknown = [k for k in keep if k not in header]
     if unknown:
         raise ValueError(f"columns {unknown} are not in the header {header}")
@@ -94,3 +106,21 @@ def narrow_table(name: str, header, rows, keep, decimals=2, folder=TABLES) -> st
                            decimals=[decimals[i] for i in index])
     full = table_file(name, [dict(zip(header, row, strict=True)) for row in rows], folder)
     return f"{shown}\n\n{full}"
+
+
+def photo(fig, quality=JPEG_QUALITY, scale=2):
+    """``fig`` (a matplotlib figure of pictures, closed here) as a JPEG for a notebook:
+    an ``IPython.display.Image`` at ``scale`` times the figure's pixels, shown at its own
+    width (sharp on a screen of ``scale`` device pixels a pixel)."""
+    from IPython.display import Image
+
+    if not 1 <= quality <= 95:
+        raise ValueError(f"JPEG quality must be in 1..95; got {quality!r}")
+    from PIL import Image as Picture
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="jpeg", dpi=scale * fig.dpi, bbox_inches="tight",
+                pil_kwargs={"quality": quality})
+    plt.close(fig)
+    width = Picture.open(io.BytesIO(buffer.getvalue())).width
+    return Image(data=buffer.getvalue(), format="jpeg", width=round(width / scale))

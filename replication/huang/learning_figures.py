@@ -176,8 +176,11 @@ def scene_sensitivity_figure(cells, result: ScenarioResult, fk_estimates):
     return fig
 
 
-def keyframe_figure(result: ScenarioResult, width=320, height=240, camera="close"):
-    """Fig. 7 / 10: each test target's first-seed motion on its box at four key instants."""
+def keyframe_figure(result: ScenarioResult, width=640, height=480, camera="close",
+                    columns=2):
+    """Fig. 7 / 10: each test target's first-seed motion on its box at four key instants,
+    rendered ``width`` x ``height`` pixels, ``columns`` pictures a row (2: two rows per
+    target, each picture half the figure's width)."""
     seed = result.seeds[0]
     rows = sorted((r for r in result.testing if r.motion.seed == seed), key=lambda r: r.target)
     if not rows:  # no line was learned, so no test motion exists
@@ -186,24 +189,30 @@ def keyframe_figure(result: ScenarioResult, width=320, height=240, camera="close
         ax.text(0.5, 0.5, "no test motions: no line was learned from the training runs",
                 ha="center", va="center")
         return fig
-    fig, axes = plt.subplots(len(rows), 4, figsize=(10, 2.0 * len(rows)), squeeze=False)
+    if columns not in (1, 2, 4):
+        raise ValueError(f"columns must be 1, 2 or 4 (pictures a row); got {columns!r}")
+    lines = len(KEY_FRAME_TITLES) // columns  # rows of pictures per target
+    side = 10 / columns  # inches a picture
+    fig, axes = plt.subplots(len(rows) * lines, columns, squeeze=False,
+                             figsize=(10, len(rows) * lines * (side * height / width + 0.3)))
     unit = "size" if result.scenario.quantity == "size" else "height"
-    for axes_row, row in zip(axes, rows, strict=True):
+    for k_row, row in enumerate(rows):
         motion = row.motion
         box, centre = result.scene.placement(row.target)
         images = keyframes(motion.trajectory, motion.times, box, centre,
-                                  key_times(row.estimate, motion.times, TRIAL_SETTINGS),
-                                  width=width, height=height, camera=camera,
-                                  settings=TRIAL_SETTINGS, stand=result.scene.stand(centre))
-        for k, ax in enumerate(axes_row):
+                           key_times(row.estimate, motion.times, TRIAL_SETTINGS),
+                           width=width, height=height, camera=camera,
+                           settings=TRIAL_SETTINGS, stand=result.scene.stand(centre))
+        panels = axes[k_row * lines:(k_row + 1) * lines].ravel()
+        for k, ax in enumerate(panels):
             ax.set_axis_off()
             if k < len(images):  # a trial stopped early (the box fell) has fewer pictures
                 ax.imshow(images[k])
+            title = KEY_FRAME_TITLES[k]
             if k == 0:
-                ax.set_title(f"box {unit} {row.target * CM:.1f} cm, seed {seed}: "
-                             f"{row.trial.reason}", fontsize=8, loc="left")
-            else:
-                ax.set_title(KEY_FRAME_TITLES[k], fontsize=8)
+                title = (f"box {unit} {row.target * CM:.1f} cm, seed {seed}: "
+                         f"{row.trial.reason}; {title}")
+            ax.set_title(title, fontsize=10, loc="left" if k == 0 else "center")
     fig.tight_layout()
     return fig
 

@@ -99,6 +99,8 @@ def test_a_narrow_table_shows_the_kept_columns_and_offers_them_all(tmp_path):
     assert (tmp_path / "t.csv").read_text().splitlines()[0] == "a,b,c"
     with pytest.raises(ValueError, match=r"columns \['d'\] are not in the header"):
         media.narrow_table("t", header, [(1, 2, 3)], ["d"], folder=tmp_path)
+    with pytest.raises(ValueError, match=r"columns \['of'\] appear more than once"):
+        media.narrow_table("t", ["a", "of", "b", "of"], [(1, 2, 3, 4)], ["a"], folder=tmp_path)
 
 
 def test_full_tables_round_floats_to_a_fixed_number_of_decimals(tmp_path):
@@ -111,3 +113,23 @@ def test_the_clips_go_into_the_book_s_static_folder():
     root = Path(__file__).resolve().parents[2]
     assert media.VIDEOS == root / "book" / "_static" / "videos"
     assert (root / "book" / "_config.yml").is_file()
+
+
+def test_a_photo_is_a_jpeg_at_twice_the_figures_pixels_shown_at_its_width():
+    import io
+
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    fig, ax = plt.subplots(figsize=(4, 2), dpi=100)
+    ax.set_axis_off()
+    ax.imshow(np.zeros((20, 40, 3), np.uint8))
+    fig.subplots_adjust(0, 0, 1, 1)
+    shown = media.photo(fig)
+    picture = Image.open(io.BytesIO(shown.data))
+    assert picture.format == "JPEG"
+    # 4 in at 2 x 100 dpi, and the tight bounding box's 0.1 in a side
+    assert 800 <= picture.width <= 840 and shown.width == round(picture.width / 2)
+    assert not plt.fignum_exists(fig.number)  # closed: the notebook shows it once
+    with pytest.raises(ValueError, match="JPEG quality must be in 1..95; got 0"):
+        media.photo(plt.figure(), quality=0)

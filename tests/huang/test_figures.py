@@ -133,3 +133,39 @@ def test_lift_profiles_draws_height_and_separation_with_grasp_dots():
     np.testing.assert_allclose(separation.lines[1].get_ydata(), [10.0])
     assert [t.get_text() for t in height.get_legend().get_texts()] == ["recordings", "paper"]
     plt.close(fig)
+
+
+def test_keyframes_two_to_a_row_each_target_in_order_with_its_outcome(monkeypatch):
+    """Fig. 7 / 10 at two pictures a row: a target's four key instants fill two rows, the
+    targets in increasing order, each picture the render asked for (at its size)."""
+    from types import SimpleNamespace
+
+    from replication.huang import learning_figures as lf
+
+    asked = []
+
+    def fake_keyframes(trajectory, times, box, centre, at_times, width, height, **kwargs):
+        asked.append((box, width, height))
+        return [np.full((height, width, 3), 10 * k + box, np.uint8) for k in range(4)]
+
+    monkeypatch.setattr(lf, "keyframes", fake_keyframes)
+    monkeypatch.setattr(lf, "key_times", lambda estimate, times, settings: [0, 1, 2, 3])
+    motion = SimpleNamespace(seed=0, trajectory=None, times=None)
+    testing = [SimpleNamespace(motion=motion, target=t, estimate=None,
+                               trial=SimpleNamespace(reason=r))
+               for t, r in ((0.2, "tilted"), (0.1, "lifted"), (0.3, "ignored"))]
+    testing[2] = SimpleNamespace(**{**vars(testing[2]), "motion": SimpleNamespace(seed=1)})
+    result = SimpleNamespace(
+        seeds=[0, 1], testing=testing, scenario=SimpleNamespace(quantity="size"),
+        scene=SimpleNamespace(placement=lambda v: (round(v * 10), None), stand=lambda c: None))
+    fig = lf.keyframe_figure(result, width=64, height=48)
+    assert asked == [(1, 64, 48), (2, 64, 48)]  # seed 0 only, smallest target first
+    axes = np.array(fig.axes).reshape(4, 2)
+    assert axes[0, 0].get_title(loc="left") == "box size 10.0 cm, seed 0: lifted; start"
+    assert [ax.get_title() for ax in axes[:2].ravel()[1:]] == ["reach", "grasp", "hold"]
+    assert axes[2, 0].get_title(loc="left").startswith("box size 20.0 cm, seed 0: tilted")
+    shown = [ax.get_images()[0].get_array() for ax in axes.ravel()]
+    assert [int(a[0, 0, 0]) for a in shown] == [1, 11, 21, 31, 2, 12, 22, 32]
+    assert shown[0].shape == (48, 64, 3)
+    with pytest.raises(ValueError, match="columns must be 1, 2 or 4"):
+        lf.keyframe_figure(result, columns=3)
