@@ -334,6 +334,36 @@ def test_a_3d_figure_renders_and_turns(browser):
     assert state["before"] != state["after"]
 
 
+#: Pages with figures to turn, and the figures' names (``plotly-<name>`` div ids).
+TURNABLE = {"notebooks/03_abstraction": ["proto-symbol-space"],
+            "notebooks/06_box_sizes": ["grasp-pose"],
+            "notebooks/12_mimesis_loop": ["element-clouds"],
+            "notebooks/13_beyond_the_paper": ["labelled-space"]}
+
+
+@pytest.mark.parametrize("chapter", sorted(TURNABLE))
+def test_every_figure_to_turn_draws_on_a_canvas(browser, chapter):
+    """Each plotly figure of the page has a WebGL canvas of its size with traces drawn, and
+    a menu, where it has one, switches what is shown."""
+    browser.open(chapter, 1400)
+    for name in TURNABLE[chapter]:
+        state = browser.evaluate(
+            f"(async () => {{ const gd = document.getElementById('plotly-{name}');"
+            " if (!gd || typeof Plotly === 'undefined') return null;"
+            " const canvas = gd.querySelector('canvas');"
+            " const shown = () => gd._fullData.filter(t => t.visible === true).length;"
+            " const before = shown(); const menus = gd.layout.updatemenus || [];"
+            " let after = before; if (menus.length) {"
+            "  await Plotly.update(gd, ...menus[0].buttons.at(-1).args); after = shown(); }"
+            " return {canvas: canvas ? [canvas.width, canvas.height] : null, before, after,"
+            " menus: menus.length}; })()")
+        assert state is not None, f"{chapter}: no figure {name!r} (or plotly.js did not load)"
+        assert state["canvas"] and min(state["canvas"]) > 100, (chapter, name, state)
+        assert state["before"] > 0, (chapter, name, state)
+        if state["menus"]:
+            assert state["after"] > 0 and state["after"] != state["before"], (name, state)
+
+
 def page_weight(page: Path) -> int:
     """Bytes of a built page and of every local file it loads (images, videos, scripts,
     style sheets), each once."""

@@ -30,8 +30,9 @@ from robot.icub import load_icub
 
 #: The file plotly's JavaScript is written to, in the built book's ``_static``.
 PLOTLY_JS = "plotly.min.js"
-#: Matplotlib's first colours, so that the plotly figures match the book's others.
-COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728")
+#: Matplotlib's colours (tab10), so that the plotly figures match the book's others.
+COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
+           "#7f7f7f", "#bcbd22", "#17becf")
 #: Interaction options of every figure: no plotly logo; the figure follows the page width.
 CONFIG = {"displaylogo": False, "responsive": True}
 

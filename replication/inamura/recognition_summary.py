@@ -25,9 +25,9 @@ DATA_COLUMNS = ("behaviour", "role", "repetitions", "shortest (s)", "longest (s)
 PROTO_SYMBOL_COLUMNS = ("proto-symbol", "nodes", "EM iterations", "converged",
                         "emission cells above 10 x floor", "expected duration (s)")
 #: The columns of :func:`variant_row`.
-VARIANT_COLUMNS = ("model", "known recognised (%)", "known R: min", "median", "unknown R: max",
-                   "unknown taken for", "threshold", "known accepted", "of", "unknown rejected",
-                   "of")
+VARIANT_COLUMNS = ("model", "known recognised (%)", "known R: min", "known R: median",
+                   "unknown R: max", "unknown taken for", "threshold", "known accepted",
+                   "known inputs", "unknown rejected", "unknown inputs")
 
 
 def data_rows(data) -> list[tuple]:
