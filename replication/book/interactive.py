@@ -202,7 +202,7 @@ def labelled_space_figure(anchors, labels, groups=None, paths=None,
                                marker={"size": 3, "color": colour}))
     fig.update_layout(
         scene={"xaxis_title": f"{title} 1", "yaxis_title": f"{title} 2",
-               "zaxis_title": f"{title} 3", "aspectmode": "data"},
+               "zaxis_title": f"{title} 3", "aspectmode": "cube"},
         legend={"orientation": "h", "y": 1.0, "yanchor": "bottom", "font": {"size": 11}},
         margin={"l": 0, "r": 0, "t": 90, "b": 0}, height=620, template="plotly_white")
     return fig
