@@ -31,7 +31,7 @@ TABLES = VIDEOS.parent / "tables"
 #: digits that differ between processors.
 CSV_DECIMALS = 4
 #: JPEG quality of :func:`photo` (1-95): renders show no artefacts at this quality.
-JPEG_QUALITY = 85
+JPEG_QUALITY = 80
 #: A clip or table name: lower-case words of letters and digits joined by "-".
 PLAIN = re.compile(r"[a-z0-9]+(-[a-z0-9]+)*")
 
