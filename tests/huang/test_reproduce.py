@@ -125,8 +125,10 @@ def reproduce_in_subprocess(out, set_up, writers):
     after the imports."""
     script = "\n".join([
         "import os, resource, signal",
-        # Ctrl-C raises KeyboardInterrupt even when this test run ignores SIGINT (nohup, &)
+        # Ctrl-C raises KeyboardInterrupt, and a hang-up ends the process, even when this
+        # test run ignores them (nohup ignores SIGHUP, & SIGINT, for every child)
         "signal.signal(signal.SIGINT, signal.default_int_handler)",
+        "signal.signal(signal.SIGHUP, signal.SIG_DFL)",
         "from replication.huang import reproduce",
         f"reproduce.results_set = lambda **_: {writers}",
         "from replication.__main__ import main",
