@@ -1,10 +1,12 @@
 """Figures the reader can turn (plotly), for a book that builds and reads offline.
 
 plotly's JavaScript is written once into the built book's ``_static`` by this module's
-Sphinx extension (:func:`setup`, named in ``book/_config.yml``), from the installed
-plotly: no CDN, not once per figure. :func:`figure_html` gives a figure's HTML with one
-``<script>`` tag that loads it and a fixed ``div`` id, so a notebook's stored output is
-the same on every run.
+Sphinx extension (:func:`setup`, named in ``book/_config.yml``): no CDN, not once per
+figure. It is plotly.js's ``gl3d`` partial bundle (the 3-D traces, 1.75 MB against the
+full bundle's 4.8 MB), vendored in ``vendor/`` at the version the installed plotly is
+built for and checked against its pinned SHA-256 (``vendor/README.md``).
+:func:`figure_html` gives a figure's HTML with one ``<script>`` tag that loads it and a
+fixed ``div`` id, so a notebook's stored output is the same on every run.
 
 - :func:`proto_symbol_space_figure`: the anchors of a 3-D proto-symbol space and, with
   a slider over the mixing coefficient, where ``locate`` and ``embed`` put each
@@ -18,6 +20,7 @@ the same on every run.
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +33,10 @@ from robot.icub import load_icub
 
 #: The file plotly's JavaScript is written to, in the built book's ``_static``.
 PLOTLY_JS = "plotly.min.js"
+#: The vendored plotly.js bundle (npm ``plotly.js-gl3d-dist-min``), its version and SHA-256.
+PLOTLY_BUNDLE = Path(__file__).resolve().parent / "vendor" / "plotly-gl3d.min.js"
+PLOTLY_VERSION = "4.1.1"
+PLOTLY_SHA256 = "aab04dcd9c103a92b18723f8c837712fe820f325d0bcd2421e415e8124a75b9f"
 #: Matplotlib's colours (tab10), so that the plotly figures match the book's others.
 COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
            "#7f7f7f", "#bcbd22", "#17becf")
@@ -37,13 +44,19 @@ COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e
 CONFIG = {"displaylogo": False, "responsive": True}
 
 
-def write_plotly_js(folder) -> Path:
-    """Write the installed plotly's JavaScript to ``folder/plotly.min.js``; its path."""
-    from plotly.offline import get_plotlyjs
-
+def write_plotly_js(folder, bundle=PLOTLY_BUNDLE) -> Path:
+    """Copy the vendored plotly.js ``bundle`` to ``folder/plotly.min.js``; its path. A
+    bundle whose SHA-256 is not :data:`PLOTLY_SHA256` is refused, nothing written."""
+    data = Path(bundle).read_bytes()
+    digest = hashlib.sha256(data).hexdigest()
+    if digest != PLOTLY_SHA256:
+        raise ValueError(f"{bundle} has SHA-256 {digest}, not the pinned {PLOTLY_SHA256} "
+                         f"(plotly.js {PLOTLY_VERSION}'s gl3d bundle)")
     path = Path(folder) / PLOTLY_JS
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(get_plotlyjs(), encoding="utf-8")
+    partial = path.with_name(f"{PLOTLY_JS}.partial")
+    partial.write_bytes(data)
+    partial.replace(path)  # whole or not at all
     return path
 
 
@@ -276,6 +289,6 @@ def _write_js(app, exception):
 
 
 def setup(app):
-    """The Sphinx extension: plotly's JavaScript into the built HTML's ``_static``."""
+    """The Sphinx extension: the vendored plotly.js into the built HTML's ``_static``."""
     app.connect("build-finished", _write_js)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

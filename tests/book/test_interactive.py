@@ -1,5 +1,6 @@
 """Figures the reader can turn (replication.book.interactive): offline HTML, the slider, poses."""
 
+import hashlib
 import re
 from types import SimpleNamespace
 
@@ -75,11 +76,30 @@ def test_the_pose_shows_the_palms_between_the_box_faces():
     assert len(fig.data[0].x) % 3 == 0  # segments separated by gaps
 
 
-def test_plotly_js_is_written_once_from_the_installed_plotly(tmp_path):
+def test_the_vendored_plotly_js_is_the_pinned_gl3d_bundle_of_the_installed_plotly():
+    from plotly.offline import get_plotlyjs_version
+
+    data = interactive.PLOTLY_BUNDLE.read_bytes()
+    assert hashlib.sha256(data).hexdigest() == interactive.PLOTLY_SHA256
+    assert data.startswith(f"/**\n* plotly.js (gl3d - minified) v{interactive.PLOTLY_VERSION}\n"
+                           .encode())
+    # the version the pinned plotly Python package is built for: its figures' JSON is that
+    # plotly.js's schema
+    assert get_plotlyjs_version() == interactive.PLOTLY_VERSION
+    licence = (interactive.PLOTLY_BUNDLE.parent / "plotly-gl3d.LICENSE").read_text()
+    assert licence.startswith("MIT License")
+
+
+def test_plotly_js_is_written_once_and_a_changed_bundle_is_refused(tmp_path):
     path = interactive.write_plotly_js(tmp_path / "_static")
-    assert path.name == "plotly.min.js" and path.stat().st_size > 1_000_000
-    text = path.read_text()
-    assert text.startswith("/**\n* plotly.js v") and "newPlot" in text  # the bundle itself
+    assert path.name == "plotly.min.js"
+    assert path.read_bytes() == interactive.PLOTLY_BUNDLE.read_bytes()
+    assert sorted(p.name for p in path.parent.iterdir()) == ["plotly.min.js"]
+    changed = tmp_path / "changed.js"
+    changed.write_bytes(interactive.PLOTLY_BUNDLE.read_bytes() + b"\n")
+    with pytest.raises(ValueError, match=r"changed\.js has SHA-256 [0-9a-f]{64}, not the pinned"):
+        interactive.write_plotly_js(tmp_path / "other", changed)
+    assert not (tmp_path / "other").exists()
 
 
 def test_the_grasp_pose_is_the_motions_posture_at_its_grasp_instant():
