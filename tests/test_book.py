@@ -185,8 +185,11 @@ def test_the_book_shows_what_the_stored_notebook_shows(chapter):
 WIDTHS = (400, 1400)
 #: Page weight limits (bytes): every page with what it loads, and the whole HTML.
 PAGE_LIMIT, BOOK_LIMIT = 8_000_000, 60_000_000
-RESOURCE = re.compile(r'<(?:img|video|script|source)\b[^>]*\bsrc="([^"#?]+)"|'
-                      r'<link\b[^>]*\bhref="([^"#?]+\.css)"')
+#: The tags of a page that load a file, and their attributes that name it (a ``link`` loads
+#: its ``href`` only as one of ``LOADED_RELS``; ``next``, ``search``... are mere links).
+LOADING_TAG = re.compile(r"<(img|video|audio|source|track|script|iframe|embed|link)\b([^>]*)>")
+ATTRIBUTE = re.compile(r'(?<![-\w])(src|poster|href|rel)="([^"]*)"')
+LOADED_RELS = {"stylesheet", "preload", "modulepreload", "icon"}
 
 
 class Browser:
@@ -217,6 +220,9 @@ class Browser:
             target = json.load(response)
         self._connection = connect(target["webSocketDebuggerUrl"], max_size=2**26)
         self.socket = self._connection.__enter__()
+        #: Every URL the open page requested (its document, scripts, styles, fonts...).
+        self.requested = []
+        self.send("Network.enable")
 
     def send(self, method, **params):
         self._id += 1
@@ -224,6 +230,8 @@ class Browser:
                                            "params": params}))
         while True:
             message = self._json.loads(self.socket.recv(timeout=120))
+            if message.get("method") == "Network.requestWillBeSent":
+                self.requested.append(message["params"]["request"]["url"])
             if message.get("id") == self._id:
                 if "error" in message:
                     raise RuntimeError(f"{method}: {message['error']}")
@@ -238,10 +246,13 @@ class Browser:
         return result["result"].get("value")
 
     def open(self, chapter, width, height=900):
-        """Load ``chapter`` in a window ``width`` CSS pixels wide, its scripts run."""
+        """Load ``chapter`` (a toc entry, or a page's path) in a window ``width`` CSS pixels
+        wide, its scripts run; ``requested`` then lists what it loaded."""
+        page = chapter if isinstance(chapter, Path) else HTML / f"{chapter}.html"
         self.send("Emulation.setDeviceMetricsOverride", width=width, height=height,
                   deviceScaleFactor=1, mobile=False)
-        self.send("Page.navigate", url=(HTML / f"{chapter}.html").as_uri())
+        self.requested = []
+        self.send("Page.navigate", url=page.as_uri())
         self.evaluate("new Promise(done => { const ready = () => document.readyState === "
                       "'complete' ? setTimeout(done, 1500) : setTimeout(ready, 100); "
                       "ready(); })")
@@ -341,44 +352,106 @@ TURNABLE = {"notebooks/03_abstraction": ["proto-symbol-space"],
             "notebooks/13_beyond_the_paper": ["labelled-space"]}
 
 
+def test_the_figures_to_turn_are_all_the_books_plotly_figures():
+    """:data:`TURNABLE` names every plotly figure of the built book, so the check below
+    draws each of them with the plotly.js bundle the book ships."""
+    found = {c: re.findall(r'<div id="plotly-([\w-]+)"',
+                           (HTML / f"{c}.html").read_text(encoding="utf-8"))
+             for c in chapters()}
+    assert {c: names for c, names in found.items() if names} == TURNABLE
+
+
 @pytest.mark.parametrize("chapter", sorted(TURNABLE))
 def test_every_figure_to_turn_draws_on_a_canvas(browser, chapter):
-    """Each plotly figure of the page has a WebGL canvas of its size with traces drawn, and
-    a menu, where it has one, switches what is shown."""
+    """Each plotly figure of the page has a WebGL canvas of its size with traces drawn, every
+    trace of a type that the shipped (partial) plotly.js bundle holds, and a menu, where it
+    has one, switches what is shown."""
     browser.open(chapter, 1400)
     for name in TURNABLE[chapter]:
         state = browser.evaluate(
             f"(async () => {{ const gd = document.getElementById('plotly-{name}');"
             " if (!gd || typeof Plotly === 'undefined') return null;"
             " const canvas = gd.querySelector('canvas');"
+            " const types = [...new Set(gd.data.map(t => t.type || 'scatter'))];"
+            " const bundled = Object.keys(Plotly.PlotSchema.get().traces);"
             " const shown = () => gd._fullData.filter(t => t.visible === true).length;"
             " const before = shown(); const menus = gd.layout.updatemenus || [];"
             " let after = before; if (menus.length) {"
             "  await Plotly.update(gd, ...menus[0].buttons.at(-1).args); after = shown(); }"
             " return {canvas: canvas ? [canvas.width, canvas.height] : null, before, after,"
-            " menus: menus.length}; })()")
+            " menus: menus.length, types, missing: types.filter(t => !bundled.includes(t)),"
+            " traces: gd.data.length}; })()")
         assert state is not None, f"{chapter}: no figure {name!r} (or plotly.js did not load)"
         assert state["canvas"] and min(state["canvas"]) > 100, (chapter, name, state)
+        assert state["types"] and not state["missing"], (
+            f"{chapter}, {name}: trace types {state['missing']} are not in the shipped bundle")
         assert state["before"] > 0, (chapter, name, state)
         if state["menus"]:
             assert state["after"] > 0 and state["after"] != state["before"], (name, state)
 
 
-def page_weight(page: Path) -> int:
-    """Bytes of a built page and of every local file it loads (images, videos, scripts,
-    style sheets), each once."""
-    text = page.read_text(encoding="utf-8")
-    files = {page}
-    for match in RESOURCE.finditer(text):
-        src = unquote(match[1] or match[2])
-        if not src.startswith(("http:", "https:", "//", "data:")):
-            files.add((page.parent / src).resolve())
-    return sum(f.stat().st_size for f in files if f.is_file())
+def referenced(page: Path) -> set[Path]:
+    """The local files that ``page``'s tags load (:data:`LOADING_TAG`), query strings and
+    fragments dropped: what a browser may fetch only later (a lazy image, a video's frames,
+    a preload)."""
+    files = set()
+    for tag, attributes in LOADING_TAG.findall(page.read_text(encoding="utf-8")):
+        values = dict(ATTRIBUTE.findall(attributes))
+        if tag == "link":
+            names = [values["href"]] if LOADED_RELS & set(values.get("rel", "").split()) else []
+        else:
+            names = [values[a] for a in ("src", "poster") if a in values]
+        for name in names:
+            url = urlparse(name)
+            if not url.scheme and not url.netloc and url.path:
+                files.add((page.parent / unquote(url.path)).resolve())
+    return files
 
 
-def test_page_weight():
+def page_weight(browser, page: Path) -> dict[Path, int]:
+    """Bytes of each file that ``page`` loads, itself included, each once however many
+    times or with whatever query string it is named: what the browser requested on opening
+    it (scripts, style sheets, fonts, images, what scripts fetch) and what its tags load
+    (:func:`referenced`). Remote files are not counted: pages must not load any
+    (:func:`test_chapter_renders`)."""
+    browser.open(page, 1400)
+    files = {page.resolve(), *referenced(page)}
+    files |= {Path(unquote(urlparse(url).path)).resolve() for url in browser.requested
+              if url.startswith("file:")}
+    return {f: f.stat().st_size for f in files if f.is_file()}
+
+
+def test_page_weight_counts_every_file_a_page_loads_once(browser, tmp_path):
+    """A known answer: styles, scripts and a preload named with query strings, a script
+    named twice, a font that a style sheet loads, a script that a script adds, a lazy image,
+    a video and its poster; a link to another page is not loaded."""
+    sizes = {"s.css": 0, "p.js": 301, "a.js": 302, "dyn.js": 0, "late.js": 303,
+             "f.woff2": 304, "i.png": 305, "poster.png": 306, "v.mp4": 307, "next.html": 10**6}
+    (tmp_path / "s.css").write_text("@font-face {font-family: F; src: url(f.woff2);} "
+                                    "body {font-family: F;}")
+    (tmp_path / "dyn.js").write_text("const s = document.createElement('script'); "
+                                     "s.src = 'late.js'; document.head.appendChild(s);")
+    for name, size in sizes.items():
+        if size:
+            (tmp_path / name).write_bytes(b" " * size)
+    page = tmp_path / "page.html"
+    page.write_text(
+        '<html><head><link rel="stylesheet" href="s.css?v=1">'
+        '<link rel="preload" as="script" href="p.js?digest=2">'
+        '<link rel="next" href="next.html"><script src="a.js?v=3"></script>'
+        '<script src="a.js#again"></script><script src="dyn.js"></script></head>'
+        '<body><p>text</p><div style="height: 5000px"></div>'
+        '<img loading="lazy" src="i.png?x=1"><video poster="poster.png" preload="none">'
+        '<source src="v.mp4" type="video/mp4"></video></body></html>')
+    weights = page_weight(browser, page)
+    assert {f.name for f in weights} == {"page.html", *sizes} - {"next.html"}
+    assert sum(weights.values()) == page.stat().st_size + sum(
+        f.stat().st_size for f in tmp_path.iterdir() if f.name not in ("page.html", "next.html"))
+
+
+def test_page_weight(browser):
     total = sum(f.stat().st_size for f in HTML.rglob("*") if f.is_file())
     assert total < BOOK_LIMIT, f"the built HTML weighs {total / 1e6:.1f} MB"
-    heavy = {c: page_weight(HTML / f"{c}.html") for c in chapters()}
+    heavy = {c: sum(page_weight(browser, HTML / f"{c}.html").values()) for c in chapters()}
     over = {c: f"{w / 1e6:.1f} MB" for c, w in heavy.items() if w > PAGE_LIMIT}
     assert not over, f"pages over {PAGE_LIMIT / 1e6:.0f} MB: {over}"
