@@ -31,11 +31,14 @@ $(READY): requirements.txt requirements-book.txt pyproject.toml
 # Every notebook executed, or its outputs reused when neither its cells nor the library, data
 # and pins changed (see book/_config.yml); Sphinx warnings are errors. Heavy results come
 # from the results cache. The notebooks to execute run two at a time first
-# (replication.pipeline.execution), into the notebook cache the build then reads.
+# (replication.pipeline.execution), into the notebook cache the build then reads. The HTML
+# is written from scratch (Sphinx never deletes a figure an earlier run wrote, and the
+# book's weight counts the whole folder); the notebook cache keeps the executions.
 NBCACHE := book/_build/.jupyter_cache
 book: $(READY)
 	$(BIN)/python -m replication.pipeline.notebook_cache $(NBCACHE)
 	$(BIN)/python -m replication.pipeline.execution book
+	rm -rf book/_build/html
 	$(BIN)/jupyter-book build --all -W -n --keep-going book
 	@echo "The book: $(CURDIR)/book/_build/html/notebooks/00_front.html"
 
