@@ -60,6 +60,9 @@ ENV_STORE = "MIMESIS_STORE"
 ENV_RECORD = "MIMESIS_RECORD"
 #: The packages whose cached functions are stored (not the tests' own toy functions).
 PACKAGES = ("mimesis", "robot", "replication")
+#: Cached functions computed live by every build, never stored: the MuJoCo renders, a few
+#: seconds each, whose pictures would take a fifth of the store's size limit (4.7 MB).
+LIVE = ("robot.render:render_keyframes",)
 #: The command that refreshes the store, named by every message about it.
 REFRESH = "make store"
 
@@ -207,20 +210,31 @@ def lookup(name, key):
         return MISSING
 
 
+def portable(path) -> str:
+    """``path`` as an entry names it: relative to the repository (POSIX) when inside it, so
+    that a clone elsewhere reads the same data (the results cache resolves it there)."""
+    path = Path(path)
+    if path.is_absolute() and path.resolve().is_relative_to(ROOT):
+        return path.resolve().relative_to(ROOT).as_posix()
+    return str(path)
+
+
 def call_part(function, depends, data, key, args, kwargs) -> dict:
     """What an entry's ``call`` part holds, enough to compute it again: ``function``
-    (``"module:qualname"``), its ``depends`` and ``data``, the code ``key``, the arguments."""
+    (``"module:qualname"``), its ``depends`` and ``data`` (:func:`portable`), the code
+    ``key``, the arguments."""
     return {"function": function, "depends": tuple(depends),
-            "data": tuple(str(d) for d in data), "code": key, "args": tuple(args),
+            "data": tuple(portable(d) for d in data), "code": key, "args": tuple(args),
             "kwargs": dict(kwargs)}
 
 
 def record(name, function, depends, data, key, args, kwargs) -> None:
     """Record this call as ``<MIMESIS_RECORD>/<name>.npz`` (its ``call`` part with its arrays,
     written whole, once) if recording is on and it is an outermost call (:func:`nested`) of a
-    function ``"module:qualname"`` of :data:`PACKAGES`."""
+    function ``"module:qualname"`` of :data:`PACKAGES` and not :data:`LIVE`."""
     folder = os.environ.get(ENV_RECORD)
-    if not folder or _depth or function.split(".")[0].split(":")[0] not in PACKAGES:
+    if (not folder or _depth or function.split(".")[0].split(":")[0] not in PACKAGES
+            or function in LIVE):
         return
     path = Path(folder) / f"{name}.npz"
     if not path.exists():

@@ -116,6 +116,15 @@ def test_only_outermost_project_calls_are_recorded_named_as_the_cache_names_them
     assert [c["args"] for c in calls.values()] == [(3,)]
 
 
+def test_a_live_function_is_not_recorded(toy, monkeypatch):
+    module = toy()
+    monkeypatch.setattr(store, "LIVE", ("toystore:square",))
+    module.square(3)
+    module.outer(2)
+    recorded = sorted(p.relative_to(toy.record).as_posix() for p in toy.record.rglob("*.npz"))
+    assert [r.split("/")[1] for r in recorded] == ["outer"]
+
+
 def test_a_call_that_raises_is_not_recorded(toy):
     module = toy()
     with pytest.raises(ValueError, match="got -1"):
@@ -368,3 +377,17 @@ def test_a_store_over_its_size_limit_fails_the_check(toy, monkeypatch):
     monkeypatch.setattr(store_tasks, "SIZE_LIMIT", 100)
     failures, _ = store_tasks.problems([toy.record])
     assert len(failures) == 1 and failures[0].startswith("size:")
+
+
+def test_a_call_names_its_data_relative_to_the_repository(tmp_path):
+    """A clone elsewhere (CI's) computes the same code key from a stored call: the data
+    folders inside the repository are named relative to it, others as given."""
+    inside = store.ROOT / "data" / "demonstrations"
+    call = store.call_part("m:f", (), (inside, tmp_path), "key", (), {})
+    assert call["data"] == ("data/demonstrations", str(tmp_path))
+    assert cache.code_key(square_source, (), call["data"]) == cache.code_key(
+        square_source, (), (inside, tmp_path))
+
+
+def square_source(n):
+    return n * n
