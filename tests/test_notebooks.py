@@ -71,3 +71,24 @@ def test_a_cell_run_out_of_order_fails_at_once_naming_what_is_missing():
     client = NotebookClient(notebook, timeout=120, resources={"metadata": {"path": path.parent}})
     with pytest.raises(CellExecutionError, match=r"NotebookOrderError.*paper, quantity not def"):
         client.execute()
+
+
+def test_nbval_sanitizers_take_linear_time_on_long_outputs():
+    """Each sanitizer runs over a 100 kB output without spaces (a plotly figure's JSON is
+    0.5 MB) in about the time of one scan: an unanchored ``\\S*`` pattern rescans such a run from every
+    position (hours for one figure), and replaces nothing different."""
+    import configparser
+    import re
+    import time
+
+    config = configparser.ConfigParser(interpolation=None)  # as nbval reads it
+    config.read(Path(__file__).parent / "nbval_sanitize.cfg")
+    text = '{"x":[' + "1.5," * 25_000 + '2]}'
+    for section in config.sections():
+        pattern = re.compile(config[section]["regex"])
+        start = time.process_time()
+        pattern.sub(config[section]["replace"], text)
+        assert time.process_time() - start < 2.0, section
+    site = re.compile(config["site_packages"]["regex"])
+    assert site.sub("S/", 'File "/v/lib/site-packages/x.py" /c/site-packages/y') == \
+        'File S/x.py" S/y'
