@@ -75,8 +75,8 @@ def test_a_cell_run_out_of_order_fails_at_once_naming_what_is_missing():
 
 def test_nbval_sanitizers_take_linear_time_on_long_outputs():
     """Each sanitizer runs over a 100 kB output without spaces (a plotly figure's JSON is
-    0.5 MB) in about the time of one scan: an unanchored ``\\S*`` pattern rescans such a run from every
-    position (hours for one figure), and replaces nothing different."""
+    0.5 MB) in about the time of one scan: an unanchored ``\\S*`` pattern rescans such a
+    run from every position (minutes for one figure), and replaces nothing different."""
     import configparser
     import re
     import time
